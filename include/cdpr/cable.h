@@ -1,0 +1,47 @@
+/* cdpr/cable.h — the cable law of the paper: tension-only activation (eq. 3) applied to a
+ * Voigt viscoelastic rod (eq. 4).
+ *
+ *   stretch     dl  = L - l0 - e         (m; L geometric length, l0 rest length, e tower elongation)
+ *   Voigt       f_v = E S dl / l0 + eta S dl_rate / l0                 (eq. 4)
+ *   activation  s   = 1 / (1 + exp(a - b dl))                          (eq. 3)
+ *   tension     f   = f_v s
+ * a is dimensionless, b in 1/m. Pure functions; nothing allocates.
+ */
+#ifndef CDPR_CABLE_H
+#define CDPR_CABLE_H
+
+#include "cdpr/export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Constants of one cable's law. */
+typedef struct cdpr_cable_law {
+    double ES;     /**< N, axial stiffness E*S; Dyneema 130 GPa x 1.13e-4 m^2 = 1.47e7 */
+    double etaS;   /**< N*s, eta*S; viscous coefficient of eq. 4 */
+    double act_a;  /**< 1, activation offset a of eq. 3; typical 5 */
+    double act_b;  /**< 1/m, activation slope b of eq. 3; typical 1e5 */
+} cdpr_cable_law;
+
+/** Activation of eq. 3: 1 / (1 + exp(a - b dl)), evaluated without overflow. */
+CDPR_API double cdpr_activation(double a, double b, double dl);
+
+/** Tension (N) of a cable of rest length l0 (m) at stretch dl (m) and stretch rate dl_rate (m/s). */
+CDPR_API double cdpr_cable_force(const cdpr_cable_law *law, double l0, double dl, double dl_rate);
+
+/** d(tension)/d(dl) at (dl, dl_rate), N/m; the chain rule through eq. 3 and eq. 4. */
+CDPR_API double cdpr_cable_force_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate);
+
+/** The static stretch (m) at which the cable carries tension f (N) with dl_rate = 0: the inverse
+ *  of the law, activation included, by safeguarded Newton. f must be positive. */
+CDPR_API double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double f);
+
+/** The rest length l0 (m) for which a cable of geometric length L (m), with no tower elongation,
+ *  carries tension f > 0 (N) at rest. */
+CDPR_API double cdpr_cable_rest_length_for_force(const cdpr_cable_law *law, double L, double f);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

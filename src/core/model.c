@@ -1,0 +1,316 @@
+/* model.c — robot definitions, their validation, and the immutable model built from them. */
+#include "cdpr/model.h"
+
+#include <float.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+cdpr_robot_def cdpr_default_robot_def(void)
+{
+    cdpr_robot_def d;
+    memset(&d, 0, sizeof d);
+    d.platform.mass = 350.0;
+    d.platform.inertia = cdpr_cylinder_inertia(350.0, 0.4, 0.5);
+    d.damper = cdpr_default_damper_def();
+    d.gravity = cdpr_v3(0.0, 0.0, -9.81);
+    d.tower_coupling = CDPR_TOWER_PAPER;
+    return d;
+}
+
+cdpr_tower_def cdpr_default_tower_def(void)
+{
+    cdpr_tower_def t;
+    memset(&t, 0, sizeof t);
+    t.height = 15.0;
+    t.E = 200e9;
+    t.outer_diameter = 0.5;
+    t.wall = 0.010;
+    return t;
+}
+
+cdpr_cable_def cdpr_default_cable_def(void)
+{
+    cdpr_cable_def c;
+    memset(&c, 0, sizeof c);
+    c.tower = -1;
+    c.E = 130e9;
+    c.eta = 1e8;
+    c.area = 3.14159265358979323846 * 0.006 * 0.006;
+    c.act_a = 5.0;
+    c.act_b = 2e5;
+    c.role = CDPR_ROLE_OTHER;
+    return c;
+}
+
+cdpr_damper_def cdpr_default_damper_def(void)
+{
+    cdpr_damper_def d;
+    memset(&d, 0, sizeof d);
+    d.enabled = 0;
+    d.inertia = 4.0;
+    d.mass = 50.0;
+    d.stiffness = 3.0728;
+    d.damping = 0.6171;
+    /* a solid 50 kg cylinder of radius 0.4 m (J_d = m r^2 / 2 = 4) and height 0.2 m */
+    d.transverse_inertia = 50.0 * (3.0 * 0.16 + 0.04) / 12.0;
+    return d;
+}
+
+double cdpr_tube_second_moment(double outer_diameter, double wall)
+{
+    double D = outer_diameter, d = outer_diameter - 2.0 * wall;
+    return 3.14159265358979323846 / 64.0 * (D * D * D * D - d * d * d * d);
+}
+
+cdpr_mat3 cdpr_cylinder_inertia(double mass, double radius, double height)
+{
+    double t = mass * (3.0 * radius * radius + height * height) / 12.0;
+    cdpr_mat3 J = {{t, 0, 0, 0, t, 0, 0, 0, 0.5 * mass * radius * radius}};
+    return J;
+}
+
+cdpr_mat3 cdpr_box_inertia(double mass, double sx, double sy, double sz)
+{
+    cdpr_mat3 J = {{mass * (sy * sy + sz * sz) / 12.0, 0, 0, 0, mass * (sx * sx + sz * sz) / 12.0, 0, 0, 0,
+                    mass * (sx * sx + sy * sy) / 12.0}};
+    return J;
+}
+
+/* ---- validation ---- */
+
+typedef struct issue_sink {
+    cdpr_issue_fn fn;
+    void *user;
+    const char *prefix;
+    int count;
+} issue_sink;
+
+static void report(issue_sink *s, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+
+static void report(issue_sink *s, const char *path, const char *fmt, ...)
+{
+    char full[256], msg[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    if (s->prefix && s->prefix[0])
+        snprintf(full, sizeof full, "%s.%s", s->prefix, path);
+    else
+        snprintf(full, sizeof full, "%s", path);
+    s->count++;
+    if (s->fn) s->fn(s->user, full, msg);
+}
+
+static int finite3(cdpr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
+
+static cdpr_vec3 proximal_of(const cdpr_robot_def *def, const cdpr_cable_def *c)
+{
+    if (c->tower >= 0 && c->tower < def->n_towers) {
+        cdpr_vec3 b = def->towers[c->tower].base;
+        return cdpr_v3(b.x, b.y, b.z + c->height);
+    }
+    return c->point;
+}
+
+static void validate_towers(const cdpr_robot_def *def, issue_sink *s)
+{
+    char p[64];
+    for (int j = 0; j < def->n_towers; ++j) {
+        const cdpr_tower_def *t = &def->towers[j];
+        snprintf(p, sizeof p, "towers[%d]", j);
+        char f[96];
+        if (!finite3(t->base)) { snprintf(f, sizeof f, "%s.base", p); report(s, f, "must be finite"); }
+        if (!(t->height > 0.0) || !isfinite(t->height)) {
+            snprintf(f, sizeof f, "%s.height", p);
+            report(s, f, "must be a positive length in m (got %g)", t->height);
+        }
+        if (t->rigid) continue;
+        if (!(t->E > 0.0) || !isfinite(t->E)) {
+            snprintf(f, sizeof f, "%s.E", p);
+            report(s, f, "Young's modulus must be positive, in Pa (got %g)", t->E);
+        }
+        if (t->I != 0.0) {
+            if (!(t->I > 0.0) || !isfinite(t->I)) {
+                snprintf(f, sizeof f, "%s.I", p);
+                report(s, f, "second moment of area must be positive, in m^4 (got %g)", t->I);
+            }
+        } else {
+            if (!(t->outer_diameter > 0.0) || !isfinite(t->outer_diameter)) {
+                snprintf(f, sizeof f, "%s.outer_diameter", p);
+                report(s, f, "must be positive, in m (got %g)", t->outer_diameter);
+            } else if (!(t->wall > 0.0) || !(2.0 * t->wall <= t->outer_diameter)) {
+                snprintf(f, sizeof f, "%s.wall", p);
+                report(s, f, "must be positive and at most half the outer diameter (got %g)", t->wall);
+            }
+        }
+    }
+}
+
+static void validate_cable(const cdpr_robot_def *def, int i, issue_sink *s)
+{
+    const cdpr_cable_def *c = &def->cables[i];
+    char f[96];
+#define CF(name) (snprintf(f, sizeof f, "cables[%d].%s", i, name), f)
+    if (c->tower >= def->n_towers || c->tower < -1) {
+        report(s, CF("tower"), "no tower %d (the robot has %d)", c->tower + 1, def->n_towers);
+    } else if (c->tower >= 0) {
+        double H = def->towers[c->tower].height;
+        if (!(c->height >= 0.0) || !(c->height <= H) || !isfinite(c->height))
+            report(s, CF("height"), "must lie on the tower, between 0 and %g m (got %g)", H, c->height);
+    } else if (!finite3(c->point)) {
+        report(s, CF("point"), "must be finite");
+    }
+    if (!finite3(c->distal)) report(s, CF("distal"), "must be finite");
+    if (!(c->E > 0.0) || !isfinite(c->E)) report(s, CF("E"), "Young's modulus must be positive, in Pa (got %g)", c->E);
+    if (!(c->area > 0.0) || !isfinite(c->area)) report(s, CF("area"), "cross-section must be positive, in m^2 (got %g)", c->area);
+    if (!(c->eta >= 0.0) || !isfinite(c->eta)) report(s, CF("eta"), "viscosity must be zero or positive, in Pa*s (got %g)", c->eta);
+    if (!isfinite(c->act_a)) report(s, CF("activation_a"), "must be finite");
+    if (!(c->act_b > 0.0) || !isfinite(c->act_b)) report(s, CF("activation_b"), "must be positive, in 1/m (got %g)", c->act_b);
+    if (!(c->f_min >= 0.0) || !isfinite(c->f_min)) report(s, CF("force_min"), "must be zero or positive, in N (got %g)", c->f_min);
+    if (!(c->f_max >= 0.0) || !isfinite(c->f_max)) report(s, CF("force_max"), "must be zero (none) or positive, in N (got %g)", c->f_max);
+    else if (c->f_max > 0.0 && c->f_max <= c->f_min) report(s, CF("force_max"), "must exceed force_min (%g N)", c->f_min);
+    for (int k = 0; k < i; ++k) {
+        const cdpr_cable_def *o = &def->cables[k];
+        cdpr_vec3 d1 = cdpr_v3_sub(proximal_of(def, c), proximal_of(def, o));
+        cdpr_vec3 d2 = cdpr_v3_sub(c->distal, o->distal);
+        if (cdpr_v3_norm(d1) < 1e-9 && cdpr_v3_norm(d2) < 1e-9) {
+            report(s, CF("distal"), "coincides with cable %d at both ends", k + 1);
+            break;
+        }
+    }
+#undef CF
+}
+
+int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issue_fn fn, void *user)
+{
+    issue_sink s = {fn, user, prefix, 0};
+    if (def->n_cables < 1) report(&s, "cables", "a robot needs at least one cable");
+    if (def->n_towers < 0) report(&s, "towers", "negative count");
+    validate_towers(def, &s);
+    int per_tower[4096] = {0};
+    for (int i = 0; i < def->n_cables; ++i) {
+        validate_cable(def, i, &s);
+        int t = def->cables[i].tower;
+        if (t >= 0 && t < def->n_towers && t < 4096 && ++per_tower[t] == CDPR_MAX_CABLES_PER_TOWER + 1) {
+            char f[64];
+            snprintf(f, sizeof f, "cables[%d].tower", i);
+            report(&s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
+        }
+    }
+    const cdpr_platform_def *p = &def->platform;
+    if (!(p->mass > 0.0) || !isfinite(p->mass)) report(&s, "platform.mass", "must be positive, in kg (got %g)", p->mass);
+    if (!finite3(p->com)) report(&s, "platform.com", "must be finite");
+    {
+        const double *J = p->inertia.m;
+        int ok = 1;
+        for (int k = 0; k < 9; ++k) ok = ok && isfinite(J[k]);
+        if (ok) ok = fabs(J[1] - J[3]) <= 1e-12 * (fabs(J[0]) + fabs(J[4])) && fabs(J[2] - J[6]) <= 1e-12 * (fabs(J[0]) + fabs(J[8])) &&
+                     fabs(J[5] - J[7]) <= 1e-12 * (fabs(J[4]) + fabs(J[8]));
+        /* positive definite: leading principal minors (Sylvester) */
+        double m1 = J[0], m2 = J[0] * J[4] - J[1] * J[3], m3 = cdpr_m3_det(p->inertia);
+        if (!ok || !(m1 > 0.0 && m2 > 0.0 && m3 > 0.0))
+            report(&s, "platform.inertia", "must be a symmetric positive-definite tensor in kg*m^2");
+        else if (J[0] + J[4] < J[8] * (1 - 1e-9) || J[4] + J[8] < J[0] * (1 - 1e-9) || J[0] + J[8] < J[4] * (1 - 1e-9))
+            report(&s, "platform.inertia", "violates the triangle inequality of a rigid body's principal moments");
+    }
+    const cdpr_damper_def *d = &def->damper;
+    if (d->enabled) {
+        if (!(d->inertia > 0.0) || !isfinite(d->inertia)) report(&s, "damper.inertia", "must be positive, in kg*m^2 (got %g)", d->inertia);
+        if (!(d->mass >= 0.0) || !isfinite(d->mass)) report(&s, "damper.mass", "must be zero or positive, in kg (got %g)", d->mass);
+        if (!(d->stiffness >= 0.0) || !isfinite(d->stiffness)) report(&s, "damper.stiffness", "must be zero or positive, in N*m/rad");
+        if (!(d->damping >= 0.0) || !isfinite(d->damping)) report(&s, "damper.damping", "must be zero or positive, in N*m*s/rad");
+        if (!(d->transverse_inertia >= 0.0) || !isfinite(d->transverse_inertia))
+            report(&s, "damper.transverse_inertia", "must be zero or positive, in kg*m^2");
+    }
+    if (!finite3(def->gravity)) report(&s, "gravity", "must be finite");
+    if (!(def->damping_linear >= 0.0) || !isfinite(def->damping_linear)) report(&s, "damping.linear", "must be zero or positive, in N*s/m");
+    if (!(def->damping_angular >= 0.0) || !isfinite(def->damping_angular)) report(&s, "damping.angular", "must be zero or positive, in N*m*s/rad");
+    return s.count;
+}
+
+/* ---- building the model ---- */
+
+typedef struct first_issue {
+    char *buf;
+    size_t size;
+    int seen;
+} first_issue;
+
+static void keep_first(void *user, const char *path, const char *message)
+{
+    first_issue *f = user;
+    if (f->seen++ == 0 && f->buf && f->size) snprintf(f->buf, f->size, "%s: %s", path, message);
+}
+
+cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char *err, size_t err_size)
+{
+    *out = NULL;
+    first_issue fi = {err, err_size, 0};
+    if (cdpr_robot_validate(def, "robot", keep_first, &fi) > 0) return CDPR_ERR_INPUT;
+    cdpr_model *m = calloc(1, sizeof *m);
+    if (!m) return CDPR_ERR_NOMEM;
+    m->n_towers = def->n_towers;
+    m->n_cables = def->n_cables;
+    m->towers = calloc((size_t)(def->n_towers > 0 ? def->n_towers : 1), sizeof *m->towers);
+    m->cables = calloc((size_t)def->n_cables, sizeof *m->cables);
+    if (!m->towers || !m->cables) {
+        cdpr_model_destroy(m);
+        return CDPR_ERR_NOMEM;
+    }
+    for (int j = 0; j < def->n_towers; ++j) {
+        cdpr_tower *t = &m->towers[j];
+        t->def = def->towers[j];
+        double I = t->def.I != 0.0 ? t->def.I : cdpr_tube_second_moment(t->def.outer_diameter, t->def.wall);
+        t->EI = t->def.rigid ? (double)INFINITY : t->def.E * I;
+    }
+    for (int i = 0; i < def->n_cables; ++i) {
+        cdpr_cable *c = &m->cables[i];
+        c->def = def->cables[i];
+        c->law.ES = c->def.E * c->def.area;
+        c->law.etaS = c->def.eta * c->def.area;
+        c->law.act_a = c->def.act_a;
+        c->law.act_b = c->def.act_b;
+        c->proximal = proximal_of(def, &c->def);
+        c->distal_c = cdpr_v3_sub(c->def.distal, def->platform.com);
+        if (c->def.tower >= 0) {
+            cdpr_tower *t = &m->towers[c->def.tower];
+            t->cables[t->n_cables++] = i;
+        }
+    }
+    m->platform = def->platform;
+    m->damper = def->damper;
+    m->mass = def->platform.mass;
+    m->inertia = def->platform.inertia;
+    if (def->damper.enabled) {
+        m->mass += def->damper.mass;
+        m->inertia.m[0] += def->damper.transverse_inertia;
+        m->inertia.m[4] += def->damper.transverse_inertia;
+    }
+    m->inertia_inv = cdpr_m3_inverse(m->inertia);
+    m->gravity = def->gravity;
+    m->damping_linear = def->damping_linear;
+    m->damping_angular = def->damping_angular;
+    m->tower_coupling = def->tower_coupling;
+    *out = m;
+    return CDPR_OK;
+}
+
+void cdpr_model_destroy(cdpr_model *model)
+{
+    if (!model) return;
+    free(model->towers);
+    free(model->cables);
+    free(model);
+}
+
+int cdpr_model_count_role(const cdpr_model *model, cdpr_cable_role role)
+{
+    int n = 0;
+    for (int i = 0; i < model->n_cables; ++i) n += model->cables[i].def.role == role;
+    return n;
+}
