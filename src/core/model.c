@@ -122,7 +122,7 @@ static void validate_towers(const cdpr_robot_def *def, issue_sink *s)
     char p[64];
     for (int j = 0; j < def->n_towers; ++j) {
         const cdpr_tower_def *t = &def->towers[j];
-        snprintf(p, sizeof p, "towers[%d]", j);
+        snprintf(p, sizeof p, "towers[%d]", j + 1);
         char f[96];
         if (!finite3(t->base)) { snprintf(f, sizeof f, "%s.base", p); report(s, f, "must be finite"); }
         if (!(t->height > 0.0) || !isfinite(t->height)) {
@@ -155,7 +155,7 @@ static void validate_cable(const cdpr_robot_def *def, int i, issue_sink *s)
 {
     const cdpr_cable_def *c = &def->cables[i];
     char f[96];
-#define CF(name) (snprintf(f, sizeof f, "cables[%d].%s", i, name), f)
+#define CF(name) (snprintf(f, sizeof f, "cables[%d].%s", i + 1, name), f)
     if (c->tower >= def->n_towers || c->tower < -1) {
         report(s, CF("tower"), "no tower %d (the robot has %d)", c->tower + 1, def->n_towers);
     } else if (c->tower >= 0) {
@@ -198,7 +198,7 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
         int t = def->cables[i].tower;
         if (t >= 0 && t < def->n_towers && t < 4096 && ++per_tower[t] == CDPR_MAX_CABLES_PER_TOWER + 1) {
             char f[64];
-            snprintf(f, sizeof f, "cables[%d].tower", i);
+            snprintf(f, sizeof f, "cables[%d].tower", i + 1);
             report(&s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
         }
     }

@@ -1,0 +1,65 @@
+/* cdpr/scenario.h — a complete experiment: robot, trajectory, simulation and output settings,
+ * loaded from YAML with strict checking of every value, and written back as YAML.
+ *
+ * Every problem found while loading is reported as FILE:LINE:COL: field.path: message through
+ * a caller-supplied callback; loading never aborts the process and never accepts junk.
+ */
+#ifndef CDPR_SCENARIO_H
+#define CDPR_SCENARIO_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "cdpr/export.h"
+#include "cdpr/model.h"
+#include "cdpr/sim.h"
+#include "cdpr/status.h"
+#include "cdpr/trajectory.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Receives one diagnostic: file name, 1-based line and column (0 when unknown), dotted field
+ *  path (may be empty) and message. */
+typedef void (*cdpr_diag_fn)(void *user, const char *file, int line, int col, const char *path, const char *message);
+
+/** A loaded scenario. All arrays are owned by the scenario (free with cdpr_scenario_free). */
+typedef struct cdpr_scenario {
+    char *source;                     /**< where it was loaded from (file name or "<embedded paper>") */
+    cdpr_robot_def robot;             /**< robot; robot.towers/cables point into the arrays below */
+    cdpr_tower_def *towers;           /**< owned towers */
+    cdpr_cable_def *cables;           /**< owned cables */
+    cdpr_trajectory_def trajectory;   /**< trajectory; .waypoints points into the array below */
+    cdpr_vec3 *waypoints;             /**< owned waypoints */
+    cdpr_sim_def simulation;          /**< numerical settings */
+    cdpr_output_def output;           /**< output settings */
+    struct cdpr_scenario_marks *marks; /**< private: where each field path stood in the source */
+} cdpr_scenario;
+
+/** The YAML text of the paper's scenario (examples/paper.yaml, embedded at build time). */
+CDPR_API const char *cdpr_paper_scenario_yaml(void);
+
+/** Loads a scenario (or a robot-only file, whose other sections take defaults) from a file,
+ *  then applies overrides "dotted.path=value" in order. Returns CDPR_OK, or CDPR_ERR_INPUT after
+ *  reporting every problem through diag, or CDPR_ERR_IO when the file cannot be read. */
+CDPR_API cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrides, int n_overrides,
+                                             cdpr_scenario *out, cdpr_diag_fn diag, void *user);
+/** Same as cdpr_scenario_load_file for text in memory; name is used in the messages. */
+CDPR_API cdpr_status cdpr_scenario_load_string(const char *name, const char *text, size_t length,
+                                               const char *const *overrides, int n_overrides, cdpr_scenario *out,
+                                               cdpr_diag_fn diag, void *user);
+/** Writes every parameter of the scenario, defaults included, as YAML that loads back to the same values
+ *  (doubles printed with 17 significant digits). */
+CDPR_API cdpr_status cdpr_scenario_write_yaml(const cdpr_scenario *sc, FILE *out);
+/** Where the value of a dotted field path (e.g. "trajectory.center", "robot.cables[2].area")
+ *  stood in the source: returns 1 and sets line/col (1-based), or 0 if the field came from a
+ *  default (then line/col are those of the nearest enclosing section that was written, or 0). */
+CDPR_API int cdpr_scenario_locate(const cdpr_scenario *sc, const char *path, int *line, int *col);
+/** Frees what the scenario owns and zeroes it. */
+CDPR_API void cdpr_scenario_free(cdpr_scenario *sc);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
