@@ -16,7 +16,7 @@ option(CDPR_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode nvecserial sunlinsoldense sunmatrixdense)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode cvode nvecserial sunlinsoldense sunmatrixdense)
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 set(CDPR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wmissing-prototypes -Wvla
@@ -42,7 +42,7 @@ target_compile_options(cdpr PRIVATE ${CDPR_WARNINGS})
 target_compile_definitions(cdpr PRIVATE CDPR_BUILDING CDPR_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(cdpr PROPERTIES C_VISIBILITY_PRESET hidden VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR} POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(cdpr PRIVATE SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
+target_link_libraries(cdpr PRIVATE SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
   SUNDIALS::sunmatrixdense PkgConfig::YAML PUBLIC m)
 
 # ---- the command-line tool ----

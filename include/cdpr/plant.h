@@ -1,0 +1,96 @@
+/* cdpr/plant.h — the physics of the robot: the right-hand side of the equations of motion.
+ *
+ * State vector y (CDPR_NY doubles):
+ *   y[0..2]   r_c   m      centre of mass, world frame
+ *   y[3..6]   q            attitude quaternion (w, x, y, z), platform -> world
+ *   y[7..9]   v_c   m/s    velocity of the centre of mass, world frame
+ *   y[10..12] w     rad/s  angular velocity, platform frame
+ *   y[13]     theta rad    damper angle relative to the platform (phi_d - phi of eq. 18)
+ *   y[14]     W_d   rad/s  damper absolute spin rate about the platform z axis
+ * One evaluation runs these phases: cable geometry (eq. 1), tower-cable solve (eq. 3, 4, 7,
+ * solved together so there is no lag), wrench (eq. 2, 5), damper coupling (eq. 18), rigid-body
+ * derivatives (eq. 5-6 with gyroscopic terms). See docs/model.md.
+ */
+#ifndef CDPR_PLANT_H
+#define CDPR_PLANT_H
+
+#include "cdpr/export.h"
+#include "cdpr/kinematics.h"
+#include "cdpr/math.h"
+#include "cdpr/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Offsets in the state vector. */
+enum {
+    CDPR_Y_POS = 0,
+    CDPR_Y_QUAT = 3,
+    CDPR_Y_VEL = 7,
+    CDPR_Y_OMEGA = 10,
+    CDPR_Y_DAMPER_ANGLE = 13,
+    CDPR_Y_DAMPER_RATE = 14,
+    CDPR_NY = 15
+};
+
+/** What drives the plant at one instant. Arrays have n_cables entries and are owned by the caller. */
+typedef struct cdpr_plant_inputs {
+    const double *rest_length;      /**< m, rest length l0 of each cable */
+    const double *rest_length_rate; /**< m/s, its time derivative (NULL = all zero) */
+    cdpr_vec3 force;                /**< N, external force at the centre of mass, world (wind) */
+    cdpr_vec3 moment;               /**< N*m, external moment about the centre of mass, world (wind) */
+} cdpr_plant_inputs;
+
+/** Scratch memory and the results of the last evaluation; one per simulation (not shared between threads).
+ *  All arrays have n_cables entries (tower arrays n_towers) and are owned by the work object. */
+typedef struct cdpr_plant_work {
+    double *length;        /**< m, geometric length |l_i| between the undeformed anchors */
+    double *length_rate;   /**< m/s, its rate */
+    double *stretch;       /**< m, dl = |l_i| - l0 - e_i */
+    double *tension;       /**< N, cable tension f_i (eq. 3-4) */
+    double *elongation;    /**< m, e_i: tower deflection seen as cable elongation (eq. 7) */
+    cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i) */
+    cdpr_vec3 *anchor_disp; /**< m, horizontal displacement of each cable's proximal anchor (tower bending) */
+    cdpr_vec3 *tower_tip;  /**< m, horizontal displacement of each tower's free end */
+    cdpr_vec3 force;       /**< N, resultant force of the cables on the platform, world */
+    cdpr_vec3 moment;      /**< N*m, resultant moment of the cables about the CoM, world */
+    double damper_torque;  /**< N*m, torque of the damper on the platform about its z axis (M_d) */
+    int tower_iterations;  /**< Newton iterations of the last tower solve (all towers) */
+    int tower_failures;    /**< tower solves that did not converge (counter, never reset by the plant) */
+    long evaluations;      /**< right-hand-side evaluations (counter) */
+} cdpr_plant_work;
+
+/** Allocates the work memory for a model. Returns NULL when out of memory. */
+CDPR_API cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model);
+/** Frees it (NULL is fine). */
+CDPR_API void cdpr_plant_work_destroy(cdpr_plant_work *work);
+
+/** Cable tensions and the resultant wrench at state y (fills work; no derivative). Returns 0, or 1
+ *  when a value is not finite. */
+CDPR_API int cdpr_plant_forces(const cdpr_model *model, cdpr_plant_work *work, const cdpr_plant_inputs *in,
+                               const double *y);
+/** dy/dt at state y. Returns 0 on success, 1 (recoverable: retry a smaller step) when a value is
+ *  not finite. Allocates nothing. */
+CDPR_API int cdpr_plant_rhs(const cdpr_model *model, cdpr_plant_work *work, const cdpr_plant_inputs *in,
+                            const double *y, double *ydot);
+
+/** The pose of the platform origin in state y. */
+CDPR_API cdpr_pose cdpr_plant_pose(const cdpr_model *model, const double *y);
+/** Fills y for a pose of the platform origin and a twist (v: m/s of the origin, world; w: rad/s, platform
+ *  frame); the damper starts aligned and at the platform's spin rate. */
+CDPR_API void cdpr_plant_state_from_pose(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 v, cdpr_vec3 w,
+                                         double *y);
+/** Kinetic energy (J) of platform and damper in state y. */
+CDPR_API double cdpr_plant_kinetic_energy(const cdpr_model *model, const double *y);
+
+/** Deflection (m) at height z of a cantilever of bending stiffness EI (N*m^2) under a unit
+ *  horizontal load at height a (both from the clamped base): the influence coefficient, m/N. */
+CDPR_API double cdpr_cantilever_influence(double EI, double z, double a);
+/** Eq. 7: free-end deflection L^3 F / (3 E I) of a cantilever of length L under end load F. */
+CDPR_API double cdpr_cantilever_tip_deflection(double L, double EI, double F);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,40 @@
+/* cdpr/statics.h — elasto-static problems: equilibrium under given rest lengths (forward
+ * kinematics with elastic cables and bending towers), tension distribution and the rest lengths
+ * that realise it (pre-tensioned inverse kinematics). */
+#ifndef CDPR_STATICS_H
+#define CDPR_STATICS_H
+
+#include "cdpr/export.h"
+#include "cdpr/kinematics.h"
+#include "cdpr/model.h"
+#include "cdpr/plant.h"
+#include "cdpr/status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Net wrench on the platform at rest in pose, in N and N*m about the centre of mass (world):
+ *  res[0..2] force, res[3..5] moment; cables (with the towers solved), gravity, external load. */
+CDPR_API int cdpr_static_residual(const cdpr_model *model, cdpr_plant_work *work, const double *rest_length,
+                                  cdpr_vec3 ext_force, cdpr_vec3 ext_moment, cdpr_pose pose, double res[6]);
+
+/** Finds the pose at which the platform rests under the rest lengths and external load (damped Newton
+ *  from guess, finite-difference Jacobian). On success stores the pose and the final residual norm
+ *  relative to the weight; returns CDPR_ERR_STATICS when it does not converge. */
+CDPR_API cdpr_status cdpr_static_equilibrium(const cdpr_model *model, cdpr_plant_work *work, const double *rest_length,
+                                             cdpr_vec3 ext_force, cdpr_vec3 ext_moment, cdpr_pose guess,
+                                             cdpr_pose *out, double *relative_residual);
+
+/** Tension distribution at pose for rigid towers: the tensions closest to T_ref (least squares) whose
+ *  wrench holds the platform's weight; T has n_cables entries. Returns 0, -1 if the structure matrix is
+ *  rank deficient, -2 if some tension is not positive (the cables cannot hold the platform there). */
+CDPR_API int cdpr_tension_distribution(const cdpr_model *model, cdpr_pose pose, const double *T_ref, double *T);
+
+/** Rest lengths at which the cables carry tensions T at pose when the towers are rigid (eq. 3-4 inverted). */
+CDPR_API void cdpr_rest_lengths_for_tensions(const cdpr_model *model, cdpr_pose pose, const double *T, double *l0);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

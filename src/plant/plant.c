@@ -1,0 +1,327 @@
+/* plant.c — the right-hand side of the robot's equations of motion (eq. 1-7 and 18). */
+#include "cdpr/plant.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
+{
+    size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
+    size_t bytes = sizeof(cdpr_plant_work) + 5 * n * sizeof(double) + 2 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
+    cdpr_plant_work *w = calloc(1, bytes);
+    if (!w) return NULL;
+    double *d = (double *)(w + 1);
+    w->length = d; d += n;
+    w->length_rate = d; d += n;
+    w->stretch = d; d += n;
+    w->tension = d; d += n;
+    w->elongation = d; d += n;
+    cdpr_vec3 *v = (cdpr_vec3 *)d;
+    w->unit = v; v += n;
+    w->anchor_disp = v; v += n;
+    w->tower_tip = v;
+    return w;
+}
+
+void cdpr_plant_work_destroy(cdpr_plant_work *work) { free(work); }
+
+double cdpr_cantilever_influence(double EI, double z, double a)
+{
+    if (z <= a) return z * z * (3.0 * a - z) / (6.0 * EI);
+    return a * a * (3.0 * z - a) / (6.0 * EI);
+}
+
+double cdpr_cantilever_tip_deflection(double L, double EI, double F) { return L * L * L * F / (3.0 * EI); }
+
+/* ---- phase 1: cable geometry (eq. 1) ---- */
+
+typedef struct body_kin {
+    cdpr_vec3 rc, vc, w_world;
+    cdpr_mat3 R;
+} body_kin;
+
+static body_kin body_from_state(const double *y)
+{
+    body_kin b;
+    b.rc = cdpr_v3(y[0], y[1], y[2]);
+    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
+    b.R = cdpr_q_to_m3(q);
+    b.vc = cdpr_v3(y[7], y[8], y[9]);
+    b.w_world = cdpr_m3_mul_v(b.R, cdpr_v3(y[10], y[11], y[12]));
+    return b;
+}
+
+static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const body_kin *b)
+{
+    for (int i = 0; i < m->n_cables; ++i) {
+        const cdpr_cable *c = &m->cables[i];
+        cdpr_vec3 arm = cdpr_m3_mul_v(b->R, c->distal_c);
+        cdpr_vec3 p = cdpr_v3_add(b->rc, arm);
+        cdpr_vec3 vp = cdpr_v3_add(b->vc, cdpr_v3_cross(b->w_world, arm));
+        cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
+        double L = cdpr_v3_norm(l);
+        cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / L);
+        w->unit[i] = u;
+        w->length[i] = L;
+        w->length_rate[i] = -cdpr_v3_dot(u, vp);
+        w->elongation[i] = 0.0;
+        w->anchor_disp[i] = cdpr_v3(0, 0, 0);
+        (void)in;
+    }
+}
+
+/* ---- phase 2: tensions, with the towers' bending solved together (eq. 3, 4, 7) ---- */
+
+static double rest_rate(const cdpr_plant_inputs *in, int i) { return in->rest_length_rate ? in->rest_length_rate[i] : 0.0; }
+
+/* Solves A x = b in place for k <= CDPR_MAX_CABLES_PER_TOWER by Gaussian elimination with partial pivoting. */
+static int solve_small(int k, double A[][CDPR_MAX_CABLES_PER_TOWER], double *b)
+{
+    for (int col = 0; col < k; ++col) {
+        int piv = col;
+        for (int r = col + 1; r < k; ++r)
+            if (fabs(A[r][col]) > fabs(A[piv][col])) piv = r;
+        if (!(fabs(A[piv][col]) > 0.0)) return -1;
+        if (piv != col) {
+            for (int c = 0; c < k; ++c) { double t = A[col][c]; A[col][c] = A[piv][c]; A[piv][c] = t; }
+            double t = b[col]; b[col] = b[piv]; b[piv] = t;
+        }
+        for (int r = col + 1; r < k; ++r) {
+            double f = A[r][col] / A[col][col];
+            for (int c = col; c < k; ++c) A[r][c] -= f * A[col][c];
+            b[r] -= f * b[col];
+        }
+    }
+    for (int r = k - 1; r >= 0; --r) {
+        double s = b[r];
+        for (int c = r + 1; c < k; ++c) s -= A[r][c] * b[c];
+        b[r] = s / A[r][r];
+    }
+    return 0;
+}
+
+static void free_cable_tension(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
+{
+    const cdpr_cable *c = &m->cables[i];
+    double l0 = in->rest_length[i];
+    double dl = w->length[i] - l0;
+    w->stretch[i] = dl;
+    w->tension[i] = cdpr_cable_force(&c->law, l0, dl, w->length_rate[i] - rest_rate(in, i));
+}
+
+/* One tower: unknown tensions T_j of its k cables. The anchor of cable m moves horizontally by
+ * d_m = sum_j C(z_m, z_j) T_j h_j (h_j: horizontal part of the pull of cable j on the tower), and
+ * cable m sees the elongation e_m = d_m . q_m (q_m: unit horizontal direction for the paper's
+ * rule, the full direction for the projected rule). Newton on T_m - f_m(g_m - e_m(T)) = 0. */
+static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+{
+    const cdpr_tower *tw = &m->towers[t];
+    int k = tw->n_cables;
+    if (k == 0) return;
+    if (!isfinite(tw->EI)) {
+        for (int a = 0; a < k; ++a) free_cable_tension(m, w, in, tw->cables[a]);
+        w->tower_tip[t] = cdpr_v3(0, 0, 0);
+        return;
+    }
+    double G[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
+    double C[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
+    double hx[CDPR_MAX_CABLES_PER_TOWER], hy[CDPR_MAX_CABLES_PER_TOWER];
+    double g[CDPR_MAX_CABLES_PER_TOWER], grate[CDPR_MAX_CABLES_PER_TOWER], T[CDPR_MAX_CABLES_PER_TOWER];
+    for (int a = 0; a < k; ++a) {
+        int i = tw->cables[a];
+        hx[a] = -w->unit[i].x;
+        hy[a] = -w->unit[i].y;
+        g[a] = w->length[i] - in->rest_length[i];
+        grate[a] = w->length_rate[i] - rest_rate(in, i);
+    }
+    for (int a = 0; a < k; ++a) {
+        int i = tw->cables[a];
+        double qx = hx[a], qy = hy[a];
+        if (m->tower_coupling == CDPR_TOWER_PAPER) {
+            double hn = sqrt(qx * qx + qy * qy);
+            qx = hn > 0.0 ? qx / hn : 0.0;
+            qy = hn > 0.0 ? qy / hn : 0.0;
+        }
+        for (int b = 0; b < k; ++b) {
+            int j = tw->cables[b];
+            C[a][b] = cdpr_cantilever_influence(tw->EI, m->cables[i].def.height, m->cables[j].def.height);
+            G[a][b] = C[a][b] * (hx[b] * qx + hy[b] * qy);
+        }
+    }
+    /* initial guess: the taut linear law (activation 1) solved exactly */
+    {
+        double A[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
+        for (int a = 0; a < k; ++a) {
+            const cdpr_cable *c = &m->cables[tw->cables[a]];
+            double l0 = in->rest_length[tw->cables[a]];
+            double K = c->law.ES / l0;
+            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + K * G[a][b];
+            T[a] = K * g[a] + c->law.etaS / l0 * grate[a];
+        }
+        if (solve_small(k, A, T) != 0)
+            for (int a = 0; a < k; ++a) T[a] = 0.0;
+        for (int a = 0; a < k; ++a)
+            if (T[a] < 0.0) T[a] = 0.0;
+    }
+    int it, converged = 0;
+    for (it = 0; it < 60 && !converged; ++it) {
+        double A[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER], r[CDPR_MAX_CABLES_PER_TOWER];
+        for (int a = 0; a < k; ++a) {
+            const cdpr_cable *c = &m->cables[tw->cables[a]];
+            double l0 = in->rest_length[tw->cables[a]];
+            double e = 0.0;
+            for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
+            double dl = g[a] - e;
+            double f = cdpr_cable_force(&c->law, l0, dl, grate[a]);
+            double fp = cdpr_cable_force_slope(&c->law, l0, dl, grate[a]);
+            r[a] = -(T[a] - f);
+            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + fp * G[a][b];
+        }
+        if (solve_small(k, A, r) != 0) break;
+        double big = 0.0;
+        for (int a = 0; a < k; ++a) {
+            T[a] += r[a];
+            double tol = 1e-9 + 1e-13 * fabs(T[a]);
+            if (fabs(r[a]) > tol && fabs(r[a]) / tol > big) big = fabs(r[a]) / tol;
+        }
+        converged = big <= 1.0;
+    }
+    w->tower_iterations += it;
+    if (!converged) w->tower_failures++;
+    cdpr_vec3 tip = cdpr_v3(0, 0, 0);
+    double H = tw->def.height;
+    for (int a = 0; a < k; ++a) {
+        int i = tw->cables[a];
+        double e = 0.0, dx = 0.0, dy = 0.0;
+        for (int b = 0; b < k; ++b) {
+            e += G[a][b] * T[b];
+            dx += C[a][b] * T[b] * hx[b];
+            dy += C[a][b] * T[b] * hy[b];
+        }
+        double zb = m->cables[i].def.height;
+        double ct = cdpr_cantilever_influence(tw->EI, H, zb);
+        tip = cdpr_v3_add(tip, cdpr_v3(ct * T[a] * hx[a], ct * T[a] * hy[a], 0.0));
+        w->elongation[i] = e;
+        w->anchor_disp[i] = cdpr_v3(dx, dy, 0.0);
+        w->stretch[i] = g[a] - e;
+        w->tension[i] = T[a];
+    }
+    w->tower_tip[t] = tip;
+}
+
+static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
+{
+    w->tower_iterations = 0;
+    for (int i = 0; i < m->n_cables; ++i)
+        if (m->cables[i].def.tower < 0) free_cable_tension(m, w, in, i);
+    for (int t = 0; t < m->n_towers; ++t) tower_solve(m, w, in, t);
+}
+
+/* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ---- */
+
+static void wrench(const cdpr_model *m, cdpr_plant_work *w, const body_kin *b)
+{
+    cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
+    for (int i = 0; i < m->n_cables; ++i) {
+        cdpr_vec3 f = cdpr_v3_scale(w->unit[i], w->tension[i]);
+        cdpr_vec3 arm = cdpr_m3_mul_v(b->R, m->cables[i].distal_c);
+        F = cdpr_v3_add(F, f);
+        M = cdpr_v3_add(M, cdpr_v3_cross(arm, f));
+    }
+    w->force = F;
+    w->moment = M;
+}
+
+static int all_finite(const double *v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+int cdpr_plant_forces(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const double *y)
+{
+    body_kin b = body_from_state(y);
+    cable_geometry(m, w, in, &b);
+    tensions(m, w, in);
+    wrench(m, w, &b);
+    return all_finite(w->tension, m->n_cables) ? 0 : 1;
+}
+
+/* ---- phase 4: damper coupling (eq. 18) and rigid-body derivatives (eq. 5-6) ---- */
+
+int cdpr_plant_rhs(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const double *y, double *ydot)
+{
+    w->evaluations++;
+    body_kin b = body_from_state(y);
+    cable_geometry(m, w, in, &b);
+    tensions(m, w, in);
+    wrench(m, w, &b);
+
+    /* translation: m a = sum f_i u_i + m g + F_ext - D_t v */
+    cdpr_vec3 F = cdpr_v3_add(w->force, cdpr_v3_scale(m->gravity, m->mass));
+    F = cdpr_v3_add(F, in->force);
+    F = cdpr_v3_axpy(F, -m->damping_linear, b.vc);
+    /* rotation, in the platform frame */
+    cdpr_vec3 Mw = cdpr_v3_add(w->moment, in->moment);
+    Mw = cdpr_v3_axpy(Mw, -m->damping_angular, b.w_world);
+    cdpr_vec3 tau = cdpr_m3_tmul_v(b.R, Mw);
+    cdpr_vec3 om = cdpr_v3(y[10], y[11], y[12]);
+    cdpr_vec3 H = cdpr_m3_mul_v(m->inertia, om);
+    double theta_dot = 0.0, Wd_dot = 0.0;
+    w->damper_torque = 0.0;
+    if (m->damper.enabled) {
+        double Wd = y[CDPR_Y_DAMPER_RATE];
+        theta_dot = Wd - om.z;
+        double Md = m->damper.stiffness * y[CDPR_Y_DAMPER_ANGLE] + m->damper.damping * theta_dot;
+        w->damper_torque = Md;
+        tau.z += Md;
+        Wd_dot = -Md / m->damper.inertia;
+        H.z += m->damper.inertia * Wd;
+    }
+    cdpr_vec3 wdot = cdpr_m3_mul_v(m->inertia_inv, cdpr_v3_sub(tau, cdpr_v3_cross(om, H)));
+    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
+    cdpr_quat qd = cdpr_q_derivative(q, om);
+
+    ydot[0] = y[7]; ydot[1] = y[8]; ydot[2] = y[9];
+    ydot[3] = qd.w; ydot[4] = qd.x; ydot[5] = qd.y; ydot[6] = qd.z;
+    ydot[7] = F.x / m->mass; ydot[8] = F.y / m->mass; ydot[9] = F.z / m->mass;
+    ydot[10] = wdot.x; ydot[11] = wdot.y; ydot[12] = wdot.z;
+    ydot[13] = theta_dot;
+    ydot[14] = Wd_dot;
+    return all_finite(ydot, CDPR_NY) ? 0 : 1;
+}
+
+cdpr_pose cdpr_plant_pose(const cdpr_model *m, const double *y)
+{
+    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
+    cdpr_mat3 R = cdpr_q_to_m3(q);
+    cdpr_pose p;
+    p.p = cdpr_v3_sub(cdpr_v3(y[0], y[1], y[2]), cdpr_m3_mul_v(R, m->platform.com));
+    cdpr_m3_to_rpy(R, p.rpy);
+    return p;
+}
+
+void cdpr_plant_state_from_pose(const cdpr_model *m, cdpr_pose pose, cdpr_vec3 v, cdpr_vec3 w, double *y)
+{
+    cdpr_quat q = cdpr_q_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_mat3 R = cdpr_q_to_m3(q);
+    cdpr_vec3 arm = cdpr_m3_mul_v(R, m->platform.com);
+    cdpr_vec3 rc = cdpr_v3_add(pose.p, arm);
+    cdpr_vec3 vc = cdpr_v3_add(v, cdpr_v3_cross(cdpr_m3_mul_v(R, w), arm));
+    y[0] = rc.x; y[1] = rc.y; y[2] = rc.z;
+    y[3] = q.w; y[4] = q.x; y[5] = q.y; y[6] = q.z;
+    y[7] = vc.x; y[8] = vc.y; y[9] = vc.z;
+    y[10] = w.x; y[11] = w.y; y[12] = w.z;
+    y[13] = 0.0;
+    y[14] = m->damper.enabled ? w.z : 0.0;
+}
+
+double cdpr_plant_kinetic_energy(const cdpr_model *m, const double *y)
+{
+    cdpr_vec3 v = cdpr_v3(y[7], y[8], y[9]), om = cdpr_v3(y[10], y[11], y[12]);
+    double ke = 0.5 * m->mass * cdpr_v3_dot(v, v) + 0.5 * cdpr_v3_dot(om, cdpr_m3_mul_v(m->inertia, om));
+    if (m->damper.enabled) ke += 0.5 * m->damper.inertia * y[CDPR_Y_DAMPER_RATE] * y[CDPR_Y_DAMPER_RATE];
+    return ke;
+}

@@ -1,0 +1,163 @@
+/* statics.c — static equilibrium, tension distribution, pre-tensioned rest lengths. */
+#include "cdpr/statics.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/linalg.h"
+
+int cdpr_static_residual(const cdpr_model *m, cdpr_plant_work *w, const double *rest_length, cdpr_vec3 ext_force,
+                         cdpr_vec3 ext_moment, cdpr_pose pose, double res[6])
+{
+    double y[CDPR_NY];
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {rest_length, NULL, ext_force, ext_moment};
+    int rc = cdpr_plant_forces(m, w, &in, y);
+    cdpr_vec3 F = cdpr_v3_add(cdpr_v3_add(w->force, cdpr_v3_scale(m->gravity, m->mass)), ext_force);
+    cdpr_vec3 M = cdpr_v3_add(w->moment, ext_moment);
+    res[0] = F.x; res[1] = F.y; res[2] = F.z;
+    res[3] = M.x; res[4] = M.y; res[5] = M.z;
+    return rc;
+}
+
+/* Pose perturbed by a CoM displacement d and a small world rotation vector phi (R' = Rot(phi) R). */
+static cdpr_pose perturb(const cdpr_model *m, cdpr_pose p, const double x[6])
+{
+    cdpr_mat3 R = cdpr_m3_from_rpy(p.rpy[0], p.rpy[1], p.rpy[2]);
+    cdpr_vec3 phi = cdpr_v3(x[3], x[4], x[5]);
+    double a = cdpr_v3_norm(phi);
+    cdpr_mat3 Q = cdpr_m3_identity();
+    if (a > 0.0) {
+        cdpr_vec3 k = cdpr_v3_scale(phi, 1.0 / a);
+        double c = cos(a), s = sin(a), v = 1.0 - c;
+        cdpr_mat3 rod = {{c + k.x * k.x * v, k.x * k.y * v - k.z * s, k.x * k.z * v + k.y * s,
+                          k.y * k.x * v + k.z * s, c + k.y * k.y * v, k.y * k.z * v - k.x * s,
+                          k.z * k.x * v - k.y * s, k.z * k.y * v + k.x * s, c + k.z * k.z * v}};
+        Q = rod;
+    }
+    cdpr_mat3 R2 = cdpr_m3_mul(Q, R);
+    /* keep the centre of mass displaced by d: origin' = c + d - R2 com */
+    cdpr_vec3 c = cdpr_v3_add(p.p, cdpr_m3_mul_v(R, m->platform.com));
+    cdpr_pose out;
+    out.p = cdpr_v3_sub(cdpr_v3_add(c, cdpr_v3(x[0], x[1], x[2])), cdpr_m3_mul_v(R2, m->platform.com));
+    cdpr_m3_to_rpy(R2, out.rpy);
+    return out;
+}
+
+static double res_norm(const double r[6], double weight)
+{
+    double f = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+    double t = sqrt(r[3] * r[3] + r[4] * r[4] + r[5] * r[5]); /* N*m, compared per metre */
+    return fmax(f, t) / weight;
+}
+
+cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, const double *rest_length,
+                                    cdpr_vec3 ext_force, cdpr_vec3 ext_moment, cdpr_pose guess, cdpr_pose *out,
+                                    double *relative_residual)
+{
+    double weight = m->mass * cdpr_v3_norm(m->gravity);
+    if (!(weight > 0.0)) weight = 1.0;
+    cdpr_pose p = guess;
+    double r[6];
+    if (cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, p, r) != 0) return CDPR_ERR_STATICS;
+    double nr = res_norm(r, weight);
+    for (int it = 0; it < 100 && nr > 1e-12; ++it) {
+        double J[36], dx[6];
+        const double h[6] = {1e-7, 1e-7, 1e-7, 1e-8, 1e-8, 1e-8};
+        for (int k = 0; k < 6; ++k) {
+            double x[6] = {0}, rp[6], rm[6];
+            x[k] = h[k];
+            cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, perturb(m, p, x), rp);
+            x[k] = -h[k];
+            cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, perturb(m, p, x), rm);
+            for (int i = 0; i < 6; ++i) J[6 * i + k] = (rp[i] - rm[i]) / (2.0 * h[k]);
+        }
+        for (int i = 0; i < 6; ++i) dx[i] = -r[i];
+        if (cdpr_dense_solve(6, J, dx) != 0) return CDPR_ERR_STATICS;
+        /* limit the step to 0.5 m / 0.2 rad, then backtrack on the residual norm */
+        double sn = sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
+        double rn = sqrt(dx[3] * dx[3] + dx[4] * dx[4] + dx[5] * dx[5]);
+        double lim = fmin(1.0, fmin(0.5 / fmax(sn, 1e-300), 0.2 / fmax(rn, 1e-300)));
+        double lam = lim, best = INFINITY;
+        cdpr_pose pbest = p;
+        for (int ls = 0; ls < 30; ++ls) {
+            double x[6], rt[6];
+            for (int i = 0; i < 6; ++i) x[i] = lam * dx[i];
+            cdpr_pose pt = perturb(m, p, x);
+            if (cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, pt, rt) == 0) {
+                double nt = res_norm(rt, weight);
+                if (nt < best) {
+                    best = nt;
+                    pbest = pt;
+                    memcpy(r, rt, sizeof rt);
+                }
+                if (nt < nr) break;
+            }
+            lam *= 0.5;
+        }
+        if (!(best < nr)) break;
+        p = pbest;
+        nr = best;
+    }
+    cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, p, r);
+    nr = res_norm(r, weight);
+    if (relative_residual) *relative_residual = nr;
+    *out = p;
+    return nr <= 1e-9 ? CDPR_OK : CDPR_ERR_STATICS;
+}
+
+int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+{
+    int n = m->n_cables;
+    double *W = malloc(sizeof(double) * 6 * (size_t)n);
+    if (!W) return -1;
+    /* columns about the centre of mass: u_i and (R (b_i - com)) x u_i */
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_vec3 c = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->platform.com));
+    for (int i = 0; i < n; ++i) {
+        cdpr_vec3 arm = cdpr_m3_mul_v(R, m->cables[i].distal_c);
+        cdpr_vec3 l = cdpr_v3_sub(m->cables[i].proximal, cdpr_v3_add(c, arm));
+        cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / cdpr_v3_norm(l));
+        cdpr_vec3 mo = cdpr_v3_cross(arm, u);
+        double col[6] = {u.x, u.y, u.z, mo.x, mo.y, mo.z};
+        for (int k = 0; k < 6; ++k) W[6 * i + k] = col[k];
+    }
+    /* required wrench: minus the weight; deviation d = w_req - W T_ref; T = T_ref + W^T (W W^T)^-1 d */
+    double wreq[6] = {-m->mass * m->gravity.x, -m->mass * m->gravity.y, -m->mass * m->gravity.z, 0, 0, 0};
+    double d[6], A[36];
+    for (int k = 0; k < 6; ++k) {
+        double s = 0.0;
+        for (int i = 0; i < n; ++i) s += W[6 * i + k] * T_ref[i];
+        d[k] = wreq[k] - s;
+        for (int j = 0; j < 6; ++j) {
+            double a = 0.0;
+            for (int i = 0; i < n; ++i) a += W[6 * i + k] * W[6 * i + j];
+            A[6 * k + j] = a;
+        }
+    }
+    int rc = cdpr_dense_solve(6, A, d);
+    if (rc == 0) {
+        for (int i = 0; i < n; ++i) {
+            double s = 0.0;
+            for (int k = 0; k < 6; ++k) s += W[6 * i + k] * d[k];
+            T[i] = T_ref[i] + s;
+            if (!(T[i] > 0.0) || T[i] < m->cables[i].def.f_min) rc = -2;
+        }
+    }
+    free(W);
+    return rc;
+}
+
+void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const double *T, double *l0)
+{
+    for (int i = 0; i < m->n_cables; ++i) {
+        double L;
+        cdpr_vec3 li;
+        /* geometric length of cable i alone */
+        cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+        li = cdpr_v3_sub(cdpr_v3_sub(m->cables[i].proximal, cdpr_m3_mul_v(R, m->cables[i].def.distal)), pose.p);
+        L = cdpr_v3_norm(li);
+        l0[i] = cdpr_cable_rest_length_for_force(&m->cables[i].law, L, T[i]);
+    }
+}
