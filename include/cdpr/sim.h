@@ -79,6 +79,50 @@ CDPR_API int cdpr_rest_mode_from_name(const char *name, cdpr_rest_mode *out);
 /** Checks a sim def; reports problems through fn under prefix and returns their number. */
 CDPR_API int cdpr_sim_def_validate(const cdpr_sim_def *def, const char *prefix, cdpr_issue_fn fn, void *user);
 
+/** A running simulation (opaque): the mutable state of one run on a const model. */
+typedef struct cdpr_sim cdpr_sim;
+
+/** Counters of a run. */
+typedef struct cdpr_sim_stats {
+    double t;              /**< s, simulated time reached */
+    long steps;            /**< integrator steps */
+    long rhs_evals;        /**< right-hand-side evaluations */
+    long error_test_fails; /**< rejected steps */
+    long resets;           /**< integrator restarts at input changes */
+    long samples;          /**< sample instants processed */
+    long tower_failures;   /**< tower solves that did not converge */
+    double init_residual;  /**< static-equilibrium residual at the start, relative to the weight */
+} cdpr_sim_stats;
+
+/** Builds a simulation: the commanded rest-length table along the trajectory, the initial static
+ *  equilibrium, the integrator. The model and trajectory must outlive the simulation. Problems of the
+ *  set-up (target outside the towers' footprint, cables that cannot hold the platform, no equilibrium)
+ *  are reported through fn with a field path and make it return CDPR_ERR_INPUT. */
+CDPR_API cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
+                                     const cdpr_output_def *out, cdpr_sim **sim, cdpr_issue_fn fn, void *user);
+/** Frees a simulation (NULL is fine). */
+CDPR_API void cdpr_sim_destroy(cdpr_sim *sim);
+/** Number of output columns; *names receives their names (owned by the simulation). */
+CDPR_API int cdpr_sim_columns(const cdpr_sim *sim, const char *const **names);
+/** Total number of output rows of the run (row 0 at t = 0). */
+CDPR_API long cdpr_sim_row_count(const cdpr_sim *sim);
+/** Simulated duration (s). */
+CDPR_API double cdpr_sim_duration(const cdpr_sim *sim);
+/** Advances to the next output instant and fills row (cdpr_sim_columns entries). Returns CDPR_OK,
+ *  CDPR_ERR_RANGE when all rows are done, or CDPR_ERR_NONFINITE / CDPR_ERR_SOLVER on failure (see
+ *  cdpr_sim_error). Allocates nothing. */
+CDPR_API cdpr_status cdpr_sim_next_row(cdpr_sim *sim, double *row);
+/** The last error as "t = ... s: what" (empty when none). */
+CDPR_API const char *cdpr_sim_error(const cdpr_sim *sim);
+/** Counters so far. */
+CDPR_API cdpr_sim_stats cdpr_sim_get_stats(const cdpr_sim *sim);
+/** The current state vector (CDPR_NY entries, see cdpr/plant.h). */
+CDPR_API const double *cdpr_sim_state(const cdpr_sim *sim);
+/** The rest lengths in force now (n_cables entries). */
+CDPR_API const double *cdpr_sim_rest_lengths(const cdpr_sim *sim);
+/** The open-loop commanded rest lengths at time t (n_cables entries written to l0), from the table. */
+CDPR_API void cdpr_sim_commanded_rest_lengths(const cdpr_sim *sim, double t, double *l0, double *l0_rate);
+
 #ifdef __cplusplus
 }
 #endif

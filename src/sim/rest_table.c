@@ -1,0 +1,106 @@
+/* rest_table.c — commanded rest lengths along the trajectory (inverse kinematics, two modes). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "cdpr/statics.h"
+#include "sim/sim_internal.h"
+
+int cdpr_rest_lengths_at(const cdpr_model *m, const cdpr_trajectory *traj, const cdpr_sim_def *def, double t, double *l0)
+{
+    cdpr_traj_sample ts;
+    cdpr_trajectory_eval(traj, t, &ts);
+    cdpr_pose pose = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
+    if (def->rest_mode == CDPR_REST_RIGID) {
+        cdpr_cable_vectors(m, pose, NULL, l0);
+        return 0;
+    }
+    int n = m->n_cables;
+    double Tref[256], T[256], *tref = Tref, *tt = T;
+    if (n > 256) {
+        tref = malloc(sizeof(double) * (size_t)n);
+        tt = malloc(sizeof(double) * (size_t)n);
+        if (!tref || !tt) { free(tref); free(tt); return -1; }
+    }
+    for (int i = 0; i < n; ++i) {
+        cdpr_cable_role r = m->cables[i].def.role;
+        tref[i] = r == CDPR_ROLE_UPPER ? def->pretension_upper : (r == CDPR_ROLE_LOWER ? def->pretension_lower : def->pretension_other);
+    }
+    int rc = cdpr_tension_distribution(m, pose, tref, tt);
+    if (rc == 0) cdpr_rest_lengths_for_tensions(m, pose, tt, l0);
+    if (tref != Tref) { free(tref); free(tt); }
+    return rc;
+}
+
+cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, const cdpr_trajectory *traj,
+                                  const cdpr_sim_def *def, double duration, cdpr_issue_fn fn, void *user)
+{
+    int n = m->n_cables;
+    long nodes = (long)ceil(duration * def->rest_table_rate - 1e-9) + 1;
+    if (nodes < 2) nodes = 2;
+    if (nodes > 50000000L / (n > 0 ? n : 1)) {
+        if (fn) fn(user, "simulation.rest_table_rate", "the rest-length table would be too large; lower the rate or the duration");
+        return CDPR_ERR_INPUT;
+    }
+    tab->n_cables = n;
+    tab->n_nodes = (int)nodes;
+    tab->dt = duration / (double)(nodes - 1);
+    if (!(tab->dt > 0)) tab->dt = 1.0;
+    tab->l0 = malloc(sizeof(double) * (size_t)(nodes * n));
+    tab->rate = malloc(sizeof(double) * (size_t)(nodes * n));
+    double *lp = malloc(sizeof(double) * (size_t)n), *lm = malloc(sizeof(double) * (size_t)n);
+    if (!tab->l0 || !tab->rate || !lp || !lm) {
+        free(lp); free(lm);
+        return CDPR_ERR_NOMEM;
+    }
+    /* node values exact; node derivatives by a central difference of the exact function */
+    const double h = 1e-3;
+    for (long k = 0; k < nodes; ++k) {
+        double t = (double)k * tab->dt;
+        double *l0 = tab->l0 + k * n, *rt = tab->rate + k * n;
+        int rc = cdpr_rest_lengths_at(m, traj, def, t, l0);
+        if (rc == 0) rc = cdpr_rest_lengths_at(m, traj, def, t + h, lp);
+        if (rc == 0) rc = cdpr_rest_lengths_at(m, traj, def, t - h, lm);
+        if (rc != 0) {
+            cdpr_traj_sample ts;
+            cdpr_trajectory_eval(traj, t, &ts);
+            char msg[256];
+            snprintf(msg, sizeof msg,
+                     "the cables cannot hold the platform at the target (%.3f, %.3f, %.3f) m at t = %.3f s: the tension "
+                     "distribution needs a slack or pushing cable", ts.p.x, ts.p.y, ts.p.z, t);
+            if (fn) fn(user, "trajectory", msg);
+            free(lp); free(lm);
+            return CDPR_ERR_INPUT;
+        }
+        for (int i = 0; i < n; ++i) rt[i] = (lp[i] - lm[i]) / (2.0 * h);
+    }
+    free(lp);
+    free(lm);
+    return CDPR_OK;
+}
+
+void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate)
+{
+    int n = tab->n_cables;
+    double u = t / tab->dt;
+    if (u < 0.0) u = 0.0;
+    int k = (int)u;
+    if (k > tab->n_nodes - 2) k = tab->n_nodes - 2;
+    double s = u - (double)k;
+    if (s > 1.0) s = 1.0;
+    double s2 = s * s, s3 = s2 * s, h = tab->dt;
+    double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
+    const double *a = tab->l0 + (long)k * n, *b = a + n, *ma = tab->rate + (long)k * n, *mb = ma + n;
+    for (int i = 0; i < n; ++i) {
+        l0[i] = h00 * a[i] + h10 * h * ma[i] + h01 * b[i] + h11 * h * mb[i];
+        if (rate) rate[i] = d00 * a[i] + d10 * ma[i] + d01 * b[i] + d11 * mb[i];
+    }
+}
+
+void cdpr_rest_table_free(cdpr_rest_table *tab)
+{
+    free(tab->l0);
+    free(tab->rate);
+    tab->l0 = tab->rate = NULL;
+}
