@@ -28,6 +28,8 @@ typedef enum cdpr_traj_kind {
 
 /** Most waypoints a polyline may have. */
 #define CDPR_TRAJ_MAX_WAYPOINTS 1024
+/** radius_y / radius_x of a true lemniscate of Bernoulli, 1 / (2 sqrt 2); other ratios stretch it in y. */
+#define CDPR_TRAJ_BERNOULLI_ASPECT 0.35355339059327376220
 
 /** What defines a trajectory. */
 typedef struct cdpr_trajectory_def {
