@@ -1,0 +1,289 @@
+/* estimator.c — set-up and per-sample step of the error estimator (section III.C, eq. 8-17). */
+#include "cdpr/estimator.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "estimation/est_internal.h"
+
+#define DEG (3.14159265358979323846 / 180.0)
+/* Heights of the lower cables' v_k agree within this (m): exact mirror symmetry (fold mode). */
+#define FOLD_TOL 1e-9
+
+cdpr_estimator_def cdpr_default_estimator_def(void)
+{
+    cdpr_estimator_def d;
+    memset(&d, 0, sizeof d);
+    d.method = CDPR_EST_AUTO;
+    d.sign_k = 2000.0;
+    d.sign_c = 0.0;
+    d.tilt_max = 0.5 * DEG;
+    d.coplanar_tol = 0.01;
+    d.inconsistency_max = 0.05;
+    d.max_iterations = 30;
+    d.step_tol = 1e-12;
+    d.invalid_mask = CDPR_EST_INVALID_DEFAULT;
+    return d;
+}
+
+static cdpr_status fail(char *err, size_t size, const char *msg)
+{
+    if (err && size) snprintf(err, size, "%s", msg);
+    return CDPR_ERR_INPUT;
+}
+
+/* Picks the cables of a role (when n == 0) or checks the given list. Returns the count or -1. */
+static int cable_list(const cdpr_model *m, cdpr_cable_role role, int n_given, const int *given, int max, int *out)
+{
+    int n = 0;
+    if (n_given > 0) {
+        if (n_given > max) return -1;
+        for (int k = 0; k < n_given; ++k) {
+            if (given[k] < 0 || given[k] >= m->n_cables) return -1;
+            for (int j = 0; j < k; ++j)
+                if (given[j] == given[k]) return -1;
+            out[n++] = given[k];
+        }
+        return n;
+    }
+    for (int i = 0; i < m->n_cables; ++i)
+        if (m->cables[i].def.role == role) {
+            if (n == max) return -1;
+            out[n++] = i;
+        }
+    return n;
+}
+
+/* Frustum layout of four lower cables: orders them cyclically by the azimuth of their proximal
+ * anchors and derives d, a, c, b of eq. 8-10; returns 0 when the layout is not a frustum (anchors
+ * not at one height, opposite edges not parallel or not of equal length, d = a or c = b). */
+static int frustum_layout(cdpr_estimator *e)
+{
+    const cdpr_vec3 *A = e->a, *B = e->b;
+    double cx = 0.25 * (A[0].x + A[1].x + A[2].x + A[3].x), cy = 0.25 * (A[0].y + A[1].y + A[2].y + A[3].y);
+    double az[4];
+    int o[4] = {0, 1, 2, 3};
+    for (int k = 0; k < 4; ++k) az[k] = atan2(A[k].y - cy, A[k].x - cx);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3 - i; ++j)
+            if (az[o[j]] > az[o[j + 1]]) {
+                int t = o[j];
+                o[j] = o[j + 1];
+                o[j + 1] = t;
+            }
+    double scale = 0.0;
+    for (int k = 0; k < 4; ++k) scale = fmax(scale, cdpr_v3_norm(cdpr_v3_sub(A[k], A[(k + 1) % 4])));
+    double tol = 1e-9 * (1.0 + scale);
+    for (int k = 1; k < 4; ++k)
+        if (fabs(A[k].z - A[0].z) > tol || fabs(B[k].z - B[0].z) > tol) return 0;
+    /* x along the proximal edge 1 -> 4, y normal to it in the horizontal plane, toward line 2-3 */
+    cdpr_vec3 e14 = cdpr_v3_sub(A[o[3]], A[o[0]]), e23 = cdpr_v3_sub(A[o[2]], A[o[1]]);
+    double d = hypot(e14.x, e14.y);
+    if (!(d > tol)) return 0;
+    cdpr_vec3 x = cdpr_v3(e14.x / d, e14.y / d, 0.0), y = cdpr_v3(-x.y, x.x, 0.0);
+    cdpr_vec3 b14 = cdpr_v3_sub(B[o[3]], B[o[0]]), b23 = cdpr_v3_sub(B[o[2]], B[o[1]]);
+    double a = cdpr_v3_dot(b14, x);
+    if (fabs(cdpr_v3_dot(e23, y)) > tol || fabs(cdpr_v3_dot(e23, x) - d) > tol) return 0;
+    if (fabs(cdpr_v3_dot(b14, y)) > tol || fabs(cdpr_v3_dot(b23, y)) > tol || fabs(cdpr_v3_dot(b23, x) - a) > tol)
+        return 0;
+    double c = cdpr_v3_dot(cdpr_v3_sub(A[o[1]], A[o[0]]), y);
+    double b = cdpr_v3_dot(cdpr_v3_sub(B[o[1]], B[o[0]]), y);
+    if (c < 0.0) { /* keep c > 0: measure y toward the line 2-3 */
+        c = -c;
+        b = -b;
+    }
+    if (!(fabs(d - a) > 1e-6 * d) || !(fabs(c - b) > 1e-6 * (c > 0.0 ? c : 1.0))) return 0;
+    for (int k = 0; k < 4; ++k) e->order[k] = o[k];
+    e->fd = d;
+    e->fa = a;
+    e->fc = c;
+    e->fb = b;
+    return 1;
+}
+
+cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *def, char *err, size_t err_size)
+{
+    if (!est || !def) return fail(err, err_size, "estimator: NULL argument");
+    const cdpr_model *m = def->model;
+    if (!m) return fail(err, err_size, "estimator.model: a model is required");
+    if (m->n_cables > CDPR_EST_MAX_CABLES) return fail(err, err_size, "estimator.model: more than 32 cables");
+    if (!(def->sign_k >= 0.0) || !isfinite(def->sign_k) || !isfinite(def->sign_c))
+        return fail(err, err_size, "estimator.sign_k/sign_c: must be finite, k >= 0");
+    if (!(def->tilt_max > 0.0) || !(def->coplanar_tol >= 0.0) || !(def->inconsistency_max >= 0.0))
+        return fail(err, err_size, "estimator: tilt_max must be > 0, tolerances >= 0");
+    if (def->max_iterations < 1 || !(def->step_tol > 0.0))
+        return fail(err, err_size, "estimator: max_iterations must be >= 1 and step_tol > 0");
+    memset(est, 0, sizeof *est);
+    est->def = *def;
+    est->def.model = NULL;
+    est->n_cables = m->n_cables;
+    est->n_lower = cable_list(m, CDPR_ROLE_LOWER, def->n_lower, def->lower, CDPR_EST_MAX_LOWER, est->lower);
+    if (est->n_lower < 3) return fail(err, err_size, "estimator.lower: need 3 to 16 distinct lower cables");
+    est->n_upper = cable_list(m, CDPR_ROLE_UPPER, def->n_upper, def->upper, CDPR_EST_MAX_UPPER, est->upper);
+    if (est->n_upper < 0) return fail(err, err_size, "estimator.upper: at most 16 distinct valid cable indices");
+    double wmin = INFINITY, wmax = -INFINITY;
+    for (int k = 0; k < est->n_lower; ++k) {
+        const cdpr_cable *c = &m->cables[est->lower[k]];
+        est->a[k] = c->proximal;
+        est->b[k] = c->def.distal;
+        est->law[k] = c->law;
+        for (int j = 0; j < m->n_cables; ++j) {
+            double cij = def->compliance[est->lower[k]][j];
+            if (!isfinite(cij)) return fail(err, err_size, "estimator.compliance: must be finite");
+            est->compliance[k][j] = cij;
+        }
+        double w = est->a[k].z - est->b[k].z;
+        wmin = fmin(wmin, w);
+        wmax = fmax(wmax, w);
+    }
+    est->w_spread = wmax - wmin;
+    for (int k = 0; k < est->n_upper; ++k) est->bu[k] = m->cables[est->upper[k]].def.distal;
+    int frustum = est->n_lower == 4 && frustum_layout(est);
+    if (def->method == CDPR_EST_FRUSTUM && !frustum)
+        return fail(err, err_size, "estimator.method: FRUSTUM needs four lower cables in a frustum layout (eq. 8-10)");
+    est->method = def->method == CDPR_EST_LSQ ? CDPR_EST_LSQ : (frustum ? CDPR_EST_FRUSTUM : CDPR_EST_LSQ);
+    return CDPR_OK;
+}
+
+static int inputs_finite(const cdpr_estimator *e, const cdpr_est_input *in)
+{
+    if (!isfinite(in->target.x) || !isfinite(in->target.y) || !isfinite(in->target.z)) return 0;
+    for (int j = 0; j < 3; ++j)
+        if (!isfinite(in->rpy[j])) return 0;
+    for (int k = 0; k < e->n_lower; ++k) {
+        int i = e->lower[k];
+        if (!isfinite(in->tension[i]) || !isfinite(in->rest_length[i])) return 0;
+        if (in->rise && !isfinite(in->rise[i])) return 0;
+        if (in->anchor_shift && !isfinite(in->anchor_shift[i])) return 0;
+        for (int j = 0; j < e->n_cables; ++j)
+            if (e->compliance[k][j] != 0.0 && !isfinite(in->tension[j])) return 0;
+    }
+    return 1;
+}
+
+/* Phase 1: l* of every lower cable (eq. 3-4 inverted, plus the tower deflection of eq. 7). */
+static void segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, cdpr_est_output *out)
+{
+    for (int k = 0; k < e->n_lower; ++k) {
+        int i = e->lower[k];
+        double f = in->tension[i];
+        if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
+        double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
+        for (int j = 0; j < e->n_cables; ++j)
+            if (e->compliance[k][j] != 0.0) shift += e->compliance[k][j] * in->tension[j];
+        L[k] = cdpr_lower_segment_length(&e->law[k], in->rest_length[i], f, shift);
+        out->lstar[i] = L[k];
+    }
+}
+
+/* Phase 2: the signs from the levels (eq. 11-13). */
+static void level_sign(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_est_output *out)
+{
+    if (!in->rise) {
+        out->flags |= CDPR_EST_FLAG_NO_LEVELS;
+        out->alpha = 0.0;
+        out->sigma = 1.0;
+        return;
+    }
+    double alpha = 0.0;
+    for (int k = 0; k < e->n_lower; ++k) alpha += in->rise[e->lower[k]];
+    out->alpha = alpha;
+    out->sigma = cdpr_smooth_sign(alpha, e->def.sign_k, e->def.sign_c);
+}
+
+/* Phase 3: h and ez from the lengths, by eq. 8-10 or by least squares, signed by eq. 14-15. */
+static void vertical_error(const cdpr_estimator *e, const cdpr_est_input *in, const double *L, double wbar,
+                           cdpr_est_output *out)
+{
+    out->method = e->method;
+    if (e->method == CDPR_EST_FRUSTUM) {
+        double l4[4];
+        for (int k = 0; k < 4; ++k) l4[k] = L[e->order[k]];
+        out->h = cdpr_frustum_height(l4, e->fd, e->fa, e->fc, e->fb, e->def.inconsistency_max, &out->h1, &out->h2,
+                                     &out->flags);
+        out->dh = out->h * out->sigma;
+        out->ez = wbar - out->dh;
+        out->offset = cdpr_v3(0.0, 0.0, out->ez);
+        return;
+    }
+    cdpr_vec3 v[CDPR_EST_MAX_LOWER];
+    for (int k = 0; k < e->n_lower; ++k) v[k] = cdpr_v3_sub(cdpr_v3_sub(e->a[k], in->target), e->b[k]);
+    int fold = e->w_spread <= FOLD_TOL;
+    int side = (out->alpha - e->def.sign_c >= 0.0 || !in->rise) ? 1 : -1;
+    est_lsq_result r;
+    est_lsq_solve(e->n_lower, v, L, fold, wbar, side, e->def.max_iterations, e->def.step_tol, &r);
+    out->iterations = r.iterations;
+    out->residual_rms = r.rms;
+    if (!r.converged) out->flags |= CDPR_EST_FLAG_NO_CONVERGENCE;
+    if (fold) {
+        if (r.t < 0.0) {
+            out->flags |= CDPR_EST_FLAG_CLAMPED;
+            if (-r.t > e->def.inconsistency_max * e->def.inconsistency_max) out->flags |= CDPR_EST_FLAG_INCONSISTENT;
+        }
+        out->h = sqrt(r.t > 0.0 ? r.t : 0.0);
+        out->dh = out->h * out->sigma;
+    } else {
+        /* no mirror symmetry: the geometry fixes the side; the levels only chose the start */
+        out->dh = wbar - r.p.z;
+        out->h = fabs(out->dh);
+    }
+    out->ez = wbar - out->dh;
+    out->offset = cdpr_v3(r.p.x, r.p.y, out->ez);
+    out->offset_xy_valid = 1;
+}
+
+void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_est_output *out)
+{
+    memset(out, 0, sizeof *out);
+    out->method = e->method;
+    if (!inputs_finite(e, in)) {
+        out->flags = CDPR_EST_FLAG_NONFINITE;
+        out->valid = !(out->flags & e->def.invalid_mask);
+        return;
+    }
+    double L[CDPR_EST_MAX_LOWER], W[CDPR_EST_MAX_LOWER], wbar = 0.0;
+    segment_lengths(e, in, L, out);
+    level_sign(e, in, out);
+    for (int k = 0; k < e->n_lower; ++k) {
+        W[k] = e->a[k].z - in->target.z - e->b[k].z; /* lower proximal height above the target distal anchor */
+        wbar += W[k];
+        if (fabs(W[k]) > e->def.coplanar_tol) out->flags |= CDPR_EST_FLAG_NONCOPLANAR;
+    }
+    wbar /= e->n_lower;
+    out->tilt = fmax(fabs(in->rpy[0]), fabs(in->rpy[1]));
+    if (out->tilt > e->def.tilt_max) out->flags |= CDPR_EST_FLAG_TILT;
+    vertical_error(e, in, L, wbar, out);
+    if (in->rise) { /* the levels alone: l*_i sin(alpha_i) is the drop of anchor i below its proximal anchor */
+        double s = 0.0;
+        for (int k = 0; k < e->n_lower; ++k) s += W[k] - L[k] * sin(in->rise[e->lower[k]]);
+        out->ez_level = s / e->n_lower;
+    }
+    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = cdpr_distal_height_error(in->rpy, e->bu[k]);
+    out->valid = !(out->flags & e->def.invalid_mask);
+}
+
+double cdpr_estimator_sensitivity(const cdpr_estimator *e, const cdpr_est_input *in, double df, double *dez_df)
+{
+    if (!(df > 0.0)) df = 1.0;
+    double t[CDPR_EST_MAX_CABLES];
+    memcpy(t, in->tension, sizeof(double) * (size_t)e->n_cables);
+    cdpr_est_input pert = *in;
+    pert.tension = t;
+    cdpr_est_output op, om;
+    if (dez_df)
+        for (int i = 0; i < e->n_cables; ++i) dez_df[i] = 0.0;
+    double ss = 0.0;
+    for (int k = 0; k < e->n_lower; ++k) {
+        int i = e->lower[k];
+        t[i] = in->tension[i] + df;
+        cdpr_estimator_step(e, &pert, &op);
+        t[i] = in->tension[i] - df;
+        cdpr_estimator_step(e, &pert, &om);
+        t[i] = in->tension[i];
+        double g = (op.ez - om.ez) / (2.0 * df);
+        if (dez_df) dez_df[i] = g;
+        ss += g * g;
+    }
+    return sqrt(ss);
+}
