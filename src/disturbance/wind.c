@@ -1,0 +1,351 @@
+/* wind.c — band-limited random wind pulsations (paper III.E) by the spectral representation
+ * method, tabulated once and evaluated by cubic Hermite interpolation; drag on cables.
+ * See cdpr/wind.h for the model and docs/wind-and-damping.md for the formulas. */
+#include "cdpr/wind.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cdpr/random.h"
+
+#define WIND_PI 3.14159265358979323846
+/* Sub-stream of cdpr_rng used for the wind, so the same seed elsewhere gives unrelated numbers. */
+#define WIND_RNG_STREAM 0x57494e44ULL /* "WIND" */
+
+struct cdpr_wind {
+    cdpr_wind_def def;
+    long n;          /* table points (power of two), 0 when disabled */
+    double dt;       /* s, table step */
+    double period;   /* s, n dt */
+    double variance; /* variance of the gust signal (sum of the bin energies) */
+    cdpr_vec3 dir;   /* unit wind direction */
+    double half_rca; /* 1/2 rho C_d A, kg/m */
+    double k_lin;    /* rho C_d A U, N s/m: dF/du at the mean speed */
+    double f_mean;   /* N, 1/2 rho C_d A U^2 */
+    double *val;     /* n gust values */
+    double *der;     /* n gust time derivatives */
+};
+
+cdpr_wind_def cdpr_wind_default_def(void)
+{
+    cdpr_wind_def d;
+    memset(&d, 0, sizeof d);
+    d.enabled = 0;
+    d.seed = 1;
+    d.spectrum = CDPR_WIND_WHITE;
+    d.mean_speed = 5.0;
+    d.direction = 0.0;
+    d.turbulence_intensity = 0.15;
+    d.drag_area = 1.0;
+    d.drag_coefficient = 1.2;
+    d.air_density = 1.225;
+    d.force_psd = 0.0;
+    d.cutoff_hz = 2.0;
+    d.length_scale = 0.0;
+    d.duration = 600.0;
+    d.eccentricity = 0.1;
+    d.pressure_height = 0.0;
+    d.linearized = 0;
+    return d;
+}
+
+/* ---- spectra ---- */
+
+static double length_of(const cdpr_wind_def *d)
+{
+    if (d->length_scale > 0.0) return d->length_scale;
+    return d->spectrum == CDPR_WIND_KAIMAL ? CDPR_WIND_KAIMAL_LENGTH : CDPR_WIND_DAVENPORT_LENGTH;
+}
+
+static int force_mode(const cdpr_wind_def *d) { return d->force_psd > 0.0; }
+
+/* Energy (variance) of the gust signal in (0, f], f clipped to [0, f_c]: the spectrum's CDF. */
+static double gust_cdf(const cdpr_wind_def *d, double f)
+{
+    if (f <= 0.0) return 0.0;
+    if (f > d->cutoff_hz) f = d->cutoff_hz;
+    if (force_mode(d)) return d->force_psd * f;
+    double sigma = d->turbulence_intensity * d->mean_speed;
+    double s2 = sigma * sigma;
+    switch (d->spectrum) {
+    case CDPR_WIND_DAVENPORT: {
+        double x = length_of(d) * f / d->mean_speed;
+        return -s2 * expm1(-log1p(x * x) / 3.0); /* s2 (1 - (1 + x^2)^(-1/3)) */
+    }
+    case CDPR_WIND_KAIMAL: {
+        double n = length_of(d) * f / d->mean_speed;
+        return -s2 * expm1(-2.0 * log1p(6.0 * n) / 3.0); /* s2 (1 - (1 + 6n)^(-2/3)) */
+    }
+    case CDPR_WIND_WHITE:
+    default:
+        return s2 * f / d->cutoff_hz;
+    }
+}
+
+double cdpr_wind_velocity_psd(const cdpr_wind_def *d, double f)
+{
+    if (f < 0.0 || f > d->cutoff_hz) return 0.0;
+    if (force_mode(d)) {
+        double k = d->air_density * d->drag_coefficient * d->drag_area * d->mean_speed;
+        return k > 0.0 ? d->force_psd / (k * k) : 0.0;
+    }
+    double sigma = d->turbulence_intensity * d->mean_speed;
+    double s2 = sigma * sigma;
+    switch (d->spectrum) {
+    case CDPR_WIND_DAVENPORT: {
+        double lu = length_of(d) / d->mean_speed;
+        double x = lu * f;
+        return s2 * (2.0 / 3.0) * lu * x / pow(1.0 + x * x, 4.0 / 3.0);
+    }
+    case CDPR_WIND_KAIMAL: {
+        double lu = length_of(d) / d->mean_speed;
+        return s2 * 4.0 * lu / pow(1.0 + 6.0 * lu * f, 5.0 / 3.0);
+    }
+    case CDPR_WIND_WHITE:
+    default:
+        return s2 / d->cutoff_hz;
+    }
+}
+
+double cdpr_wind_force_psd(const cdpr_wind_def *d, double f)
+{
+    if (f < 0.0 || f > d->cutoff_hz) return 0.0;
+    if (force_mode(d)) return d->force_psd;
+    double k = d->air_density * d->drag_coefficient * d->drag_area * d->mean_speed;
+    return k * k * cdpr_wind_velocity_psd(d, f);
+}
+
+/* ---- validation ---- */
+
+static cdpr_status fail(char *err, size_t err_size, const char *fmt, ...)
+{
+    if (err && err_size > 0) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, err_size, fmt, ap);
+        va_end(ap);
+    }
+    return CDPR_ERR_INPUT;
+}
+
+static long grid_points(const cdpr_wind_def *d)
+{
+    double need = ceil(d->duration * CDPR_WIND_GRID_PER_CUTOFF * d->cutoff_hz);
+    if (!(need <= (double)CDPR_WIND_MAX_GRID)) return -1;
+    long n = 16;
+    while ((double)n < need) n *= 2;
+    return n;
+}
+
+cdpr_status cdpr_wind_validate(const cdpr_wind_def *d, char *err, size_t err_size)
+{
+    if (err && err_size > 0) err[0] = '\0';
+    struct { const char *name; double v; double lo; int strict; } f[] = {
+        {"mean_speed", d->mean_speed, 0.0, 0},
+        {"direction", d->direction, -HUGE_VAL, 0},
+        {"turbulence_intensity", d->turbulence_intensity, 0.0, 0},
+        {"drag_area", d->drag_area, 0.0, 0},
+        {"drag_coefficient", d->drag_coefficient, 0.0, 0},
+        {"air_density", d->air_density, 0.0, 0},
+        {"force_psd", d->force_psd, 0.0, 0},
+        {"cutoff_hz", d->cutoff_hz, 0.0, 1},
+        {"length_scale", d->length_scale, 0.0, 0},
+        {"duration", d->duration, 0.0, 1},
+        {"eccentricity", d->eccentricity, -HUGE_VAL, 0},
+        {"pressure_height", d->pressure_height, -HUGE_VAL, 0},
+    };
+    for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i) {
+        if (!isfinite(f[i].v)) return fail(err, err_size, "%s: must be a finite number", f[i].name);
+        if (f[i].strict ? !(f[i].v > f[i].lo) : !(f[i].v >= f[i].lo))
+            return fail(err, err_size, "%s: must be %s 0 (got %g)", f[i].name, f[i].strict ? ">" : ">=", f[i].v);
+    }
+    if (d->spectrum != CDPR_WIND_WHITE && d->spectrum != CDPR_WIND_DAVENPORT && d->spectrum != CDPR_WIND_KAIMAL)
+        return fail(err, err_size, "spectrum: unknown spectrum %d (white, davenport or kaimal)", (int)d->spectrum);
+    if (force_mode(d) && d->spectrum != CDPR_WIND_WHITE)
+        return fail(err, err_size, "force_psd: a direct force PSD is white; use the physical model for this spectrum");
+    if (!force_mode(d) && d->spectrum != CDPR_WIND_WHITE && !(d->mean_speed > 0.0))
+        return fail(err, err_size, "mean_speed: the Davenport and Kaimal spectra need a mean speed > 0");
+    if (grid_points(d) < 0)
+        return fail(err, err_size, "duration: %g s at cutoff_hz %g needs more than %ld table points", d->duration,
+                    d->cutoff_hz, (long)CDPR_WIND_MAX_GRID);
+    return CDPR_OK;
+}
+
+/* ---- synthesis ---- */
+
+/* In-place radix-2 DFT z_n = sum_m Z_m exp(+2 pi i m n / N) (inverse sign, no scaling); n a power of 2.
+ * c[j], s[j] = cos, sin(2 pi j / n) for j < n/2, computed directly for accuracy. */
+static void inverse_fft(double *re, double *im, long n, const double *c, const double *s)
+{
+    for (long i = 1, j = 0; i < n; ++i) {
+        long bit = n >> 1;
+        for (; j & bit; bit >>= 1) j ^= bit;
+        j ^= bit;
+        if (i < j) {
+            double t = re[i]; re[i] = re[j]; re[j] = t;
+            t = im[i]; im[i] = im[j]; im[j] = t;
+        }
+    }
+    for (long len = 2; len <= n; len <<= 1) {
+        long half = len >> 1, stride = n / len;
+        for (long i = 0; i < n; i += len) {
+            for (long k = 0; k < half; ++k) {
+                double wr = c[k * stride], wi = s[k * stride];
+                long a = i + k, b = i + k + half;
+                double xr = re[b] * wr - im[b] * wi, xi = re[b] * wi + im[b] * wr;
+                re[b] = re[a] - xr; im[b] = im[a] - xi;
+                re[a] += xr; im[a] += xi;
+            }
+        }
+    }
+}
+
+/* Fills w->val (gust) and w->der (its time derivative) from random phases and bin energies.
+ * Bin k (frequency k df) carries the spectrum's energy in [(k-1/2) df, (k+1/2) df] clipped to
+ * (0, f_c]; the first bin also takes (0, df/2], so the variance is exactly the CDF at f_c. */
+static cdpr_status synthesise(cdpr_wind *w)
+{
+    long n = w->n;
+    double df = 1.0 / w->period;
+    double *c = malloc(sizeof(double) * (size_t)(n / 2));
+    double *s = malloc(sizeof(double) * (size_t)(n / 2));
+    if (!c || !s) {
+        free(c);
+        free(s);
+        return CDPR_ERR_NOMEM;
+    }
+    for (long j = 0; j < n / 2; ++j) {
+        c[j] = cos(2.0 * WIND_PI * (double)j / (double)n);
+        s[j] = sin(2.0 * WIND_PI * (double)j / (double)n);
+    }
+    for (long j = 0; j < n; ++j) w->val[j] = w->der[j] = 0.0;
+
+    cdpr_rng rng;
+    cdpr_rng_seed(&rng, w->def.seed, WIND_RNG_STREAM);
+    double total = 0.0;
+    for (long k = 1; k < n / 2 && ((double)k - 0.5) * df < w->def.cutoff_hz; ++k) {
+        double lo = k == 1 ? 0.0 : ((double)k - 0.5) * df;
+        double energy = gust_cdf(&w->def, ((double)k + 0.5) * df) - gust_cdf(&w->def, lo);
+        double phase = 2.0 * WIND_PI * cdpr_rng_uniform(&rng);
+        if (!(energy > 0.0)) continue;
+        total += energy;
+        double amp = sqrt(2.0 * energy);
+        double omega = 2.0 * WIND_PI * (double)k * df;
+        /* X = amp/2 e^{i phase}, D = i omega X; slot k holds X + i D, slot n-k conj(X) + i conj(D). */
+        double xr = 0.5 * amp * cos(phase), xi = 0.5 * amp * sin(phase);
+        double dr = -omega * xi, di = omega * xr;
+        w->val[k] += xr - di;
+        w->der[k] += xi + dr;
+        w->val[n - k] += xr + di;
+        w->der[n - k] += -xi + dr;
+    }
+    inverse_fft(w->val, w->der, n, c, s);
+    free(c);
+    free(s);
+    w->variance = total;
+    return CDPR_OK;
+}
+
+cdpr_status cdpr_wind_create(const cdpr_wind_def *def, cdpr_wind **out, char *err, size_t err_size)
+{
+    *out = NULL;
+    cdpr_status st = cdpr_wind_validate(def, err, err_size);
+    if (st != CDPR_OK) return st;
+    cdpr_wind *w = calloc(1, sizeof *w);
+    if (!w) return CDPR_ERR_NOMEM;
+    w->def = *def;
+    const cdpr_wind_def *d = &w->def;
+    w->dir = cdpr_v3(cos(d->direction), sin(d->direction), 0.0);
+    w->half_rca = 0.5 * d->air_density * d->drag_coefficient * d->drag_area;
+    w->k_lin = 2.0 * w->half_rca * d->mean_speed;
+    w->f_mean = w->half_rca * d->mean_speed * d->mean_speed;
+    w->dt = 1.0 / (CDPR_WIND_GRID_PER_CUTOFF * d->cutoff_hz);
+    if (d->enabled) {
+        w->n = grid_points(d);
+        w->period = (double)w->n * w->dt;
+        w->val = malloc(sizeof(double) * (size_t)w->n);
+        w->der = malloc(sizeof(double) * (size_t)w->n);
+        st = (w->val && w->der) ? synthesise(w) : CDPR_ERR_NOMEM;
+        if (st != CDPR_OK) {
+            long n = w->n;
+            cdpr_wind_destroy(w);
+            fail(err, err_size, "duration: out of memory for %ld wind table points", n);
+            return st;
+        }
+    }
+    *out = w;
+    return CDPR_OK;
+}
+
+void cdpr_wind_destroy(cdpr_wind *w)
+{
+    if (!w) return;
+    free(w->val);
+    free(w->der);
+    free(w);
+}
+
+const cdpr_wind_def *cdpr_wind_get_def(const cdpr_wind *w) { return &w->def; }
+double cdpr_wind_period(const cdpr_wind *w) { return w->period; }
+double cdpr_wind_grid_step(const cdpr_wind *w) { return w->dt; }
+double cdpr_wind_gust_variance(const cdpr_wind *w) { return w->variance; }
+
+/* ---- evaluation ---- */
+
+double cdpr_wind_gust(const cdpr_wind *w, double t)
+{
+    if (w->n == 0 || !isfinite(t)) return 0.0;
+    double tm = fmod(t, w->period);
+    if (tm < 0.0) tm += w->period;
+    double x = tm / w->dt;
+    long i = (long)floor(x);
+    if (i >= w->n) i = w->n - 1;
+    if (i < 0) i = 0;
+    long j = (i + 1) & (w->n - 1);
+    double th = x - (double)i, om = 1.0 - th;
+    /* cubic Hermite basis on [t_i, t_i + dt] */
+    double h00 = (1.0 + 2.0 * th) * om * om, h10 = th * om * om;
+    double h01 = th * th * (3.0 - 2.0 * th), h11 = -th * th * om;
+    return h00 * w->val[i] + h01 * w->val[j] + w->dt * (h10 * w->der[i] + h11 * w->der[j]);
+}
+
+/* Signed force (N) along the wind direction for a gust value g. */
+static double drag_along(const cdpr_wind *w, double g)
+{
+    if (force_mode(&w->def) || w->def.linearized) return w->f_mean + (force_mode(&w->def) ? g : w->k_lin * g);
+    double v = w->def.mean_speed + g;
+    return w->half_rca * fabs(v) * v;
+}
+
+void cdpr_wind_eval(const cdpr_wind *w, double t, cdpr_vec3 *force, cdpr_vec3 *moment)
+{
+    double F = w->def.enabled ? drag_along(w, cdpr_wind_gust(w, t)) : 0.0;
+    if (force) *force = cdpr_v3_scale(w->dir, F);
+    if (moment) {
+        /* r = h z + e (d x z); M = r x (F d) = h F (z x d) + e F z */
+        cdpr_vec3 z_cross_d = cdpr_v3(-w->dir.y, w->dir.x, 0.0);
+        *moment = cdpr_v3(w->def.pressure_height * F * z_cross_d.x, w->def.pressure_height * F * z_cross_d.y,
+                          w->def.eccentricity * F);
+    }
+}
+
+cdpr_vec3 cdpr_wind_velocity(const cdpr_wind *w, double t)
+{
+    if (!w->def.enabled) return cdpr_v3(0.0, 0.0, 0.0);
+    double g = cdpr_wind_gust(w, t);
+    double u = force_mode(&w->def) ? (w->k_lin > 0.0 ? g / w->k_lin : 0.0) : g;
+    return cdpr_v3_scale(w->dir, w->def.mean_speed + u);
+}
+
+cdpr_vec3 cdpr_wind_cable_drag(double rho, double cd_cable, double diameter, cdpr_vec3 wind_velocity,
+                               cdpr_vec3 cable_vector)
+{
+    double len = cdpr_v3_norm(cable_vector);
+    if (!(len > 0.0)) return cdpr_v3(0.0, 0.0, 0.0);
+    cdpr_vec3 e = cdpr_v3_scale(cable_vector, 1.0 / len);
+    cdpr_vec3 vn = cdpr_v3_axpy(wind_velocity, -cdpr_v3_dot(wind_velocity, e), e);
+    return cdpr_v3_scale(vn, 0.5 * rho * cd_cable * diameter * cdpr_v3_norm(vn) * len);
+}
