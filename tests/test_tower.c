@@ -1,0 +1,261 @@
+/* test_tower.c — towers as cantilever beams (eq. 7) solved together with their cables.
+ *
+ * The platform is held fixed (cdpr_plant_forces at a given state) and the reported tensions,
+ * tower deflections and cable elongations are checked against hand formulas: the tip deflection
+ * L^3 F_h / (3 E I) of eq. 7, the cantilever influence coefficients for several loads
+ * (superposition), the two elongation rules (paper: the anchor's horizontal deflection; projected:
+ * its component along the cable), the closed-form solution of the linear (fully active) case and
+ * the consistency of the solve (tension = cable law at stretch L - l0 - e).
+ */
+#include "cdpr/plant.h"
+#include "cdpr_test.h"
+#include "test_robots.h"
+
+/* E I of the paper's tube, 0.5 m x 10 mm steel: I = pi / 64 (0.5^4 - 0.48^4). */
+static double paper_EI(void)
+{
+    double D = 0.5, d = 0.48;
+    return 200e9 * TEST_PI / 64.0 * (D * D * D * D - d * d * d * d);
+}
+
+/* Deflection at height z of a cantilever (clamped at 0) under a unit horizontal load at height a:
+ * z <= a: z^2 (3 a - z) / (6 E I); z >= a: a^2 (3 z - a) / (6 E I). */
+static double influence(double EI, double z, double a)
+{
+    return z <= a ? z * z * (3 * a - z) / (6 * EI) : a * a * (3 * z - a) / (6 * EI);
+}
+
+/* One flexible tower at the origin of the given height, no cables yet. */
+static void one_tower_robot(test_robot *r, double height, cdpr_tower_coupling coupling)
+{
+    memset(r, 0, sizeof *r);
+    r->def = cdpr_default_robot_def();
+    r->def.n_towers = 1;
+    r->towers[0] = cdpr_default_tower_def();
+    r->towers[0].base = cdpr_v3(0, 0, 0);
+    r->towers[0].height = height;
+    r->towers[0].E = 200e9;
+    r->towers[0].outer_diameter = 0.5;
+    r->towers[0].wall = 0.010;
+    r->def.tower_coupling = coupling;
+    r->def.platform.mass = 100.0;
+    r->def.platform.inertia = cdpr_cylinder_inertia(100.0, 0.4, 0.5);
+    test_robot_link(r);
+}
+
+static void add_cable(test_robot *r, double height, cdpr_vec3 distal)
+{
+    cdpr_cable_def *c = &r->cables[r->def.n_cables++];
+    *c = cdpr_default_cable_def();
+    c->tower = 0;
+    c->height = height;
+    c->distal = distal;
+}
+
+static void single_cable_case(cdpr_tower_coupling coupling)
+{
+    /* tower 10 m; cable from the top (0, 0, 10) to the platform centre at (6, 0, 2):
+     * l = (-6, 0, 8), |l| = 10, u = (-0.6, 0, 0.8); its pull on the tower, -u, has the horizontal
+     * part 0.6 along +x. Rest length 9.99 m: 10 mm of geometric stretch. */
+    test_robot r;
+    one_tower_robot(&r, 10.0, coupling);
+    add_cable(&r, 10.0, cdpr_v3(0, 0, 0));
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    double y[CDPR_NY], l0[1] = {9.99};
+    cdpr_pose pose = {cdpr_v3(6, 0, 2), {0, 0, 0}};
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+
+    double EI = paper_EI(), T = w->tension[0], Fh = 0.6 * T;
+    double tip = 1000.0 * Fh / (3.0 * EI); /* eq. 7: L^3 F / (3 E I), L = 10 */
+    double err_tip = fabs(w->tower_tip[0].x - tip) / tip;
+    assert_true(err_tip < 1e-9);
+    assert_near(w->tower_tip[0].y, 0.0, 1e-15);
+    assert_near(w->tower_tip[0].z, 0.0, 0.0);
+    /* the cable hangs at the top: its anchor moves by the tip deflection */
+    assert_true(fabs(w->anchor_disp[0].x - tip) / tip < 1e-9);
+    /* elongation: the paper takes the horizontal deflection itself, the projected rule its
+     * component along the pull direction (-u) = 0.6 of it */
+    double e_expect = coupling == CDPR_TOWER_PAPER ? tip : 0.6 * tip;
+    double err_e = fabs(w->elongation[0] - e_expect) / e_expect;
+    assert_true(err_e < 1e-9);
+    /* the solve is consistent: T = law(L - l0 - e) */
+    const cdpr_cable_law *law = &m->cables[0].law;
+    double stretch = 10.0 - 9.99 - w->elongation[0];
+    assert_near(w->stretch[0], stretch, 1e-15);
+    double err_c = fabs(T - cdpr_cable_force(law, 9.99, stretch, 0.0));
+    assert_true(err_c < 1e-9);
+    /* closed form: the stretch is millimetres (b dl ~ 500), so the activation is 1 in double
+     * precision and T = k (g - e) with e = c T: T = k g / (1 + k c), k = ES / l0,
+     * c = (L^3 / 3EI) * 0.6 * (1 for the paper rule, 0.6 projected) */
+    double k = law->ES / 9.99, c = 1000.0 / (3.0 * EI) * 0.6 * (coupling == CDPR_TOWER_PAPER ? 1.0 : 0.6);
+    double T_hand = k * 0.01 / (1.0 + k * c);
+    double err_T = fabs(T - T_hand) / T_hand;
+    assert_true(err_T < 1e-9);
+    print_message("%s coupling: T = %.6f N, tip %.6e m; errors: tip %.2g, elongation %.2g (relative), "
+                  "consistency %.2g N, closed form %.2g (relative)\n",
+                  coupling == CDPR_TOWER_PAPER ? "paper" : "projected", T, tip, err_tip, err_e, err_c, err_T);
+
+    /* moving platform: the damper of eq. 4 sees the length rate (-u . v) */
+    cdpr_vec3 v = cdpr_v3(0.01, 0.02, -0.03);
+    cdpr_plant_state_from_pose(m, pose, v, cdpr_v3(0, 0, 0), y);
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    double rate = -(-0.6 * v.x + 0.8 * v.z);
+    assert_near(w->length_rate[0], rate, 1e-16);
+    stretch = 10.0 - 9.99 - w->elongation[0];
+    double err_m = fabs(w->tension[0] - cdpr_cable_force(law, 9.99, stretch, rate));
+    assert_true(err_m < 1e-9);
+    tip = 1000.0 * 0.6 * w->tension[0] / (3.0 * EI);
+    assert_true(fabs(w->tower_tip[0].x - tip) / tip < 1e-9);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+static void test_single_cable_paper(void **state)
+{
+    (void)state;
+    single_cable_case(CDPR_TOWER_PAPER);
+}
+
+static void test_single_cable_projected(void **state)
+{
+    (void)state;
+    single_cable_case(CDPR_TOWER_PROJECTED);
+}
+
+/* Two cables on one 12 m tower: A at 10 m to the platform point (3, 3, 2), B at 6 m to (0, 3, 2).
+ * l_A = (-3, -3, 8), l_B = (0, -3, 4) (|l_B| = 5, u_B = (0, -0.6, 0.8)). Pull directions on the
+ * tower (horizontal parts): h_A = (3, 3) / sqrt 82, h_B = (0, 0.6). Superposition of cantilever
+ * loads: d_A = C(10,10) T_A h_A + C(10,6) T_B h_B, d_B = C(6,10) T_A h_A + C(6,6) T_B h_B,
+ * tip = C(12,10) T_A h_A + C(12,6) T_B h_B. */
+static void two_cable_case(cdpr_tower_coupling coupling)
+{
+    test_robot r;
+    one_tower_robot(&r, 12.0, coupling);
+    add_cable(&r, 10.0, cdpr_v3(0, 0, 0));
+    add_cable(&r, 6.0, cdpr_v3(-3, 0, 0));
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    const double LA = sqrt(82.0), LB = 5.0;
+    double y[CDPR_NY], l0[2] = {LA - 0.008, LB - 0.004};
+    cdpr_pose pose = {cdpr_v3(3, 3, 2), {0, 0, 0}};
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+
+    double EI = paper_EI(), TA = w->tension[0], TB = w->tension[1];
+    double hAx = 3.0 / LA, hAy = 3.0 / LA, hBx = 0.0, hBy = 0.6;
+    double dAx = influence(EI, 10, 10) * TA * hAx + influence(EI, 10, 6) * TB * hBx;
+    double dAy = influence(EI, 10, 10) * TA * hAy + influence(EI, 10, 6) * TB * hBy;
+    double dBx = influence(EI, 6, 10) * TA * hAx + influence(EI, 6, 6) * TB * hBx;
+    double dBy = influence(EI, 6, 10) * TA * hAy + influence(EI, 6, 6) * TB * hBy;
+    double tx = influence(EI, 12, 10) * TA * hAx + influence(EI, 12, 6) * TB * hBx;
+    double ty = influence(EI, 12, 10) * TA * hAy + influence(EI, 12, 6) * TB * hBy;
+    double scale = hypot(tx, ty), err_d = 0.0;
+    err_d = fmax(err_d, fabs(w->anchor_disp[0].x - dAx) / scale);
+    err_d = fmax(err_d, fabs(w->anchor_disp[0].y - dAy) / scale);
+    err_d = fmax(err_d, fabs(w->anchor_disp[1].x - dBx) / scale);
+    err_d = fmax(err_d, fabs(w->anchor_disp[1].y - dBy) / scale);
+    double err_tip = fmax(fabs(w->tower_tip[0].x - tx), fabs(w->tower_tip[0].y - ty)) / scale;
+    assert_true(err_d < 1e-9);
+    assert_true(err_tip < 1e-9);
+    /* elongations: paper rule d . h_hat (unit horizontal pull), projected rule d . (-u) */
+    double qA = coupling == CDPR_TOWER_PAPER ? 1.0 : 3.0 * sqrt(2.0) / LA; /* |h_A| = sqrt(18) / sqrt(82) */
+    double qB = coupling == CDPR_TOWER_PAPER ? 1.0 : 0.6;
+    double eA = qA * (dAx * hAx + dAy * hAy) / hypot(hAx, hAy), eB = qB * (dBx * hBx + dBy * hBy) / hypot(hBx, hBy);
+    double err_e = fmax(fabs(w->elongation[0] - eA) / fabs(eA), fabs(w->elongation[1] - eB) / fabs(eB));
+    assert_true(err_e < 1e-9);
+    /* consistency of the solve */
+    double err_c = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        double L = i == 0 ? LA : LB;
+        double f = cdpr_cable_force(&m->cables[i].law, l0[i], L - l0[i] - w->elongation[i], 0.0);
+        err_c = fmax(err_c, fabs(w->tension[i] - f));
+    }
+    assert_true(err_c < 1e-9);
+    /* closed form (activation 1): (I + K G) T = K g with G_ab = C(z_a, z_b) (h_b . q_a) */
+    double kA = m->cables[0].law.ES / l0[0], kB = m->cables[1].law.ES / l0[1];
+    double qAx = qA * hAx / hypot(hAx, hAy), qAy = qA * hAy / hypot(hAx, hAy), qBx = 0.0, qBy = qB;
+    double G11 = influence(EI, 10, 10) * (hAx * qAx + hAy * qAy), G12 = influence(EI, 10, 6) * (hBx * qAx + hBy * qAy);
+    double G21 = influence(EI, 6, 10) * (hAx * qBx + hAy * qBy), G22 = influence(EI, 6, 6) * (hBx * qBx + hBy * qBy);
+    double a11 = 1 + kA * G11, a12 = kA * G12, a21 = kB * G21, a22 = 1 + kB * G22;
+    double b1 = kA * 0.008, b2 = kB * 0.004, det = a11 * a22 - a12 * a21;
+    double TA_hand = (b1 * a22 - a12 * b2) / det, TB_hand = (a11 * b2 - a21 * b1) / det;
+    double err_T = fmax(fabs(TA - TA_hand) / TA_hand, fabs(TB - TB_hand) / TB_hand);
+    assert_true(err_T < 1e-9);
+    print_message("%s coupling, two cables: T = (%.4f, %.4f) N, tip (%.4e, %.4e) m; errors: anchors %.2g, tip %.2g, "
+                  "elongations %.2g (relative), consistency %.2g N, closed form %.2g (relative)\n",
+                  coupling == CDPR_TOWER_PAPER ? "paper" : "projected", TA, TB, tx, ty, err_d, err_tip, err_e, err_c,
+                  err_T);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+static void test_two_cables_paper(void **state)
+{
+    (void)state;
+    two_cable_case(CDPR_TOWER_PAPER);
+}
+
+static void test_two_cables_projected(void **state)
+{
+    (void)state;
+    two_cable_case(CDPR_TOWER_PROJECTED);
+}
+
+/* The paper robot at (0, 0, 4): each tower carries upper_j (top, 15 m) and lower_j (3.75 m).
+ * tip_j = C(15, 15) T_u h_u + C(15, 3.75) T_l h_l, both pulls along the tower's diagonal. */
+static void test_paper_robot_towers(void **state)
+{
+    (void)state;
+    test_robot r;
+    test_paper_robot(&r, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose pose = {cdpr_v3(0, 0, 4), {0, 0, 0}};
+    double len[8], l0[8], y[CDPR_NY];
+    cdpr_cable_vectors(m, pose, NULL, len);
+    for (int i = 0; i < 8; ++i) l0[i] = len[i] - (i < 4 ? 2e-3 : 1e-3);
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    /* horizontal part of the upper pull: |(10 - c, 10 - c)| / |l_u| = 13.742135623730951 / 17.447314736113842;
+     * the lower cables are horizontal */
+    double EI = paper_EI(), hu = 13.74213562373095 / 17.447314736113842, worst = 0.0, worst_c = 0.0;
+    for (int j = 0; j < 4; ++j) {
+        double Tu = w->tension[j], Tl = w->tension[4 + j];
+        double tip = influence(EI, 15, 15) * Tu * hu + influence(EI, 15, 3.75) * Tl;
+        worst = fmax(worst, fabs(cdpr_v3_norm(w->tower_tip[j]) - tip) / tip);
+        /* the tip moves toward the platform, along the diagonal: -base / |base| */
+        cdpr_vec3 dir = cdpr_v3_scale(r.towers[j].base, -1.0 / cdpr_v3_norm(r.towers[j].base));
+        worst = fmax(worst, cdpr_v3_norm(cdpr_v3_sub(w->tower_tip[j], cdpr_v3_scale(dir, tip))) / tip);
+        /* paper rule: each cable's elongation is its anchor's deflection */
+        double du = influence(EI, 15, 15) * Tu * hu + influence(EI, 15, 3.75) * Tl;
+        double dl = influence(EI, 3.75, 15) * Tu * hu + influence(EI, 3.75, 3.75) * Tl;
+        worst = fmax(worst, fabs(w->elongation[j] - du) / du);
+        worst = fmax(worst, fabs(w->elongation[4 + j] - dl) / dl);
+        for (int i = j; i < 8; i += 4)
+            worst_c = fmax(worst_c, fabs(w->tension[i] - cdpr_cable_force(&m->cables[i].law, l0[i],
+                                                                           len[i] - l0[i] - w->elongation[i], 0.0)));
+    }
+    print_message("paper robot: tip %.4e m, upper/lower tension %.3f / %.3f N; worst relative error %.2g, "
+                  "consistency %.2g N\n", cdpr_v3_norm(w->tower_tip[0]), w->tension[0], w->tension[4], worst, worst_c);
+    assert_true(worst < 1e-9);
+    assert_true(worst_c < 1e-9);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_single_cable_paper),
+        cmocka_unit_test(test_single_cable_projected),
+        cmocka_unit_test(test_two_cables_paper),
+        cmocka_unit_test(test_two_cables_projected),
+        cmocka_unit_test(test_paper_robot_towers),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
