@@ -33,6 +33,9 @@ CDPR_API double cdpr_cable_force(const cdpr_cable_law *law, double l0, double dl
 /** d(tension)/d(dl) at (dl, dl_rate), N/m; the chain rule through eq. 3 and eq. 4. */
 CDPR_API double cdpr_cable_force_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate);
 
+/** Tension and its slope d(tension)/d(dl) in one evaluation (one exponential); returns the tension. */
+CDPR_API double cdpr_cable_force_and_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate, double *slope);
+
 /** The static stretch (m) at which the cable carries tension f (N) with dl_rate = 0: the inverse
  *  of the law, activation included, by safeguarded Newton. f must be positive. */
 CDPR_API double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double f);

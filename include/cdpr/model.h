@@ -120,6 +120,10 @@ typedef struct cdpr_tower {
     double EI;          /**< N*m^2, bending stiffness (infinite for a rigid tower) */
     int n_cables;       /**< cables hanging on this tower */
     int cables[CDPR_MAX_CABLES_PER_TOWER]; /**< their indices */
+    /** m/N, influence[a*CDPR_MAX_CABLES_PER_TOWER + b]: deflection at cable a's anchor per N of
+     *  horizontal load at cable b's anchor (cantilever formula, docs/model.md) */
+    double influence[CDPR_MAX_CABLES_PER_TOWER * CDPR_MAX_CABLES_PER_TOWER];
+    double tip_influence[CDPR_MAX_CABLES_PER_TOWER]; /**< m/N, deflection of the free end per N at cable b's anchor */
 } cdpr_tower;
 
 /** One cable of a built model. */

@@ -43,14 +43,14 @@ typedef struct cdpr_sim_def {
     double duration;          /**< s, simulated time; 0 = the trajectory's duration */
     cdpr_method method;       /**< integrator; default DP45 */
     double rtol;              /**< relative tolerance; default 1e-6 */
-    double atol;              /**< absolute tolerance (state units); default 1e-9 */
+    double atol;              /**< absolute tolerance (state units: m, m/s, rad/s); default 1e-6 */
     double max_step;          /**< s, largest step; 0 = no limit */
     double initial_step;      /**< s, first step; 0 = 1e-4 */
     double sample_rate;       /**< Hz, rate of the sampled-data inputs (controller, sensors); default 1000 */
     int sampled_inputs;       /**< 1 = hold the open-loop rest lengths constant between samples too */
     cdpr_rest_mode rest_mode; /**< baseline or pre-tensioned rest lengths */
     double pretension_upper;  /**< N, reference tension of upper cables for the distribution; default 2000 */
-    double pretension_lower;  /**< N, reference tension of lower cables; default 1000 */
+    double pretension_lower;  /**< N, reference tension of lower cables; default 2000 */
     double pretension_other;  /**< N, reference tension of other cables; default 1000 */
     int initial_state_given;  /**< 1 = start from initial_pose/initial_twist instead of static equilibrium */
     double initial_pose[6];   /**< x, y, z (m), roll, pitch, yaw (rad) of the platform origin */

@@ -26,6 +26,14 @@ double cdpr_cable_force_slope(const cdpr_cable_law *law, double l0, double dl, d
     return law->ES / l0 * s + fv * law->act_b * s * (1.0 - s);
 }
 
+double cdpr_cable_force_and_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate, double *slope)
+{
+    double s = cdpr_activation(law->act_a, law->act_b, dl);
+    double fv = (law->ES * dl + law->etaS * dl_rate) / l0;
+    *slope = law->ES / l0 * s + fv * law->act_b * s * (1.0 - s);
+    return fv * s;
+}
+
 double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double f)
 {
     /* Start from the linear law (activation 1), which is above the answer's activation-free

@@ -26,8 +26,8 @@ cdpr_tower_def cdpr_default_tower_def(void)
     memset(&t, 0, sizeof t);
     t.height = 15.0;
     t.E = 200e9;
-    t.outer_diameter = 0.5;
-    t.wall = 0.010;
+    t.outer_diameter = 0.6;
+    t.wall = 0.012;
     return t;
 }
 
@@ -235,6 +235,13 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
 
 /* ---- building the model ---- */
 
+/* deflection at height z per unit horizontal load at height a (Bernoulli cantilever) */
+static double cantilever(double EI, double z, double a)
+{
+    if (z <= a) return z * z * (3.0 * a - z) / (6.0 * EI);
+    return a * a * (3.0 * z - a) / (6.0 * EI);
+}
+
 typedef struct first_issue {
     char *buf;
     size_t size;
@@ -280,6 +287,16 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
         if (c->def.tower >= 0) {
             cdpr_tower *t = &m->towers[c->def.tower];
             t->cables[t->n_cables++] = i;
+        }
+    }
+    for (int j = 0; j < def->n_towers; ++j) {
+        cdpr_tower *t = &m->towers[j];
+        if (!isfinite(t->EI)) continue;
+        for (int a = 0; a < t->n_cables; ++a) {
+            double za = m->cables[t->cables[a]].def.height;
+            t->tip_influence[a] = cantilever(t->EI, t->def.height, za);
+            for (int b = 0; b < t->n_cables; ++b)
+                t->influence[a * CDPR_MAX_CABLES_PER_TOWER + b] = cantilever(t->EI, za, m->cables[t->cables[b]].def.height);
         }
     }
     m->platform = def->platform;

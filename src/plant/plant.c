@@ -78,6 +78,20 @@ static double rest_rate(const cdpr_plant_inputs *in, int i) { return in->rest_le
 /* Solves A x = b in place for k <= CDPR_MAX_CABLES_PER_TOWER by Gaussian elimination with partial pivoting. */
 static int solve_small(int k, double A[][CDPR_MAX_CABLES_PER_TOWER], double *b)
 {
+    if (k == 1) {
+        if (!(fabs(A[0][0]) > 0.0)) return -1;
+        b[0] /= A[0][0];
+        return 0;
+    }
+    if (k == 2) { /* Cramer's rule: the common case of an upper and a lower cable per tower */
+        double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+        if (!(fabs(det) > 1e-300)) return -1;
+        double x0 = (b[0] * A[1][1] - A[0][1] * b[1]) / det;
+        double x1 = (A[0][0] * b[1] - A[1][0] * b[0]) / det;
+        b[0] = x0;
+        b[1] = x1;
+        return 0;
+    }
     for (int col = 0; col < k; ++col) {
         int piv = col;
         for (int r = col + 1; r < k; ++r)
@@ -124,10 +138,9 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
         w->tower_tip[t] = cdpr_v3(0, 0, 0);
         return;
     }
-    double G[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
-    double C[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
-    double hx[CDPR_MAX_CABLES_PER_TOWER], hy[CDPR_MAX_CABLES_PER_TOWER];
-    double g[CDPR_MAX_CABLES_PER_TOWER], grate[CDPR_MAX_CABLES_PER_TOWER], T[CDPR_MAX_CABLES_PER_TOWER];
+    enum { K = CDPR_MAX_CABLES_PER_TOWER };
+    double G[K][K], hx[K], hy[K], g[K], grate[K], T[K], kel[K];
+    const double *C = tw->influence;
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
         hx[a] = -w->unit[i].x;
@@ -136,71 +149,73 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
         grate[a] = w->length_rate[i] - rest_rate(in, i);
     }
     for (int a = 0; a < k; ++a) {
-        int i = tw->cables[a];
         double qx = hx[a], qy = hy[a];
         if (m->tower_coupling == CDPR_TOWER_PAPER) {
             double hn = sqrt(qx * qx + qy * qy);
             qx = hn > 0.0 ? qx / hn : 0.0;
             qy = hn > 0.0 ? qy / hn : 0.0;
         }
-        for (int b = 0; b < k; ++b) {
-            int j = tw->cables[b];
-            C[a][b] = cdpr_cantilever_influence(tw->EI, m->cables[i].def.height, m->cables[j].def.height);
-            G[a][b] = C[a][b] * (hx[b] * qx + hy[b] * qy);
-        }
+        for (int b = 0; b < k; ++b) G[a][b] = C[a * K + b] * (hx[b] * qx + hy[b] * qy);
     }
-    /* initial guess: the taut linear law (activation 1) solved exactly */
+    /* Exact solution of the taut linear law (activation 1): (I + K G) T = K g + c grate. When every
+     * cable's activation is 1 to double precision there (1 - activation < 1e-10, i.e. a - b dl < -23.03), this is the answer. */
+    int taut = 1;
     {
-        double A[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER];
+        double A[K][K];
         for (int a = 0; a < k; ++a) {
             const cdpr_cable *c = &m->cables[tw->cables[a]];
             double l0 = in->rest_length[tw->cables[a]];
-            double K = c->law.ES / l0;
-            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + K * G[a][b];
-            T[a] = K * g[a] + c->law.etaS / l0 * grate[a];
+            kel[a] = c->law.ES / l0;
+            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + kel[a] * G[a][b];
+            T[a] = kel[a] * g[a] + c->law.etaS / l0 * grate[a];
         }
         if (solve_small(k, A, T) != 0)
             for (int a = 0; a < k; ++a) T[a] = 0.0;
-        for (int a = 0; a < k; ++a)
-            if (T[a] < 0.0) T[a] = 0.0;
+        for (int a = 0; a < k && taut; ++a) {
+            const cdpr_cable *c = &m->cables[tw->cables[a]];
+            double e = 0.0;
+            for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
+            taut = c->law.act_a - c->law.act_b * (g[a] - e) < -23.03 && T[a] > 0.0; /* 1 - activation < 1e-10 */
+        }
+        if (!taut)
+            for (int a = 0; a < k; ++a)
+                if (T[a] < 0.0) T[a] = 0.0;
     }
-    int it, converged = 0;
-    for (it = 0; it < 60 && !converged; ++it) {
-        double A[CDPR_MAX_CABLES_PER_TOWER][CDPR_MAX_CABLES_PER_TOWER], r[CDPR_MAX_CABLES_PER_TOWER];
+    /* otherwise Newton on the full law (eq. 3 x eq. 4) from there */
+    int it = 0, converged = taut;
+    for (; it < 60 && !converged; ++it) {
+        double A[K][K], r[K];
         for (int a = 0; a < k; ++a) {
             const cdpr_cable *c = &m->cables[tw->cables[a]];
             double l0 = in->rest_length[tw->cables[a]];
             double e = 0.0;
             for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
-            double dl = g[a] - e;
-            double f = cdpr_cable_force(&c->law, l0, dl, grate[a]);
-            double fp = cdpr_cable_force_slope(&c->law, l0, dl, grate[a]);
-            r[a] = -(T[a] - f);
+            double fp, f = cdpr_cable_force_and_slope(&c->law, l0, g[a] - e, grate[a], &fp);
+            r[a] = f - T[a];
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + fp * G[a][b];
         }
         if (solve_small(k, A, r) != 0) break;
         double big = 0.0;
         for (int a = 0; a < k; ++a) {
             T[a] += r[a];
-            double tol = 1e-9 + 1e-13 * fabs(T[a]);
-            if (fabs(r[a]) > tol && fabs(r[a]) / tol > big) big = fabs(r[a]) / tol;
+            /* 1e-7 N is far below any effect and above the rounding of E S dl / l0 */
+            double tol = 1e-7 + 1e-10 * fabs(T[a]);
+            if (fabs(r[a]) / tol > big) big = fabs(r[a]) / tol;
         }
         converged = big <= 1.0;
     }
     w->tower_iterations += it;
     if (!converged) w->tower_failures++;
     cdpr_vec3 tip = cdpr_v3(0, 0, 0);
-    double H = tw->def.height;
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
         double e = 0.0, dx = 0.0, dy = 0.0;
         for (int b = 0; b < k; ++b) {
             e += G[a][b] * T[b];
-            dx += C[a][b] * T[b] * hx[b];
-            dy += C[a][b] * T[b] * hy[b];
+            dx += C[a * K + b] * T[b] * hx[b];
+            dy += C[a * K + b] * T[b] * hy[b];
         }
-        double zb = m->cables[i].def.height;
-        double ct = cdpr_cantilever_influence(tw->EI, H, zb);
+        double ct = tw->tip_influence[a];
         tip = cdpr_v3_add(tip, cdpr_v3(ct * T[a] * hx[a], ct * T[a] * hy[a], 0.0));
         w->elongation[i] = e;
         w->anchor_disp[i] = cdpr_v3(dx, dy, 0.0);

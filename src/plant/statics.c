@@ -107,11 +107,52 @@ cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, con
     return nr <= 1e-9 ? CDPR_OK : CDPR_ERR_STATICS;
 }
 
+/* Least-squares correction of the free cables: T_F = T_ref,F + W_F^T (W_F W_F^T)^-1 d, with d the
+ * wrench still missing. Returns 0, or -1 if the free cables cannot produce d. */
+static int min_norm_correction(int n, const double *W, const int *is_free, const double *d_in, double *corr)
+{
+    double d[6], A[36];
+    memcpy(d, d_in, sizeof d);
+    for (int k = 0; k < 6; ++k)
+        for (int j = 0; j < 6; ++j) {
+            double a = 0.0;
+            for (int i = 0; i < n; ++i)
+                if (is_free[i]) a += W[6 * i + k] * W[6 * i + j];
+            A[6 * k + j] = a;
+        }
+    /* W W^T is singular when a wrench direction has no cable lever (the paper's radial layout has no
+     * yaw moment at the centre); a tiny Tikhonov shift keeps the solve regular, and directions with no
+     * lever contribute nothing because W^T annihilates them. The residual check below decides. */
+    double tr = A[0] + A[7] + A[14] + A[21] + A[28] + A[35];
+    for (int k = 0; k < 6; ++k) A[7 * k] += 1e-12 * tr;
+    if (cdpr_dense_solve(6, A, d) != 0) return -1;
+    for (int i = 0; i < n; ++i) {
+        double s = 0.0;
+        if (is_free[i])
+            for (int k = 0; k < 6; ++k) s += W[6 * i + k] * d[k];
+        corr[i] = s;
+    }
+    double big = 0.0, scale = 1.0;
+    for (int k = 0; k < 6; ++k) {
+        double s = 0.0;
+        for (int i = 0; i < n; ++i) s += W[6 * i + k] * corr[i];
+        big = fmax(big, fabs(s - d_in[k]));
+        scale += fabs(d_in[k]);
+    }
+    return big > 1e-6 * scale ? -1 : 0;
+}
+
 int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;
-    double *W = malloc(sizeof(double) * 6 * (size_t)n);
-    if (!W) return -1;
+    double *W = malloc(sizeof(double) * 8 * (size_t)n);
+    int *is_free = malloc(sizeof(int) * (size_t)n);
+    if (!W || !is_free) {
+        free(W);
+        free(is_free);
+        return -1;
+    }
+    double *corr = W + 6 * n, *lo = W + 7 * n;
     /* columns about the centre of mass: u_i and (R (b_i - com)) x u_i */
     cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     cdpr_vec3 c = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->platform.com));
@@ -122,30 +163,46 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
         cdpr_vec3 mo = cdpr_v3_cross(arm, u);
         double col[6] = {u.x, u.y, u.z, mo.x, mo.y, mo.z};
         for (int k = 0; k < 6; ++k) W[6 * i + k] = col[k];
+        is_free[i] = 1;
+        lo[i] = fmax(m->cables[i].def.f_min, fmax(1.0, 0.1 * T_ref[i]));
+        T[i] = T_ref[i];
     }
-    /* required wrench: minus the weight; deviation d = w_req - W T_ref; T = T_ref + W^T (W W^T)^-1 d */
+    /* Closest tensions to T_ref that hold the weight; a cable that would fall below its floor lo_i is
+     * fixed there and the others are solved again (an active-set pass, at most n rounds). */
     double wreq[6] = {-m->mass * m->gravity.x, -m->mass * m->gravity.y, -m->mass * m->gravity.z, 0, 0, 0};
-    double d[6], A[36];
-    for (int k = 0; k < 6; ++k) {
-        double s = 0.0;
-        for (int i = 0; i < n; ++i) s += W[6 * i + k] * T_ref[i];
-        d[k] = wreq[k] - s;
-        for (int j = 0; j < 6; ++j) {
-            double a = 0.0;
-            for (int i = 0; i < n; ++i) a += W[6 * i + k] * W[6 * i + j];
-            A[6 * k + j] = a;
-        }
-    }
-    int rc = cdpr_dense_solve(6, A, d);
-    if (rc == 0) {
-        for (int i = 0; i < n; ++i) {
+    int rc = -2;
+    for (int round = 0; round <= n; ++round) {
+        double d[6];
+        for (int k = 0; k < 6; ++k) {
             double s = 0.0;
-            for (int k = 0; k < 6; ++k) s += W[6 * i + k] * d[k];
-            T[i] = T_ref[i] + s;
-            if (!(T[i] > 0.0) || T[i] < m->cables[i].def.f_min) rc = -2;
+            for (int i = 0; i < n; ++i) s += W[6 * i + k] * T[i];
+            d[k] = wreq[k] - s;
         }
+        if (min_norm_correction(n, W, is_free, d, corr) != 0) {
+            rc = round == 0 ? -1 : -2;
+            break;
+        }
+        int fixed_now = 0;
+        for (int i = 0; i < n; ++i) {
+            if (!is_free[i]) continue;
+            T[i] += corr[i];
+            if (T[i] < lo[i]) {
+                is_free[i] = 0;
+                fixed_now = 1;
+            }
+        }
+        if (!fixed_now) {
+            rc = 0;
+            break;
+        }
+        /* restart the free cables from their references, the fixed ones at their floors */
+        for (int i = 0; i < n; ++i) T[i] = is_free[i] ? T_ref[i] : lo[i];
     }
+    if (rc == 0)
+        for (int i = 0; i < n; ++i)
+            if (!(T[i] > 0.0) || (m->cables[i].def.f_max > 0 && T[i] > m->cables[i].def.f_max)) rc = -2;
     free(W);
+    free(is_free);
     return rc;
 }
 

@@ -11,11 +11,11 @@ cdpr_sim_def cdpr_default_sim_def(void)
     memset(&d, 0, sizeof d);
     d.method = CDPR_METHOD_DP45;
     d.rtol = 1e-6;
-    d.atol = 1e-9;
+    d.atol = 1e-6;
     d.sample_rate = 1000.0;
     d.rest_mode = CDPR_REST_PRETENSION;
     d.pretension_upper = 2000.0;
-    d.pretension_lower = 1000.0;
+    d.pretension_lower = 2000.0;
     d.pretension_other = 1000.0;
     d.rest_table_rate = 50.0;
     return d;
