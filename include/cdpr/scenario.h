@@ -56,6 +56,13 @@ CDPR_API cdpr_status cdpr_scenario_write_yaml(const cdpr_scenario *sc, FILE *out
  *  stood in the source: returns 1 and sets line/col (1-based), or 0 if the field came from a
  *  default (then line/col are those of the nearest enclosing section that was written, or 0). */
 CDPR_API int cdpr_scenario_locate(const cdpr_scenario *sc, const char *path, int *line, int *col);
+/** Same as cdpr_scenario_locate, also giving the file the position refers to (the scenario's
+ *  source, or "--set" for a value given by an override; the string lives as long as sc). */
+CDPR_API int cdpr_scenario_locate_in(const cdpr_scenario *sc, const char *path, const char **file, int *line, int *col);
+/** The name of cable i (0-based) as given in the file, or NULL if it has none; valid while sc lives. */
+CDPR_API const char *cdpr_scenario_cable_name(const cdpr_scenario *sc, int i);
+/** Writes the schema reference (every key: type, unit, default, meaning) as Markdown tables. */
+CDPR_API void cdpr_scenario_write_schema(FILE *out);
 /** Frees what the scenario owns and zeroes it. */
 CDPR_API void cdpr_scenario_free(cdpr_scenario *sc);
 
