@@ -16,6 +16,7 @@
 #include "cdpr/model.h"
 #include "cdpr/status.h"
 #include "cdpr/trajectory.h"
+#include "cdpr/wind.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -94,12 +95,22 @@ typedef struct cdpr_sim_stats {
     double init_residual;  /**< static-equilibrium residual at the start, relative to the weight */
 } cdpr_sim_stats;
 
+/** The optional parts of a run beyond the plant; a NULL pointer or a def with enabled = 0 leaves the
+ *  part out. The defs are copied. */
+typedef struct cdpr_sim_modules {
+    const cdpr_wind_def *wind; /**< wind pulsations on the platform (paper III.E) */
+} cdpr_sim_modules;
+
 /** Builds a simulation: the commanded rest-length table along the trajectory, the initial static
  *  equilibrium, the integrator. The model and trajectory must outlive the simulation. Problems of the
  *  set-up (target outside the towers' footprint, cables that cannot hold the platform, no equilibrium)
  *  are reported through fn with a field path and make it return CDPR_ERR_INPUT. */
 CDPR_API cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
                                      const cdpr_output_def *out, cdpr_sim **sim, cdpr_issue_fn fn, void *user);
+/** Same as cdpr_sim_create, with the optional modules (mods may be NULL). */
+CDPR_API cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
+                                          const cdpr_output_def *out, const cdpr_sim_modules *mods, cdpr_sim **sim,
+                                          cdpr_issue_fn fn, void *user);
 /** Frees a simulation (NULL is fine). */
 CDPR_API void cdpr_sim_destroy(cdpr_sim *sim);
 /** Number of output columns; *names receives their names (owned by the simulation). */

@@ -35,11 +35,24 @@ void cdpr_sim_inputs_at(cdpr_sim *s, double t, cdpr_plant_inputs *in)
     in->moment = cdpr_v3(0, 0, 0);
 }
 
+/* The wind's wrench at t, its moment moved from the platform origin to the centre of mass. */
+static void wind_load(const cdpr_sim *s, double t, const double *y, cdpr_plant_inputs *in)
+{
+    if (!s->wind) return;
+    cdpr_vec3 F, M;
+    cdpr_wind_eval(s->wind, t, &F, &M);
+    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
+    cdpr_vec3 origin_from_com = cdpr_v3_scale(cdpr_m3_mul_v(cdpr_q_to_m3(q), s->model->platform.com), -1.0);
+    in->force = cdpr_v3_add(in->force, F);
+    in->moment = cdpr_v3_add(in->moment, cdpr_v3_add(M, cdpr_v3_cross(origin_from_com, F)));
+}
+
 static int sim_rhs(double t, const double *y, double *ydot, void *user)
 {
     cdpr_sim *s = user;
     cdpr_plant_inputs in;
     cdpr_sim_inputs_at(s, t, &in);
+    wind_load(s, t, y, &in);
     return cdpr_plant_rhs(s->model, s->work, &in, y, ydot);
 }
 
@@ -141,8 +154,12 @@ static int initial_state(cdpr_sim *s, cdpr_issue_fn fn, void *user)
     cdpr_plant_inputs in;
     cdpr_sim_inputs_at(s, 0.0, &in);
     cdpr_pose guess = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}}, eq;
+    /* the wind's wrench at t = 0 is part of the starting equilibrium (evaluated at the target attitude) */
+    double yt[CDPR_NY];
+    cdpr_plant_state_from_pose(m, guess, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), yt);
+    wind_load(s, 0.0, yt, &in);
     double res = 0.0;
-    cdpr_status st = cdpr_static_equilibrium(m, s->work, in.rest_length, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), guess, &eq, &res);
+    cdpr_status st = cdpr_static_equilibrium(m, s->work, in.rest_length, in.force, in.moment, guess, &eq, &res);
     s->stats.init_residual = res;
     double off = cdpr_v3_norm(cdpr_v3_sub(eq.p, ts.p));
     if (st != CDPR_OK || off > 1.0) {
@@ -169,6 +186,29 @@ static int initial_state(cdpr_sim *s, cdpr_issue_fn fn, void *user)
 
 cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
                             const cdpr_output_def *out, cdpr_sim **sim_out, cdpr_issue_fn fn, void *user)
+{
+    return cdpr_sim_create_with(model, traj, def, out, NULL, sim_out, fn, user);
+}
+
+static int create_wind(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_fn fn, void *user)
+{
+    if (!mods || !mods->wind || !mods->wind->enabled) return 0;
+    cdpr_wind_def wd = *mods->wind;
+    if (wd.duration < s->duration + 1.0) wd.duration = s->duration + 1.0; /* no repetition within the run */
+    char err[256] = "";
+    if (cdpr_wind_create(&wd, &s->wind, err, sizeof err) != CDPR_OK) {
+        const char *colon = strstr(err, ": ");
+        char path[128] = "wind";
+        if (colon && strncmp(err, "wind.", 5) == 0) snprintf(path, sizeof path, "%.*s", (int)(colon - err), err);
+        issue(fn, user, path, "%s", colon && strncmp(err, "wind.", 5) == 0 ? colon + 2 : err);
+        return 1;
+    }
+    return 0;
+}
+
+cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
+                                 const cdpr_output_def *out, const cdpr_sim_modules *mods, cdpr_sim **sim_out,
+                                 cdpr_issue_fn fn, void *user)
 {
     *sim_out = NULL;
     if (cdpr_sim_def_validate(def, "simulation", fn, user) > 0) return CDPR_ERR_INPUT;
@@ -199,7 +239,7 @@ cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj
         return st == CDPR_ERR_NOMEM ? st : CDPR_ERR_INPUT;
     }
     cdpr_rest_table_eval(&s->table, 0.0, s->held_l0, s->l0_rate_now);
-    if (initial_state(s, fn, user)) {
+    if (create_wind(s, mods, fn, user) || initial_state(s, fn, user)) {
         cdpr_sim_destroy(s);
         return CDPR_ERR_INPUT;
     }
@@ -222,6 +262,7 @@ void cdpr_sim_destroy(cdpr_sim *s)
 {
     if (!s) return;
     cdpr_integrator_destroy(s->integ);
+    cdpr_wind_destroy(s->wind);
     cdpr_rest_table_free(&s->table);
     cdpr_plant_work_destroy(s->work);
     free(s->correction);

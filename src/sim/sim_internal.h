@@ -39,6 +39,7 @@ struct cdpr_sim {
     double *l0_rate_now; /* scratch: their rates */
     cdpr_plant_work *work;
     cdpr_integrator *integ;
+    cdpr_wind *wind; /* NULL = no wind */
     double y[CDPR_NY];
     double t;
     int sampled; /* 1 when the loop must stop at every sample instant */
