@@ -125,6 +125,39 @@ static void test_single_cable_projected(void **state)
     single_cable_case(CDPR_TOWER_PROJECTED);
 }
 
+/* The solve must stay consistent where the activation is close to, but not exactly, 1: final
+ * stretches of 25/b .. 45/b (a - b dl from -20 to -40, 1 - s from 2e-9 to 4e-18). Single cable
+ * at the top of a 10 m tower to (6, 0, 2) as above; geometric stretch g = dl_target (1 + k c). */
+static void test_consistent_near_full_activation(void **state)
+{
+    (void)state;
+    test_robot r;
+    one_tower_robot(&r, 10.0, CDPR_TOWER_PAPER);
+    add_cable(&r, 10.0, cdpr_v3(0, 0, 0));
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    const cdpr_cable_law *law = &m->cables[0].law;
+    double y[CDPR_NY];
+    cdpr_pose pose = {cdpr_v3(6, 0, 2), {0, 0, 0}};
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    double kc = law->ES / 10.0 * 1000.0 / (3.0 * paper_EI()) * 0.6, worst = 0.0, worst_bdl = 0.0;
+    for (int s = 0; s <= 40; ++s) {
+        double bdl = 25.0 + 0.5 * s;
+        double l0[1] = {10.0 - bdl / law->act_b * (1.0 + kc)};
+        cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+        assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+        double err = fabs(w->tension[0] - cdpr_cable_force(law, l0[0], 10.0 - l0[0] - w->elongation[0], 0.0));
+        if (err > worst) {
+            worst = err;
+            worst_bdl = law->act_b * w->stretch[0];
+        }
+    }
+    print_message("near full activation: worst |T - law(L - l0 - e)| = %.3g N at b*dl = %.2f\n", worst, worst_bdl);
+    assert_true(worst < 1e-9);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
 /* Two cables on one 12 m tower: A at 10 m to the platform point (3, 3, 2), B at 6 m to (0, 3, 2).
  * l_A = (-3, -3, 8), l_B = (0, -3, 4) (|l_B| = 5, u_B = (0, -0.6, 0.8)). Pull directions on the
  * tower (horizontal parts): h_A = (3, 3) / sqrt 82, h_B = (0, 0.6). Superposition of cantilever
@@ -253,6 +286,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_single_cable_paper),
         cmocka_unit_test(test_single_cable_projected),
+        cmocka_unit_test(test_consistent_near_full_activation),
         cmocka_unit_test(test_two_cables_paper),
         cmocka_unit_test(test_two_cables_projected),
         cmocka_unit_test(test_paper_robot_towers),
