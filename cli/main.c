@@ -2,12 +2,36 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli.h"
+
+typedef struct command {
+    const char *name;
+    int (*fn)(int, char **);
+    const char *help;
+} command;
+
+static const command commands[] = {
+    {"run", cmd_run, "simulate a scenario (default: the paper's) and write its results"},
+    {"ik", cmd_ik, "cable vectors, lengths and J^T at a pose"},
+    {"check", cmd_check, "validate a robot or scenario file"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "cdpr %s — simulation, estimation and control of large cable-driven parallel robots\n\n"
+               "usage: cdpr COMMAND [ARGS]   (cdpr COMMAND --help for each)\n\ncommands:\n", CDPR_VERSION_STRING);
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].help);
+    fputs("\noptions:\n  --help       this text\n  --version    the version\n", f);
+}
+
 int main(int argc, char **argv)
 {
-    if (argc > 1 && strcmp(argv[1], "--version") == 0) {
-        printf("cdpr %s\n", CDPR_VERSION_STRING);
-        return 0;
-    }
-    fprintf(stderr, "usage: cdpr --version\n");
-    return 2;
+    if (argc < 2) { usage(stderr); return CLI_BAD_INPUT; }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) { printf("cdpr %s\n", CDPR_VERSION_STRING); return CLI_OK; }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) { usage(stdout); return CLI_OK; }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i)
+        if (!strcmp(argv[1], commands[i].name)) return commands[i].fn(argc - 1, argv + 1);
+    fprintf(stderr, "cdpr: unknown command '%s'\n\n", argv[1]);
+    usage(stderr);
+    return CLI_BAD_INPUT;
 }

@@ -14,23 +14,23 @@ robot:
     - base: [-10, -10, 0]
       height: 15
       E: 200e9
-      outer_diameter: 0.5   # a plausible 15 m steel mast that bends ~1-2 cm under kN loads, so the tower effect is visible
-      wall: 0.010           # same reason: I = 4.6e-4 m^4, 1 kN at the top bends it by 1.2 cm (eq. 7)
+      outer_diameter: 0.6   # a plausible 15 m steel mast whose top bends ~7 mm under the kN cable loads: the tower effect is visible
+      wall: 0.012           # I = 9.6e-4 m^4; a thinner 0.5 m x 10 mm mast bends so much that the lower cables go slack
     - base: [10, -10, 0]
       height: 15
       E: 200e9
-      outer_diameter: 0.5   # as tower 1
-      wall: 0.010           # as tower 1
+      outer_diameter: 0.6   # as tower 1
+      wall: 0.012           # as tower 1
     - base: [10, 10, 0]
       height: 15
       E: 200e9
-      outer_diameter: 0.5   # as tower 1
-      wall: 0.010           # as tower 1
+      outer_diameter: 0.6   # as tower 1
+      wall: 0.012           # as tower 1
     - base: [-10, 10, 0]
       height: 15
       E: 200e9
-      outer_diameter: 0.5   # as tower 1
-      wall: 0.010           # as tower 1
+      outer_diameter: 0.6   # as tower 1
+      wall: 0.012           # as tower 1
 
   platform:
     mass: 350               # paper
@@ -49,50 +49,52 @@ robot:
     force_min: 0            # tension-only cable: no lower bound beyond zero
     force_max: 20000        # ten times the working tension, well below a 12 mm HMPE rope's ~100 kN break load
 
-  # Upper cables from the tower tops to the top rim, lower cables at 3.75 m to the bottom rim, so
-  # the lower cables lie in the horizontal plane z = 3.75 m when the platform is at its 4 m
+  # Upper cables from the tower tops to the BOTTOM rim, lower cables at 4.25 m to the TOP rim, so
+  # the lower cables lie in the horizontal plane z = 4.25 m when the platform is at its 4 m
   # target (section III.C). Distal anchors: the rim corner facing the cable's tower, r = 0.4 m.
+  # Crossing the rims keeps every pose of |x|, |y| <= 8 m at 4 m height holdable with all cables
+  # taut; with the upper cables on the top rim the pre-tension distribution fails 1.5 m off centre.
   cables:
     - name: upper1
       role: upper
       tower: 1
       height: 15
-      distal: [-0.28284271247461906, -0.28284271247461906, 0.25]
+      distal: [-0.28284271247461906, -0.28284271247461906, -0.25]
     - name: upper2
       role: upper
       tower: 2
       height: 15
-      distal: [0.28284271247461906, -0.28284271247461906, 0.25]
+      distal: [0.28284271247461906, -0.28284271247461906, -0.25]
     - name: upper3
       role: upper
       tower: 3
       height: 15
-      distal: [0.28284271247461906, 0.28284271247461906, 0.25]
+      distal: [0.28284271247461906, 0.28284271247461906, -0.25]
     - name: upper4
       role: upper
       tower: 4
       height: 15
-      distal: [-0.28284271247461906, 0.28284271247461906, 0.25]
+      distal: [-0.28284271247461906, 0.28284271247461906, -0.25]
     - name: lower1
       role: lower
       tower: 1
-      height: 3.75          # target height 4 m minus the half height of the platform
-      distal: [-0.28284271247461906, -0.28284271247461906, -0.25]
+      height: 4.25          # target height 4 m plus the half height of the platform (top rim)
+      distal: [-0.28284271247461906, -0.28284271247461906, 0.25]
     - name: lower2
       role: lower
       tower: 2
-      height: 3.75          # as lower1
-      distal: [0.28284271247461906, -0.28284271247461906, -0.25]
+      height: 4.25          # as lower1
+      distal: [0.28284271247461906, -0.28284271247461906, 0.25]
     - name: lower3
       role: lower
       tower: 3
-      height: 3.75          # as lower1
-      distal: [0.28284271247461906, 0.28284271247461906, -0.25]
+      height: 4.25          # as lower1
+      distal: [0.28284271247461906, 0.28284271247461906, 0.25]
     - name: lower4
       role: lower
       tower: 4
-      height: 3.75          # as lower1
-      distal: [-0.28284271247461906, 0.28284271247461906, -0.25]
+      height: 4.25          # as lower1
+      distal: [-0.28284271247461906, 0.28284271247461906, 0.25]
 
 trajectory:
   kind: lemniscate          # paper: "planar curvilinear trajectory"; a figure-eight visits all four quadrants
@@ -112,15 +114,15 @@ simulation:
   duration: 0               # 0 = the trajectory's duration
   method: dp45              # paper: ode45
   rtol: 1e-6                # ode45's default relative tolerance
-  atol: 1e-9                # well below the um-scale stretches of the cables
+  atol: 1e-6                # 1 um / 1 um/s / 1 urad/s: far below the mm-scale errors studied; tighter only slows ode45
   max_step: 0               # no limit: the error control finds the step
   initial_step: 0           # automatic
   sample_rate: 1000         # a typical 1 kHz sampled-data controller
   sampled_inputs: false     # the open-loop rest lengths follow the target smoothly
   rest_lengths: pretension  # the estimator of III.C needs taut lower cables; the paper assumes highly stressed cables (III.A)
   pretension:
-    upper: 2000             # four upper cables at ~38 deg carry the 3.4 kN weight and the lower cables' pull
-    lower: 1000             # keeps the lower cables taut with margin
+    upper: 2000             # reference only: the upper cables settle at ~1.4 kN, what the weight needs
+    lower: 2000             # bending towers take ~800 N of it back; ~1.2 kN remain, taut with margin
     other: 1000             # same as lower
   rest_table_rate: 50       # the rest lengths change slowly (0.15 m/s): 50 Hz interpolated table is ample
 

@@ -1,0 +1,87 @@
+/* cli.h — what the subcommands of the cdpr command share. */
+#ifndef CDPR_CLI_H
+#define CDPR_CLI_H
+
+#include <signal.h>
+#include <stdio.h>
+
+#include "cdpr/model.h"
+#include "cdpr/report.h"
+#include "cdpr/scenario.h"
+#include "cdpr/sim.h"
+#include "cdpr/trajectory.h"
+
+/* Exit statuses. */
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2, CLI_SIGINT = 130, CLI_SIGTERM = 143 };
+
+/* The signal that asked us to stop (0 = none); set by the handler, read by the loops. */
+extern volatile sig_atomic_t cli_stop_signal;
+/* Installs SIGINT/SIGTERM handlers that only set cli_stop_signal. */
+void cli_install_signal_handlers(void);
+/* 130 for SIGINT, 143 for SIGTERM. */
+int cli_exit_for_signal(int sig);
+
+/* Prints a loader diagnostic as FILE:LINE:COL: path: message on stderr and counts it. */
+typedef struct cli_diag {
+    int count;
+    const cdpr_scenario *sc; /* to locate physics problems reported by path */
+} cli_diag;
+void cli_print_diag(void *user, const char *file, int line, int col, const char *path, const char *message);
+/* An issue (path, message) located through the scenario's marks. */
+void cli_print_issue(void *user, const char *path, const char *message);
+
+/* Loads a scenario: from path, or the embedded paper scenario when path is NULL. Returns CLI_OK or
+ * CLI_BAD_INPUT (diagnostics printed). */
+int cli_load_scenario(const char *path, const char *const *sets, int n_sets, cdpr_scenario *sc);
+
+/* Model + trajectory of a scenario, built and checked. */
+typedef struct cli_world {
+    cdpr_model *model;
+    cdpr_trajectory *traj;
+} cli_world;
+int cli_build_world(const cdpr_scenario *sc, cli_world *w);
+void cli_free_world(cli_world *w);
+
+/* Prepares an output directory: creates it, refuses a non-empty directory that is not a cdpr output
+ * unless force, removes the final files of a previous run there. Returns CLI_OK or CLI_BAD_INPUT. */
+int cli_prepare_output_dir(const char *dir, int force);
+/* Writes text to DIR/name atomically (temporary file + rename). */
+int cli_write_file_atomic(const char *dir, const char *name, int (*writer)(FILE *, const void *), const void *ctx);
+
+/* Options and results of one simulated scenario. */
+typedef struct cli_run_opts {
+    const char *dir;   /* output directory (prepared) */
+    const char *label; /* shown in the progress line */
+    int progress;      /* draw a progress bar on stderr */
+} cli_run_opts;
+
+typedef struct cli_run_result {
+    int exit_code;         /* CLI_OK, CLI_FAILED, CLI_BAD_INPUT, CLI_SIGINT, CLI_SIGTERM */
+    double wall_time;      /* s */
+    cdpr_sim_stats stats;  /* solver counters */
+    cdpr_summary *summary; /* statistics (caller destroys), NULL on set-up failure */
+    const char *const *names; /* column names (valid until summary is destroyed) */
+    int n_cols;
+    char message[300];
+} cli_run_result;
+
+/* Runs a scenario into opts->dir: timeseries.csv, summary.json, resolved.yaml. */
+int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res);
+void cli_run_result_free(cli_run_result *res);
+
+/* Monotonic wall clock, s. */
+double cli_now(void);
+/* 1 when stderr is a terminal. */
+int cli_stderr_is_tty(void);
+/* Parses "a,b,c,..." into n doubles; returns 0 or -1. */
+int cli_parse_list(const char *s, double *out, int n);
+
+/* Subcommands. */
+int cmd_run(int argc, char **argv);
+int cmd_ik(int argc, char **argv);
+int cmd_check(int argc, char **argv);
+int cmd_paper(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
+int cmd_tune_damper(int argc, char **argv);
+
+#endif

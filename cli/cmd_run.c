@@ -1,0 +1,64 @@
+/* cmd_run.c — `cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet]` */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static void usage(FILE *f)
+{
+    fputs("usage: cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet]\n"
+          "\n"
+          "Simulates a scenario (default: the paper's, embedded) and writes DIR/timeseries.csv,\n"
+          "DIR/summary.json and DIR/resolved.yaml (every parameter used; `cdpr run DIR/resolved.yaml`\n"
+          "reproduces the run).\n"
+          "\n"
+          "  -o DIR            output directory (default: out/run)\n"
+          "  --set KEY=VALUE   override a value by its dotted path, e.g. --set simulation.duration=20\n"
+          "                    or --set robot.cables[2].E=120e9 (repeatable, applied in order)\n"
+          "  --force           write into a non-empty directory that holds no previous cdpr output\n"
+          "  --quiet           no progress bar\n"
+          "Exit status: 0 done, 1 the run failed numerically, 2 bad input, 130/143 interrupted.\n",
+          f);
+}
+
+int cmd_run(int argc, char **argv)
+{
+    const char *file = NULL, *dir = "out/run";
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int n_sets = 0, force = 0, quiet = 0;
+    if (!sets) return CLI_FAILED;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); free(sets); return CLI_OK; }
+        else if (!strcmp(a, "-o") && i + 1 < argc) dir = argv[++i];
+        else if (!strcmp(a, "--set") && i + 1 < argc) sets[n_sets++] = argv[++i];
+        else if (!strncmp(a, "--set=", 6)) sets[n_sets++] = a + 6;
+        else if (!strcmp(a, "--force")) force = 1;
+        else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (a[0] == '-' ) { fprintf(stderr, "cdpr run: unknown or incomplete option '%s'\n", a); usage(stderr); free(sets); return CLI_BAD_INPUT; }
+        else if (!file) file = a;
+        else { fprintf(stderr, "cdpr run: more than one scenario file given ('%s')\n", a); free(sets); return CLI_BAD_INPUT; }
+    }
+    cdpr_scenario sc;
+    int rc = cli_load_scenario(file, sets, n_sets, &sc);
+    free(sets);
+    if (rc != CLI_OK) return rc;
+    rc = cli_prepare_output_dir(dir, force);
+    if (rc != CLI_OK) { cdpr_scenario_free(&sc); return rc; }
+    cli_install_signal_handlers();
+    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty()};
+    cli_run_result res;
+    rc = cli_run_scenario(&sc, &opts, &res);
+    if (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM) {
+        printf("%s: %s/timeseries.csv, %s/summary.json, %s/resolved.yaml\n",
+               rc == CLI_OK ? "results" : "interrupted; partial results", dir, dir, dir);
+        if (rc == CLI_OK)
+            printf("simulated %.1f s in %.2f s (%.0fx real time); RMS error x %.3g mm, y %.3g mm, z %.3g mm\n",
+                   res.stats.t, res.wall_time, res.wall_time > 0 ? res.stats.t / res.wall_time : 0.0,
+                   1e3 * cdpr_summary_rms(res.summary, "ex"), 1e3 * cdpr_summary_rms(res.summary, "ey"),
+                   1e3 * cdpr_summary_rms(res.summary, "ez"));
+    }
+    cli_run_result_free(&res);
+    cdpr_scenario_free(&sc);
+    return rc;
+}

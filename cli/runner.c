@@ -1,0 +1,162 @@
+/* runner.c — runs one scenario into a directory: timeseries.csv, summary.json, resolved.yaml. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+static int write_resolved(FILE *f, const void *ctx) { return cdpr_scenario_write_yaml(ctx, f) == CDPR_OK ? 0 : -1; }
+
+typedef struct summary_ctx {
+    const cdpr_summary *s;
+    const cdpr_run_info *info;
+} summary_ctx;
+
+static int write_summary(FILE *f, const void *ctx)
+{
+    const summary_ctx *c = ctx;
+    return cdpr_summary_write_json(c->s, c->info, f);
+}
+
+static void progress(const char *label, double t, double T, int done)
+{
+    int width = 30, fill = T > 0 ? (int)(width * t / T + 0.5) : width;
+    if (fill > width) fill = width;
+    fprintf(stderr, "\r%-28.28s [", label ? label : "run");
+    for (int k = 0; k < width; ++k) fputc(k < fill ? '#' : ' ', stderr);
+    fprintf(stderr, "] %3.0f%%  t = %.1f / %.1f s%s", T > 0 ? 100.0 * t / T : 100.0, t, T, done ? "\n" : "");
+    fflush(stderr);
+}
+
+static char **copy_names(int n, const char *const *names)
+{
+    char **c = calloc((size_t)n + 1, sizeof *c);
+    if (!c) return NULL;
+    for (int i = 0; i < n; ++i) {
+        size_t len = strlen(names[i]) + 1;
+        c[i] = malloc(len);
+        if (c[i]) memcpy(c[i], names[i], len);
+    }
+    return c;
+}
+
+void cli_run_result_free(cli_run_result *res)
+{
+    cdpr_summary_destroy(res->summary);
+    if (res->names) {
+        for (int i = 0; i < res->n_cols; ++i) free((char *)res->names[i]);
+        free((void *)res->names);
+    }
+    res->summary = NULL;
+    res->names = NULL;
+}
+
+int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res)
+{
+    memset(res, 0, sizeof *res);
+    cli_world w;
+    if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
+    cli_diag d = {0, sc};
+    cdpr_sim *sim = NULL;
+    cdpr_status st = cdpr_sim_create(w.model, w.traj, &sc->simulation, &sc->output, &sim, cli_print_issue, &d);
+    if (st != CDPR_OK) {
+        if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));
+        cli_free_world(&w);
+        return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
+    }
+    const char *const *names;
+    int nc = cdpr_sim_columns(sim, &names);
+    res->names = (const char *const *)copy_names(nc, names);
+    res->n_cols = nc;
+    res->summary = cdpr_summary_create(nc, res->names);
+    double *row = malloc(sizeof(double) * (size_t)nc);
+    char csv_tmp[4096], csv_fin[4096];
+    snprintf(csv_tmp, sizeof csv_tmp, "%s/timeseries.csv.partial", opts->dir);
+    snprintf(csv_fin, sizeof csv_fin, "%s/timeseries.csv", opts->dir);
+    FILE *csv = fopen(csv_tmp, "w");
+    if (!row || !res->summary || !csv || !res->names) {
+        fprintf(stderr, "%s: cannot write the results: out of memory or disk\n", opts->dir);
+        if (csv) fclose(csv);
+        free(row);
+        cdpr_sim_destroy(sim);
+        cli_free_world(&w);
+        return res->exit_code = CLI_FAILED;
+    }
+    cdpr_summary_track_difference(res->summary, "ez_est_error", "ez_est", "ez");
+    cdpr_csv_write_header(csv, nc, names);
+    double t0 = cli_now(), last_draw = -1.0, T = cdpr_sim_duration(sim);
+    const char *status = "complete";
+    res->exit_code = CLI_OK;
+    for (;;) {
+        if (cli_stop_signal) {
+            status = "interrupted";
+            res->exit_code = cli_exit_for_signal(cli_stop_signal);
+            snprintf(res->message, sizeof res->message, "stopped by signal %d at t = %.3f s", (int)cli_stop_signal,
+                     cdpr_sim_get_stats(sim).t);
+            break;
+        }
+        st = cdpr_sim_next_row(sim, row);
+        if (st == CDPR_ERR_RANGE) break;
+        if (st != CDPR_OK) {
+            status = "failed";
+            res->exit_code = CLI_FAILED;
+            snprintf(res->message, sizeof res->message, "%s", cdpr_sim_error(sim));
+            break;
+        }
+        cdpr_summary_add(res->summary, row);
+        if (cdpr_csv_write_row(csv, nc, row, sc->output.precision) != 0) {
+            status = "failed";
+            res->exit_code = CLI_FAILED;
+            snprintf(res->message, sizeof res->message, "writing the time series failed");
+            break;
+        }
+        if (opts->progress) {
+            double now = cli_now();
+            if (now - last_draw > 0.1) {
+                progress(opts->label, row[0], T, 0);
+                last_draw = now;
+            }
+        }
+    }
+    res->wall_time = cli_now() - t0;
+    res->stats = cdpr_sim_get_stats(sim);
+    if (opts->progress) progress(opts->label, res->stats.t, T, 1);
+    int io_fail = fclose(csv) != 0;
+    if (res->exit_code == CLI_FAILED) {
+        /* keep the rows for debugging under a name that does not look finished, and say why */
+        fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
+        char p[4096];
+        snprintf(p, sizeof p, "%s/error.txt", opts->dir);
+        FILE *e = fopen(p, "w");
+        if (e) {
+            fprintf(e, "%s\n", res->message);
+            fclose(e);
+        }
+    } else {
+        if (io_fail || rename(csv_tmp, csv_fin) != 0) {
+            fprintf(stderr, "%s: cannot finish writing the results\n", opts->dir);
+            res->exit_code = CLI_FAILED;
+        }
+        cdpr_run_info info;
+        memset(&info, 0, sizeof info);
+        info.scenario = sc->source;
+        info.status = status;
+        info.message = res->message;
+        info.duration = T;
+        info.stats = res->stats;
+        info.method = cdpr_method_name(sc->simulation.method);
+        info.wall_time = res->wall_time;
+        summary_ctx ctx = {res->summary, &info};
+        if (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
+            cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0) {
+            fprintf(stderr, "%s: cannot write the summary\n", opts->dir);
+            res->exit_code = CLI_FAILED;
+        }
+    }
+    free(row);
+    cdpr_sim_destroy(sim);
+    cli_free_world(&w);
+    return res->exit_code;
+}
