@@ -58,6 +58,26 @@ void cdpr_pid_reset(cdpr_pid *pid)
 
 static double clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 
+/* I_{k+1} from I_k, the error e_k and the unsaturated / saturated outputs v_k / u_k. */
+static void integrate(cdpr_pid *pid, double e, double u, double v)
+{
+    const cdpr_pid_def *d = &pid->def;
+    double di = d->ki * d->dt * e;
+    switch (d->antiwindup) {
+    case CDPR_AW_CLAMP:
+        /* integrate unless saturated and the increment would push further into the limit */
+        if (!pid->saturated || (v > u && di < 0.0) || (v < u && di > 0.0)) pid->integral += di;
+        break;
+    case CDPR_AW_BACKCALC:
+        pid->integral += di + d->dt / pid->tt * (u - v);
+        break;
+    case CDPR_AW_NONE:
+    default:
+        pid->integral += di;
+        break;
+    }
+}
+
 double cdpr_pid_step(cdpr_pid *pid, double r, double y)
 {
     const cdpr_pid_def *d = &pid->def;
@@ -73,20 +93,7 @@ double cdpr_pid_step(cdpr_pid *pid, double r, double y)
     if (d->out_min != 0.0 || d->out_max != 0.0) u = clamp(u, d->out_min, d->out_max);
     if (d->rate_max > 0.0) u = clamp(u, pid->u_prev - d->rate_max * h, pid->u_prev + d->rate_max * h);
     pid->saturated = u != v;
-    double di = d->ki * h * e;
-    switch (d->antiwindup) {
-    case CDPR_AW_CLAMP:
-        /* integrate unless saturated and the increment would push further into the limit */
-        if (!pid->saturated || (v > u && di < 0.0) || (v < u && di > 0.0)) pid->integral += di;
-        break;
-    case CDPR_AW_BACKCALC:
-        pid->integral += di + h / pid->tt * (u - v);
-        break;
-    case CDPR_AW_NONE:
-    default:
-        pid->integral += di;
-        break;
-    }
+    if (d->ki != 0.0) integrate(pid, e, u, v);
     pid->y_prev = y;
     pid->u_prev = u;
     pid->v_prev = v;

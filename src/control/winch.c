@@ -31,12 +31,14 @@ double cdpr_winch_step(cdpr_winch *w, double command)
     const cdpr_winch_def *d = &w->def;
     double x = w->position;
     /* exact response of x' = (c - x) / tau over one sample of constant command c */
-    double dx = d->tau > 0.0 ? (command - x) * -expm1(-d->dt / d->tau) : command - x;
+    double next = d->tau > 0.0 ? x + (command - x) * -expm1(-d->dt / d->tau) : command;
     if (d->speed_max > 0.0) {
         double lim = d->speed_max * d->dt;
-        dx = dx > lim ? lim : (dx < -lim ? -lim : dx);
+        if (next > x + lim) next = x + lim;
+        if (next < x - lim) next = x - lim;
     }
-    w->position = x + dx;
+    double dx = next - x;
+    w->position = next;
     w->speed = dx / d->dt;
     return w->position;
 }
