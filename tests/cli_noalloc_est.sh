@@ -17,7 +17,7 @@ if ! command -v nm > /dev/null; then
     echo "FAIL: nm not found"
     exit 1
 fi
-files="estimation/sensors.c estimation/estimator.c estimation/frustum.c estimation/lsq.c
+files="estimation/sensors.c estimation/estimator.c estimation/frustum.c estimation/lsq.c core/cable.c core/random.c
        control/pid.c control/winch.c control/controller.c"
 status=0
 checked=0

@@ -9,6 +9,7 @@
 #include "cdpr/cable.h"
 #include "cdpr/estimator.h"
 #include "cdpr/model.h"
+#include "cdpr/scenario.h"
 #include "cdpr/sensors.h"
 
 #define NC_MAX 16
@@ -258,6 +259,7 @@ static void test_sign_above_below(void **state)
     cdpr_model *m = paper_like(20, 20, 4.0, 1.0, 1.0);
     cdpr_estimator_def d = cdpr_default_estimator_def();
     d.model = m;
+    d.sign_k = 2000.0; /* soft enough that sigma(alpha) at a 1 mm drop is far from +-1 */
     cdpr_estimator e;
     assert_int_equal(cdpr_estimator_init(&e, &d, NULL, 0), CDPR_OK);
     const double pz[] = {-0.02, 0.02, -0.001, 0.001};
@@ -277,6 +279,7 @@ static void test_sign_above_below(void **state)
         assert_near(o.dh, fabs(pz[i]) * sigma, 1e-9);
         assert_near(o.ez, -fabs(pz[i]) * sigma, 1e-9);
         assert_true(o.ez * pz[i] > 0.0); /* the sign is right */
+        if (fabs(pz[i]) < 0.005) assert_true(fabs(o.sigma) < 0.5); /* and smoothed near the fold */
     }
     /* the LSQ method takes the same sign */
     d.method = CDPR_EST_LSQ;
@@ -529,6 +532,45 @@ static void test_sensitivity(void **state)
     cdpr_model_destroy(m);
 }
 
+/* ---- the paper's robot (examples/paper.yaml, embedded) ---- */
+
+static void test_paper_robot(void **state)
+{
+    (void)state;
+    cdpr_scenario sc;
+    const char *yaml = cdpr_paper_scenario_yaml();
+    assert_int_equal(cdpr_scenario_load_string("paper", yaml, strlen(yaml), NULL, 0, &sc, NULL, NULL), CDPR_OK);
+    cdpr_model *m = NULL;
+    char err[256];
+    assert_int_equal(cdpr_model_create(&sc.robot, &m, err, sizeof err), CDPR_OK);
+    cdpr_estimator_def d = cdpr_default_estimator_def();
+    d.model = m;
+    cdpr_estimator e;
+    assert_int_equal(cdpr_estimator_init(&e, &d, err, sizeof err), CDPR_OK);
+    /* four lower cables on the 20 m square, distal anchors on a 0.4 m radius rim: eq. 8-10 apply */
+    assert_int_equal(e.method, CDPR_EST_FRUSTUM);
+    assert_int_equal(e.n_lower, 4);
+    assert_int_equal(e.n_upper, 4);
+    assert_near(e.fd, 20.0, 1e-12);
+    assert_near(e.fc, 20.0, 1e-12);
+    assert_near(e.fa, 0.8 / sqrt(2.0), 1e-12);
+    assert_near(e.fb, 0.8 / sqrt(2.0), 1e-12);
+    const cdpr_vec3 p[] = {{0, 0, -0.01}, {4.0, 2.0, -0.03}, {-3.0, 3.5, -0.004}};
+    for (int i = 0; i < 3; ++i) {
+        exact_case c;
+        cdpr_vec3 target = cdpr_v3(p[i].x, p[i].y, 4.0);
+        make_exact(m, target, cdpr_v3(0, 0, p[i].z), 1200.0, &c);
+        cdpr_est_output o;
+        cdpr_estimator_step(&e, &c.in, &o);
+        assert_near(o.h, -p[i].z, 1e-9);
+        assert_near(o.ez, -o.h * o.sigma, 1e-15);
+        assert_true(o.sigma > 0.99);
+        assert_true(o.valid);
+    }
+    cdpr_model_destroy(m);
+    cdpr_scenario_free(&sc);
+}
+
 /* ---- determinism and purity ---- */
 
 static void test_step_is_pure(void **state)
@@ -564,6 +606,7 @@ int main(void)
         cmocka_unit_test(test_validity_flags),
         cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_sensitivity),
+        cmocka_unit_test(test_paper_robot),
         cmocka_unit_test(test_step_is_pure),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -108,6 +108,8 @@ static void test_reproducible(void **state)
     int differ = 0;
     for (int k = 0; k < 200; ++k) {
         cdpr_sensor_readings ra, rb, rc;
+        memset(&ra, 0, sizeof ra); /* compare padding too */
+        memset(&rb, 0, sizeof rb);
         cdpr_sensors_step(&a, &tb.t, &ra);
         cdpr_sensors_step(&b, &tb.t, &rb);
         cdpr_sensors_step(&c, &tb.t, &rc);

@@ -80,11 +80,13 @@ typedef struct cdpr_estimator_def {
     int upper[CDPR_EST_MAX_UPPER]; /**< their model cable indices when n_upper > 0 */
     /** m/N, compliance[i][j]: displacement of lower cable i's proximal anchor toward its distal anchor per N
      *  of the measured tension of cable j (model indices; tower deflection, eq. 7). j = i: the cable's own
-     *  pull, typical 2e-7 for an anchor 4 m up the paper's 15 m tower; j = an upper cable on the same tower,
-     *  typical 1e-6 (its pull acts at the top). All 0 (default) = rigid towers. */
+     *  pull, a^3 / (3 EI) ~ 1.3e-7 for the anchor 4.25 m up the paper's 15 m tower (EI = 1.9e8 N m^2);
+     *  j = an upper cable on the same tower, a^2 (3 H - a) / (6 EI) times its horizontal direction cosine,
+     *  ~ 4.9e-7. All 0 (default) = rigid towers. */
     double compliance[CDPR_EST_MAX_CABLES][CDPR_EST_MAX_CABLES];
     cdpr_est_method method;  /**< default CDPR_EST_AUTO */
-    double sign_k;           /**< 1/rad, k of eq. 13; default 2000 (sigma = 0.995 at alpha = 3e-3 rad, a 1 cm drop) */
+    double sign_k;           /**< 1/rad, k of eq. 13; default 1e4: on the paper robot sigma = 0.90 at a 1 mm drop
+                                  (alpha = 2.9e-4 rad), 0.9997 at 3 mm; 4 levels of 0.01 deg noise give alpha noise 3.5e-4 rad */
     double sign_c;           /**< rad, c of eq. 13; default 0 */
     double tilt_max;         /**< rad, largest measured |roll|, |pitch| for a valid estimate; default 0.5 deg */
     double coplanar_tol;     /**< m, largest |W_i| (lower proximal height above target distal anchor); default 0.01 */
@@ -146,7 +148,7 @@ typedef struct cdpr_estimator {
     double w_spread;          /**< m, spread of a_z - b_z over the lower cables (0: exact mirror symmetry) */
 } cdpr_estimator;
 
-/** Defaults: AUTO, eq. 13 k = 2000 /rad and c = 0, tilt_max 0.5 deg, coplanar_tol 1 cm,
+/** Defaults: AUTO, eq. 13 k = 1e4 /rad and c = 0, tilt_max 0.5 deg, coplanar_tol 1 cm,
  *  inconsistency_max 5 cm, 30 iterations, rigid towers, all lower/upper cables of the model. */
 CDPR_API cdpr_estimator_def cdpr_default_estimator_def(void);
 

@@ -16,7 +16,7 @@ cdpr_estimator_def cdpr_default_estimator_def(void)
     cdpr_estimator_def d;
     memset(&d, 0, sizeof d);
     d.method = CDPR_EST_AUTO;
-    d.sign_k = 2000.0;
+    d.sign_k = 1e4;
     d.sign_c = 0.0;
     d.tilt_max = 0.5 * DEG;
     d.coplanar_tol = 0.01;
