@@ -122,6 +122,7 @@ int main(int argc, char **argv)
         double per = (now() - t0) / (double)N;
         if (per < best_rhs) best_rhs = per;
     }
+    fprintf(stderr, "tower iterations per evaluation at the benchmark state: %d\n", w->tower_iterations);
     printf("machine: see bench/results/README.md; best of %d repeats\n", repeats);
     printf("rhs_eval_us            %.3f   (8 cables, 4 flexible towers; target <= 0.3)  [checksum %.6g]\n", 1e6 * best_rhs, acc);
     printf("open_loop_rtf          %.0f   (%.1f s simulated in %.3f s, %ld steps, %ld rhs; target >= 5000)\n",

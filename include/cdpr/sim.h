@@ -24,9 +24,10 @@ extern "C" {
 
 /** Integration methods. */
 typedef enum cdpr_method {
-    CDPR_METHOD_DP45 = 0,   /**< explicit Dormand-Prince 5(4), MATLAB ode45's tableau (ARKODE ERKStep) */
-    CDPR_METHOD_DIRK = 1,   /**< implicit SDIRK (ARKODE ARKStep, dense Newton) for stiff settings */
-    CDPR_METHOD_BDF = 2     /**< variable-order BDF (CVODE) for stiff settings */
+    CDPR_METHOD_DP45 = 0,      /**< explicit Dormand-Prince 5(4), ode45's tableau, built-in lean implementation */
+    CDPR_METHOD_DIRK = 1,      /**< implicit SDIRK (ARKODE ARKStep, dense Newton) for stiff settings */
+    CDPR_METHOD_BDF = 2,       /**< variable-order BDF (CVODE) for stiff settings */
+    CDPR_METHOD_ARK_DP45 = 3   /**< the same Dormand-Prince 5(4) through ARKODE's ERKStep (the reference) */
 } cdpr_method;
 
 /** How the open-loop commanded rest lengths follow the target pose (docs/model.md). */
@@ -69,7 +70,7 @@ typedef struct cdpr_output_def {
 CDPR_API cdpr_sim_def cdpr_default_sim_def(void);
 /** Defaults of cdpr_output_def. */
 CDPR_API cdpr_output_def cdpr_default_output_def(void);
-/** Name of a method ("dp45", "dirk", "bdf"). */
+/** Name of a method ("dp45", "dirk", "bdf", "arkode-dp45"). */
 CDPR_API const char *cdpr_method_name(cdpr_method m);
 /** Parses a method name; 0 on success, -1 if unknown. */
 CDPR_API int cdpr_method_from_name(const char *name, cdpr_method *out);

@@ -2,6 +2,8 @@
  * one small interface. The only file of cdpr that includes SUNDIALS. */
 #include "sim/integrator.h"
 
+#include "sim/dopri.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,8 +30,10 @@ struct cdpr_integrator {
     SUNMatrix A;
     SUNLinearSolver LS;
     void *mem;
+    cdpr_dopri *dp; /* the built-in Dormand-Prince (method dp45) */
     cdpr_rhs_fn f;
     void *user;
+    char flag_name[64];
 };
 
 static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user_data)
@@ -109,7 +113,11 @@ cdpr_integrator *cdpr_integrator_create(const cdpr_integrator_opts *o, int n, do
     memcpy(N_VGetArrayPointer(it->y), y0, sizeof(double) * (size_t)n);
     int flag = -1;
     switch (o->method) {
-    case CDPR_METHOD_DP45: flag = setup_erk(it, o, t0); break;
+    case CDPR_METHOD_DP45:
+        it->dp = cdpr_dopri_create(n, t0, y0, o->rtol, o->atol, o->initial_step, o->max_step, f, user);
+        flag = it->dp ? 0 : -1;
+        break;
+    case CDPR_METHOD_ARK_DP45: flag = setup_erk(it, o, t0); break;
     case CDPR_METHOD_DIRK: flag = setup_dirk(it, o, t0); break;
     case CDPR_METHOD_BDF: flag = setup_bdf(it, o, t0); break;
     }
@@ -124,8 +132,9 @@ cdpr_integrator *cdpr_integrator_create(const cdpr_integrator_opts *o, int n, do
 void cdpr_integrator_destroy(cdpr_integrator *it)
 {
     if (!it) return;
+    cdpr_dopri_destroy(it->dp);
     if (it->mem) {
-        if (it->method == CDPR_METHOD_DP45) ERKStepFree(&it->mem);
+        if (it->method == CDPR_METHOD_ARK_DP45) ERKStepFree(&it->mem);
         else if (it->method == CDPR_METHOD_DIRK) ARKStepFree(&it->mem);
         else CVodeFree(&it->mem);
     }
@@ -140,8 +149,9 @@ static int evolve(cdpr_integrator *it, double tout, double *y, int stop)
 {
     realtype tret = 0;
     int flag;
+    if (it->dp) return stop ? cdpr_dopri_advance_to(it->dp, tout, y) : cdpr_dopri_interpolate_to(it->dp, tout, y);
     switch (it->method) {
-    case CDPR_METHOD_DP45:
+    case CDPR_METHOD_ARK_DP45:
         if (stop) ERKStepSetStopTime(it->mem, tout);
         flag = ERKStepEvolve(it->mem, tout, it->y, &tret, ARK_NORMAL);
         break;
@@ -165,9 +175,10 @@ int cdpr_integrator_interpolate_to(cdpr_integrator *it, double tout, double *y) 
 
 int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y)
 {
+    if (it->dp) return cdpr_dopri_reset(it->dp, t, y);
     memcpy(N_VGetArrayPointer(it->y), y, sizeof(double) * (size_t)it->n);
     switch (it->method) {
-    case CDPR_METHOD_DP45: return ERKStepReset(it->mem, t, it->y);
+    case CDPR_METHOD_ARK_DP45: return ERKStepReset(it->mem, t, it->y);
     case CDPR_METHOD_DIRK: return ARKStepReset(it->mem, t, it->y);
     default: return CVodeReInit(it->mem, t, it->y);
     }
@@ -176,8 +187,12 @@ int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y)
 void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_evals, long *error_test_fails)
 {
     long s = 0, nf = 0, nfi = 0, etf = 0;
+    if (it->dp) {
+        cdpr_dopri_stats(it->dp, steps, rhs_evals, error_test_fails);
+        return;
+    }
     switch (it->method) {
-    case CDPR_METHOD_DP45:
+    case CDPR_METHOD_ARK_DP45:
         ERKStepGetNumSteps(it->mem, &s);
         ERKStepGetNumRhsEvals(it->mem, &nf);
         ERKStepGetNumErrTestFails(it->mem, &etf);
@@ -201,6 +216,13 @@ void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_eva
 
 const char *cdpr_integrator_flag_name(const cdpr_integrator *it, int flag)
 {
-    if (it->method == CDPR_METHOD_BDF) return CVodeGetReturnFlagName(flag);
-    return ARKStepGetReturnFlagName(flag);
+    /* SUNDIALS returns names in memory the caller frees; keep a copy in the integrator */
+    char *name = NULL;
+    if (it->dp) return "step size too small or right-hand side failing";
+    if (it->method == CDPR_METHOD_BDF) name = CVodeGetReturnFlagName(flag);
+    else name = ARKStepGetReturnFlagName(flag);
+    cdpr_integrator *mut = (cdpr_integrator *)it;
+    snprintf(mut->flag_name, sizeof mut->flag_name, "%s", name ? name : "unknown flag");
+    free(name);
+    return mut->flag_name;
 }

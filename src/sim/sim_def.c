@@ -27,17 +27,17 @@ cdpr_output_def cdpr_default_output_def(void)
     return o;
 }
 
-static const char *const method_names[] = {"dp45", "dirk", "bdf"};
+static const char *const method_names[] = {"dp45", "dirk", "bdf", "arkode-dp45"};
 static const char *const rest_names[] = {"rigid", "pretension"};
 
 const char *cdpr_method_name(cdpr_method m)
 {
-    return (m >= 0 && m <= CDPR_METHOD_BDF) ? method_names[m] : "?";
+    return (m >= 0 && m <= CDPR_METHOD_ARK_DP45) ? method_names[m] : "?";
 }
 
 int cdpr_method_from_name(const char *name, cdpr_method *out)
 {
-    for (int i = 0; i <= CDPR_METHOD_BDF; ++i)
+    for (int i = 0; i <= CDPR_METHOD_ARK_DP45; ++i)
         if (strcmp(name, method_names[i]) == 0) { *out = (cdpr_method)i; return 0; }
     return -1;
 }

@@ -1,0 +1,20 @@
+/* dopri.h — built-in Dormand-Prince 5(4) integrator (private; see dopri.c). */
+#ifndef CDPR_DOPRI_H
+#define CDPR_DOPRI_H
+
+#include "sim/integrator.h"
+
+typedef struct cdpr_dopri cdpr_dopri;
+
+cdpr_dopri *cdpr_dopri_create(int n, double t0, const double *y0, double rtol, double atol, double h0, double hmax,
+                              cdpr_rhs_fn f, void *user);
+void cdpr_dopri_destroy(cdpr_dopri *d);
+/* Steps exactly to tout (never beyond); 0 or -1 on failure. */
+int cdpr_dopri_advance_to(cdpr_dopri *d, double tout, double *y);
+/* Steps past tout as the error control likes and interpolates y(tout); 0 or -1. */
+int cdpr_dopri_interpolate_to(cdpr_dopri *d, double tout, double *y);
+/* Restarts at (t, y) after an input change; keeps the step size. */
+int cdpr_dopri_reset(cdpr_dopri *d, double t, const double *y);
+void cdpr_dopri_stats(const cdpr_dopri *d, long *steps, long *rhs, long *rejected);
+
+#endif
