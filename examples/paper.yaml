@@ -123,7 +123,7 @@ simulation:
   pretension:
     upper: 2000             # reference only: the upper cables settle at ~1.4 kN, what the weight needs
     lower: 2000             # bending towers take ~800 N of it back; ~1.2 kN remain, taut with margin
-    other: 1000             # same as lower
+    other: 1000             # no cable of role other in this robot; the default
   rest_table_rate: 50       # the rest lengths change slowly (0.15 m/s): 50 Hz interpolated table is ample
 
 output:

@@ -82,6 +82,8 @@ struct schema_field {
     const char *doc;      /**< one sentence */
     const void *aux;      /**< schema_enum (ST_ENUM), schema_table (ST_MAP), schema_custom (ST_CUSTOM) */
     int (*write_if)(const void *base); /**< written only if this returns nonzero (NULL: always) */
+    const char *type_doc;    /**< reference: type shown instead of the generic one (NULL: generic) */
+    const char *default_doc; /**< reference: default shown instead of the printed value (NULL: the value) */
 };
 
 /** The keys of one mapping. */

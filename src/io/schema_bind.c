@@ -102,7 +102,8 @@ int io_get_double(io_binder *b, const ynode *n, const char *path, double *out)
         io_error(b, n, path, "'%s' is not allowed: values must be finite numbers", s);
         return -1;
     }
-    if (strchr(s, 'x') || strchr(s, 'X')) {
+    const char *digits = (*s == '+' || *s == '-') ? s + 1 : s;
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
         io_error(b, n, path, "'%s': hexadecimal numbers are not allowed, write a decimal number", s);
         return -1;
     }

@@ -91,13 +91,15 @@ static const schema_field tower_fields[] = {
      .doc = "free length L of the cantilever (eq. 7)"},
     {.key = "E", .type = ST_DOUBLE, .offset = offsetof(cdpr_tower_def, E), .unit = "Pa", .doc = "Young's modulus of the tower"},
     {.key = "I", .type = ST_DOUBLE, .offset = offsetof(cdpr_tower_def, I), .unit = "m^4", .write_if = tower_not_rigid,
-     .doc = "second moment of area I_A (eq. 7); one of I, outer_diameter + wall, rigid"},
+     .default_doc = "one of I, outer_diameter + wall, rigid",
+     .doc = "second moment of area I_A (eq. 7)"},
     {.key = "outer_diameter", .type = ST_DOUBLE, .offset = offsetof(cdpr_tower_def, outer_diameter), .flags = SF_NOWRITE,
-     .unit = "m", .doc = "circular tube: outer diameter (I is computed from the tube)"},
+     .unit = "m", .default_doc = "one of I, outer_diameter + wall, rigid",
+     .doc = "circular tube: outer diameter (I = pi/64 (D^4 - d^4) is computed from the tube)"},
     {.key = "wall", .type = ST_DOUBLE, .offset = offsetof(cdpr_tower_def, wall), .flags = SF_NOWRITE, .unit = "m",
-     .doc = "circular tube: wall thickness"},
+     .default_doc = "with outer_diameter", .doc = "circular tube: wall thickness"},
     {.key = "rigid", .type = ST_BOOL, .offset = offsetof(cdpr_tower_def, rigid), .write_if = tower_rigid,
-     .doc = "true: the tower does not bend (reference case)"},
+     .default_doc = "false", .doc = "true: the tower does not bend (reference case)"},
 };
 static const schema_table tower_table = {tower_fields, 7, tower_after, NULL};
 
@@ -321,7 +323,7 @@ static void bind_diameter(io_binder *b, const ynode *node, const char *path, voi
     io_mark_at(b, p, node);
 }
 
-static const schema_custom diameter_custom = {.type_doc = "number", .bind = bind_diameter, .default_doc = "0.012"};
+static const schema_custom diameter_custom = {.type_doc = "number", .bind = bind_diameter, .default_doc = "(area's default)"};
 
 static void both_diameter_area(io_binder *b, const ynode *map, const char *path)
 {
@@ -341,7 +343,7 @@ static void both_diameter_area(io_binder *b, const ynode *map, const char *path)
     {.key = "diameter", .type = ST_CUSTOM, .offset = offsetof(cdpr_cable_def, area), .flags = SF_NOWRITE, .unit = "m",   \
      .doc = "rope diameter: sets area = pi d^2 / 4", .aux = &diameter_custom},                                           \
     {.key = "area", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, area), .unit = "m^2",                          \
-     .doc = "cross-section S (eq. 4); one of diameter, area"},                                                           \
+     .doc = "cross-section S (eq. 4); give diameter or area"},                                                           \
     {.key = "activation_a", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, act_a), .unit = "1",                   \
      .doc = "activation offset a of eq. 3"},                                                                             \
     {.key = "activation_b", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, act_b), .unit = "1/m",                 \
@@ -473,9 +475,9 @@ static const schema_field cable_fields[] = {
     {.key = "tower", .type = ST_CUSTOM, .offset = offsetof(cdpr_cable_def, tower), .unit = "", .write_if = on_tower,
      .doc = "tower holding the proximal anchor, 1 = the first tower listed", .aux = &tower_index_custom},
     {.key = "height", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, height), .unit = "m", .write_if = on_tower,
-     .doc = "height of the proximal anchor above the tower's base"},
+     .default_doc = "required with tower", .doc = "height of the proximal anchor above the tower's base"},
     {.key = "point", .type = ST_VEC, .offset = offsetof(cdpr_cable_def, point), .n = 3, .unit = "m", .write_if = on_point,
-     .doc = "fixed proximal anchor a_i in the world frame (instead of tower + height)"},
+     .default_doc = "one of tower, point", .doc = "fixed proximal anchor a_i in the world frame (instead of tower + height)"},
     {.key = "distal", .type = ST_VEC, .offset = offsetof(cdpr_cable_def, distal), .n = 3, .flags = SF_REQUIRED, .unit = "m",
      .doc = "distal anchor b_i in the platform frame (eq. 1)"},
     CABLE_PROPERTY_FIELDS,

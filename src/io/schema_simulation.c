@@ -34,8 +34,9 @@ static int initial_state_given(const void *base) { return ((const cdpr_sim_def *
 
 static const schema_field initial_state_fields[] = {
     {.key = "pose", .type = ST_VEC, .offset = offsetof(cdpr_sim_def, initial_pose), .n = 6, .flags = SF_REQUIRED,
-     .unit = "m, rad", .doc = "[x, y, z, roll, pitch, yaw] of the platform origin"},
+     .unit = "m, rad", .type_doc = "[x, y, z, roll, pitch, yaw]", .doc = "[x, y, z, roll, pitch, yaw] of the platform origin"},
     {.key = "twist", .type = ST_VEC, .offset = offsetof(cdpr_sim_def, initial_twist), .n = 6, .unit = "m/s, rad/s",
+     .type_doc = "[vx, vy, vz, wx, wy, wz]",
      .doc = "[vx, vy, vz] (world) and [wx, wy, wz] (platform frame)"},
 };
 static const schema_table initial_state_table = {initial_state_fields, 2, initial_state_after, initial_state_given};

@@ -64,6 +64,7 @@ static const schema_field trajectory_fields[] = {
     {.key = "center", .type = ST_VEC, .offset = offsetof(cdpr_trajectory_def, center), .n = 3, .unit = "m",
      .doc = "hold point; centre of the ellipse and the lemniscate"},
     {.key = "orientation", .type = ST_VEC, .offset = offsetof(cdpr_trajectory_def, rpy), .n = 3, .unit = "rad",
+     .type_doc = "[roll, pitch, yaw]",
      .doc = "constant target [roll, pitch, yaw] (Tait-Bryan z-y'-x''); III.C needs zero"},
     {.key = "radius_x", .type = ST_DOUBLE, .offset = offsetof(cdpr_trajectory_def, radius_x), .unit = "m",
      .doc = "semi-axis (ellipse) or half-width (lemniscate) along x"},

@@ -107,6 +107,10 @@ cdpr_status cdpr_scenario_write_yaml(const cdpr_scenario *sc, FILE *out)
 
 static void type_text(const schema_field *f, char *out, size_t size)
 {
+    if (f->type_doc) {
+        snprintf(out, size, "%s", f->type_doc);
+        return;
+    }
     switch (f->type) {
     case ST_DOUBLE: snprintf(out, size, "number"); break;
     case ST_INT: snprintf(out, size, "integer"); break;
@@ -135,6 +139,10 @@ static void default_text(const schema_field *f, const void *base, char *out, siz
     double dv;
     if (f->flags & SF_REQUIRED) {
         snprintf(out, size, "required");
+        return;
+    }
+    if (f->default_doc) {
+        snprintf(out, size, "%s", f->default_doc);
         return;
     }
     if (!base) {
@@ -172,7 +180,7 @@ static void reference_rows(FILE *out, const char *prefix, const schema_table *t,
         io_path_key(key, prefix, f->key);
         type_text(f, type, sizeof type);
         default_text(f, base, def, sizeof def);
-        fprintf(out, "| `%s` | %s | %s | %s | %s |\n", key, type, f->unit[0] ? f->unit : " ", def, f->doc);
+        fprintf(out, "| `%s` | %s | %s | %s | %s |\n", key, type, f->unit && f->unit[0] ? f->unit : " ", def, f->doc);
         if (f->type == ST_MAP) reference_rows(out, key, f->aux, base ? (const char *)base + f->offset : NULL);
         if (f->type == ST_CUSTOM) {
             const schema_custom *c = f->aux;
