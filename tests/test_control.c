@@ -340,7 +340,7 @@ static void test_closed_loop(void **state)
     /* start at rest at the uncontrolled equilibrium */
     double z = Fd / (4.0 * k), phi = dy * Fd / (4.0 * k * 0.25), th = -dx * Fd / (4.0 * k * 0.25);
     double vz = 0, wphi = 0, wth = 0, delta[4] = {0};
-    double dz[4], ez0 = z, dzb0 = 0.0, zmax = 0.0;
+    double dz[4], ez0 = z, dzb0 = 0.0, zmax = 0.0, z2 = 0.0;
     const int sub = 10;
     const double h = 1e-3 / sub;
     for (int step = 0; step < 30000; ++step) {
@@ -368,9 +368,12 @@ static void test_closed_loop(void **state)
             th += h * wth;
         }
         zmax = fmax(zmax, fabs(z));
+        if (step == 1999) z2 = z;
     }
     assert_true(fabs(ez0) > 1.9e-3 && dzb0 > 5e-4); /* there was something to compensate */
-    assert_true(zmax < 3e-3);                        /* no overshoot worth the name, no divergence */
+    assert_true(zmax <= fabs(ez0) * (1.0 + 1e-9)); /* monotone: never worse than at the start */
+    /* integral-dominant: |z| decays like exp(-G0 ki t) = exp(-0.5 t), G0 = 1 here */
+    assert_true(z2 / ez0 > 0.30 && z2 / ez0 < 0.45);
     assert_true(fabs(z) < 1e-7);
     double rpy[3] = {phi, th, 0.0};
     for (int i = 0; i < 4; ++i) assert_true(fabs(cdpr_distal_height_error(rpy, cdpr_v3(bx[i], by[i], 0.25))) < 1e-7);
