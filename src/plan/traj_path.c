@@ -75,14 +75,14 @@ static const double GL_W[4] = {0.36268378337836198297, 0.31370664587788728734, 0
 
 /* ---- the closed curves ---- */
 
-/* f = N / D with its first two derivatives (quotient rule). */
-static void quotient(double N, double N1, double N2, double D, double D1, double D2, double out[3])
+/* f = N / D with its first two derivatives (quotient rule); iD = 1 / D. */
+static void quotient(double N, double N1, double N2, double iD, double D1, double D2, double out[3])
 {
-    double f = N / D;
-    double f1 = (N1 - f * D1) / D;
+    double f = N * iD;
+    double f1 = (N1 - f * D1) * iD;
     out[0] = f;
     out[1] = f1;
-    out[2] = (N2 - 2.0 * f1 * D1 - f * D2) / D;
+    out[2] = (N2 - 2.0 * f1 * D1 - f * D2) * iD;
 }
 
 /* Planar curve relative to the centre: c(u), c'(u), c''(u).
@@ -99,10 +99,10 @@ static void curve_at(const traj_closed *c, double u, double p[2], double d1[2], 
         d2[0] = -c->ax * cs, d2[1] = -c->ay * sn;
         return;
     }
-    double D = 1.0 + cs * cs, D1 = -2.0 * cs * sn, D2 = -2.0 * (cs * cs - sn * sn);
+    double iD = 1.0 / (1.0 + cs * cs), D1 = -2.0 * cs * sn, D2 = -2.0 * (cs * cs - sn * sn);
     double fx[3], fy[3];
-    quotient(sn, cs, -sn, D, D1, D2, fx);
-    quotient(sn * cs, cs * cs - sn * sn, -4.0 * sn * cs, D, D1, D2, fy);
+    quotient(sn, cs, -sn, iD, D1, D2, fx);
+    quotient(sn * cs, cs * cs - sn * sn, -4.0 * sn * cs, iD, D1, D2, fy);
     p[0] = c->ax * fx[0], p[1] = c->ay * fy[0];
     d1[0] = c->ax * fx[1], d1[1] = c->ay * fy[1];
     d2[0] = c->ax * fx[2], d2[1] = c->ay * fy[2];
@@ -112,7 +112,7 @@ static double curve_speed(const traj_closed *c, double u)
 {
     double p[2], d1[2], d2[2];
     curve_at(c, u, p, d1, d2);
-    return hypot(d1[0], d1[1]);
+    return sqrt(d1[0] * d1[0] + d1[1] * d1[1]);
 }
 
 static double gl8_speed(const traj_closed *c, double a, double b)
@@ -122,12 +122,15 @@ static double gl8_speed(const traj_closed *c, double a, double b)
     return r * sum;
 }
 
-/* Adaptive Gauss-Legendre: halves until two estimates agree to rounding level. */
+/* Adaptive Gauss-Legendre: halves until two estimates agree to rounding level, relative to the
+ * piece or, where the speed nearly vanishes, to the curve's size (1e-15 m per rad of u), so that
+ * rounding noise at a slow point cannot drive the halving to its depth limit. */
 static double arc_adapt(const traj_closed *c, double a, double b, double whole, int depth)
 {
     double m = 0.5 * (a + b);
     double left = gl8_speed(c, a, m), right = gl8_speed(c, m, b), both = left + right;
-    if (depth >= 20 || fabs(both - whole) <= 4e-15 * fabs(both)) return both;
+    double tol = 4e-15 * fabs(both) + 1e-15 * fmax(c->ax, c->ay) * (b - a);
+    if (depth >= 20 || fabs(both - whole) <= tol) return both;
     return arc_adapt(c, a, m, left, depth + 1) + arc_adapt(c, m, b, right, depth + 1);
 }
 
@@ -161,7 +164,9 @@ double traj_closed_lap_length(const cdpr_trajectory_def *def)
 /* ---- the u(sigma) table of one lap ---- */
 
 typedef struct node {
-    double u, sig, du, ddu, speed;
+    double u, du, ddu, speed; /* rad, rad/m, rad/m^2, m/rad */
+    double h;                 /* m, arc length from the previous node (computed directly, not by
+                               * differencing cumulative sums, so short intervals keep their precision) */
 } node;
 
 typedef struct node_buf {
@@ -169,12 +174,15 @@ typedef struct node_buf {
     size_t n, cap;
 } node_buf;
 
-static node make_node(const traj_closed *c, double u, double sig)
+/* Most intervals per lap: a safety net for extreme shapes (the refinement stops there). */
+#define TRAJ_MAX_INTERVALS ((size_t)1 << 18)
+
+static node make_node(const traj_closed *c, double u, double h)
 {
     double p[2], d1[2], d2[2];
     curve_at(c, u, p, d1, d2);
-    double sp = hypot(d1[0], d1[1]);
-    node n = {u, sig, 1.0 / sp, -(d1[0] * d2[0] + d1[1] * d2[1]) / (sp * sp * sp * sp), sp};
+    double sp = sqrt(d1[0] * d1[0] + d1[1] * d1[1]);
+    node n = {u, 1.0 / sp, -(d1[0] * d2[0] + d1[1] * d2[1]) / (sp * sp * sp * sp), sp, h};
     return n;
 }
 
@@ -190,21 +198,23 @@ static int push_node(node_buf *b, node n)
     return 1;
 }
 
+/* The quintic of u over [a, b] in t = (sigma - sigma_a) / h, h = b->h. */
 static void node_poly(const node *a, const node *b, double c[6])
 {
-    quintic(a->u, a->du, a->ddu, b->u - a->u, b->du, b->ddu, b->sig - a->sig, c);
+    quintic(a->u, a->du, a->ddu, b->u - a->u, b->du, b->ddu, b->h, c);
 }
 
-/* Does the quintic through a and b reproduce u and du/dsigma at three interior points? */
+/* Does the quintic through a and b reproduce u (to tol_pos in position) and du/dsigma (to 1e-10
+ * relative) at three interior points? */
 static int hermite_ok(const traj_closed *c, const node *a, const node *b, double tol_pos)
 {
-    double co[6], h = b->sig - a->sig;
+    double co[6];
     node_poly(a, b, co);
     for (int q = 1; q <= 3; ++q) {
         double u = a->u + 0.25 * q * (b->u - a->u);
-        node m = make_node(c, u, a->sig + arc_length(c, a->u, u));
-        double t = (m.sig - a->sig) / h;
-        double ui = horner5(co, t), dui = horner5_dt(co, t) / h;
+        node m = make_node(c, u, arc_length(c, a->u, u));
+        double t = m.h / b->h;
+        double ui = horner5(co, t), dui = horner5_dt(co, t) / b->h;
         if (fabs(ui - u) * m.speed > tol_pos || fabs(dui * m.speed - 1.0) > 1e-10) return 0;
     }
     return 1;
@@ -213,12 +223,25 @@ static int hermite_ok(const traj_closed *c, const node *a, const node *b, double
 /* Appends the nodes after a up to b, bisecting [a, b] in u where the quintic is not good enough. */
 static int refine(const traj_closed *c, node a, node b, int depth, double tol_pos, node_buf *out)
 {
-    if (depth < 24 && !hermite_ok(c, &a, &b, tol_pos)) {
+    if (depth < 30 && out->n < TRAJ_MAX_INTERVALS && !hermite_ok(c, &a, &b, tol_pos)) {
         double um = 0.5 * (a.u + b.u);
-        node m = make_node(c, um, a.sig + arc_length(c, a.u, um));
+        node m = make_node(c, um, arc_length(c, a.u, um));
+        b.h = arc_length(c, um, b.u);
         return refine(c, a, m, depth + 1, tol_pos, out) && refine(c, m, b, depth + 1, tol_pos, out);
     }
     return push_node(out, b);
+}
+
+/* Bucket index over sigma: interval lookups start from the bucket's first interval. */
+static cdpr_status build_buckets(traj_closed *c)
+{
+    c->n_bucket = c->n_iv;
+    c->bucket_inv_w = (double)c->n_bucket / c->lap_len;
+    c->bucket = malloc((c->n_bucket + 1) * sizeof *c->bucket);
+    if (!c->bucket) return CDPR_ERR_NOMEM;
+    for (size_t j = 0; j <= c->n_bucket; ++j)
+        c->bucket[j] = (unsigned)find_interval(c->knot, c->n_iv, c->lap_len * (double)j / (double)c->n_bucket);
+    return CDPR_OK;
 }
 
 static cdpr_status build_lap_table(traj_closed *c)
@@ -230,7 +253,7 @@ static cdpr_status build_lap_table(traj_closed *c)
     int ok = push_node(&buf, a);
     for (int i = 0; ok && i < N0; ++i) {
         double ub = c->u0 + TWO_PI * (i + 1) / N0;
-        node b = make_node(c, ub, a.sig + arc_length(c, a.u, ub));
+        node b = make_node(c, ub, arc_length(c, a.u, ub));
         ok = refine(c, a, b, 0, 1e-12 * scale, &buf);
         a = b;
     }
@@ -245,16 +268,19 @@ static cdpr_status build_lap_table(traj_closed *c)
         free(buf.v);
         return CDPR_ERR_NOMEM;
     }
-    for (size_t i = 0; i < buf.n; ++i) c->knot[i] = buf.v[i].sig;
+    double sig = 0.0;
+    c->knot[0] = 0.0;
     for (size_t i = 0; i < c->n_iv; ++i) {
         double *k = c->coef + 8 * i;
-        k[0] = buf.v[i].sig;
-        k[1] = 1.0 / (buf.v[i + 1].sig - buf.v[i].sig);
+        k[0] = sig;
+        k[1] = 1.0 / buf.v[i + 1].h;
         node_poly(&buf.v[i], &buf.v[i + 1], k + 2);
+        sig += buf.v[i + 1].h;
+        c->knot[i + 1] = sig;
     }
-    c->lap_len = buf.v[buf.n - 1].sig;
+    c->lap_len = sig;
     free(buf.v);
-    return CDPR_OK;
+    return build_buckets(c);
 }
 
 /* ---- the vertical sine ---- */
@@ -335,7 +361,9 @@ void traj_closed_free(traj_closed *c)
     free(c->knot);
     free(c->coef);
     free(c->z_coef);
+    free(c->bucket);
     c->knot = c->coef = c->z_coef = NULL;
+    c->bucket = NULL;
 }
 
 /* Horizontal point at horizontal arc length sig: offset from the centre, unit tangent, curvature. */
@@ -344,14 +372,21 @@ static void planar_eval(const traj_closed *c, double sig, double p[2], double T[
     int lap = (int)(sig / c->lap_len);
     if (lap > c->laps - 1) lap = c->laps - 1;
     if (lap < 0) lap = 0;
-    double sl = sig - lap * c->lap_len;
-    const double *k = c->coef + 8 * find_interval(c->knot, c->n_iv, sl);
+    double sl = sig - lap * c->lap_len, x = sl * c->bucket_inv_w;
+    size_t j = x > 0.0 ? (size_t)x : 0;
+    if (j >= c->n_bucket) j = c->n_bucket - 1;
+    /* the interval lies between those holding the bucket's ends; one more each side absorbs the
+     * rounding of j */
+    size_t lo = c->bucket[j], hi = c->bucket[j + 1] + 1;
+    lo = lo > 0 ? lo - 1 : 0;
+    hi = hi < c->n_iv ? hi : c->n_iv - 1;
+    const double *k = c->coef + 8 * (lo + find_interval(c->knot + lo, hi - lo + 1, sl));
     double u = horner5(k + 2, (sl - k[0]) * k[1]) + TWO_PI * lap;
     double d1[2], d2[2];
     curve_at(c, u, p, d1, d2);
-    double sp = hypot(d1[0], d1[1]);
-    T[0] = d1[0] / sp, T[1] = d1[1] / sp;
-    double along = d2[0] * T[0] + d2[1] * T[1], inv2 = 1.0 / (sp * sp);
+    double inv = 1.0 / sqrt(d1[0] * d1[0] + d1[1] * d1[1]);
+    T[0] = d1[0] * inv, T[1] = d1[1] * inv;
+    double along = d2[0] * T[0] + d2[1] * T[1], inv2 = inv * inv;
     K[0] = (d2[0] - along * T[0]) * inv2;
     K[1] = (d2[1] - along * T[1]) * inv2;
 }

@@ -32,7 +32,10 @@ typedef struct traj_closed {
     double length;         /**< m, 3D length of the path */
     size_t n_iv;           /**< intervals of the u(sigma) table (one lap) */
     double *knot;          /**< n_iv + 1 horizontal arc lengths, m */
-    double *coef;          /**< 6 n_iv quintic coefficients of u in the local variable t in [0, 1] */
+    double *coef;          /**< per interval: sigma start, 1/length, 6 quintic coefficients of u in t in [0, 1] */
+    size_t n_bucket;       /**< uniform buckets over [0, lap_len] */
+    double bucket_inv_w;   /**< 1/m, n_bucket / lap_len */
+    unsigned *bucket;      /**< n_bucket + 1 intervals holding the bucket boundaries */
     int has_z;             /**< vertical sine present */
     double z_amp;          /**< m, its amplitude */
     double z_omega;        /**< rad/m, 2 pi / length */
