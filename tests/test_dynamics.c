@@ -195,20 +195,20 @@ static void test_vertical_vibration(void **state)
     cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
     cdpr_pose pose = {cdpr_v3(0, 0, z_eq + 5e-5), {0, 0, 0}};
     cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
-    const double h = 1e-5, Td = 2.0 * TEST_PI / wd;
+    const double h = 2e-5, Td = 2.0 * TEST_PI / wd; /* ~1800 steps per period */
     int n_steps = (int)(10.0 * Td / h);
     double cross[32], peaks[32];
     int nc = 0, np = 0;
-    double x_prev = y[2] - z_eq, v_prev = y[9], best = fabs(x_prev);
+    double x_prev = y[2] - z_eq, v_prev = y[9];
     for (int s = 1; s <= n_steps; ++s) {
         rk4_step(m, w, &in, y, h);
         double x = y[2] - z_eq, v = y[9];
-        if (fabs(x) > best) best = fabs(x);
+        /* zero crossing of x: linear interpolation (x'' ~ 0 there) */
         if ((x_prev < 0.0) != (x < 0.0) && nc < 32) cross[nc++] = h * (s - 1 + x_prev / (x_prev - x));
-        /* a peak ends when the velocity changes sign: keep the largest |x| sampled in that half period */
-        if ((v_prev < 0.0) != (v < 0.0) && s > 1) {
-            if (np < 32) peaks[np++] = best;
-            best = 0.0;
+        /* extremum where v changes sign: with a = (v - v_prev) / h, x* = x_prev - v_prev^2 / (2 a) */
+        if ((v_prev < 0.0) != (v < 0.0) && s > 1 && np < 32) {
+            double a = (v - v_prev) / h;
+            peaks[np++] = fabs(x_prev - v_prev * v_prev / (2.0 * a));
         }
         x_prev = x;
         v_prev = v;
@@ -258,8 +258,8 @@ static void test_damper_spin_up(void **state)
      * w_z = (H - J_d th') / (J + J_d), W_d = (H + J th') / (J + J_d) */
     double H0 = J * w0, Jr = J * Jd / (J + Jd), wn = sqrt(cd / Jr), zeta = bd / (2.0 * sqrt(cd * Jr));
     double wd = wn * sqrt(1.0 - zeta * zeta), common = H0 / (J + Jd);
-    const double h = 2e-3;
-    const int n_steps = 100000; /* 200 s: exp(-zeta wn 200) = 2e-8 */
+    const double h = 4e-3;      /* the stiff vertical cable mode (86 rad/s) is at rest; h w = 0.34 keeps RK4 stable */
+    const int n_steps = 50000;  /* 200 s: exp(-zeta wn 200) = 2e-8 */
     double worst_H = 0.0, worst_th = 0.0, worst_rate = 0.0;
     for (int s = 1; s <= n_steps; ++s) {
         rk4_step(m, w, &in, y, h);

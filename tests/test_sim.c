@@ -22,6 +22,10 @@ typedef struct fixture {
     cdpr_model *model;
     cdpr_trajectory *traj;
     cdpr_pose eq; /* the static equilibrium the default start finds */
+    /* the run with continuous inputs, made once and shared by the tests */
+    double *rows, y_end[CDPR_NY], l0_end[8];
+    long n_rows;
+    int n_cols, rest_cols[8];
 } fixture;
 
 static void print_issue(void *user, const char *path, const char *message)
@@ -71,6 +75,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     fixture *f = *state;
+    free(f->rows);
     cdpr_trajectory_destroy(f->traj);
     cdpr_model_destroy(f->model);
     free(f);
@@ -124,14 +129,19 @@ static double *run(const fixture *f, int sampled, long *n_rows, int *n_cols, dou
     return rows;
 }
 
+/* The shared continuous-input run. */
+static void continuous_run(fixture *f)
+{
+    if (!f->rows) f->rows = run(f, 0, &f->n_rows, &f->n_cols, f->y_end, f->l0_end, f->rest_cols);
+}
+
 static void test_hold_comes_to_rest_in_equilibrium(void **state)
 {
     fixture *f = *state;
     const cdpr_model *m = f->model;
-    long nr;
-    int nc;
-    double y[CDPR_NY], l0[8];
-    double *rows = run(f, 0, &nr, &nc, y, l0, NULL);
+    continuous_run(f);
+    int nc = f->n_cols;
+    const double *rows = f->rows, *y = f->y_end, *l0 = f->l0_end;
     /* it did move: the first second swings by about the initial displacement */
     double swing = 0.0;
     for (long k = 0; k < 100; ++k) swing = fmax(swing, fabs(rows[k * nc + 3] - f->eq.p.z));
@@ -158,32 +168,31 @@ static void test_hold_comes_to_rest_in_equilibrium(void **state)
     assert_true(da < 1e-6);
     assert_true(v < 1e-6 && om < 1e-6);
     cdpr_plant_work_destroy(w);
-    free(rows);
 }
 
 static void test_same_run_twice_identical(void **state)
 {
     fixture *f = *state;
-    long n1, n2;
-    int c1, c2;
-    double y1[CDPR_NY], y2[CDPR_NY], l1[8], l2[8];
-    double *a = run(f, 1, &n1, &c1, y1, l1, NULL);
-    double *b = run(f, 1, &n2, &c2, y2, l2, NULL);
-    assert_int_equal(n1, n2);
-    assert_int_equal(c1, c2);
-    assert_int_equal(memcmp(a, b, sizeof(double) * (size_t)(n1 * c1)), 0);
-    assert_int_equal(memcmp(y1, y2, sizeof y1), 0);
-    free(a);
+    continuous_run(f);
+    long n2;
+    int c2;
+    double y2[CDPR_NY], l2[8];
+    double *b = run(f, 0, &n2, &c2, y2, l2, NULL);
+    int same = n2 == f->n_rows && c2 == f->n_cols &&
+               memcmp(f->rows, b, sizeof(double) * (size_t)(n2 * c2)) == 0 && memcmp(f->y_end, y2, sizeof y2) == 0;
     free(b);
+    assert_true(same);
 }
 
 static void test_sampled_inputs_change_nothing_on_hold(void **state)
 {
     fixture *f = *state;
-    long n1, n2;
-    int c1, c2, rc[8];
-    double y1[CDPR_NY], y2[CDPR_NY], l1[8], l2[8];
-    double *a = run(f, 0, &n1, &c1, y1, l1, rc);
+    continuous_run(f);
+    long n1 = f->n_rows, n2;
+    int c1 = f->n_cols, c2;
+    const int *rc = f->rest_cols;
+    const double *a = f->rows, *y1 = f->y_end, *l1 = f->l0_end;
+    double y2[CDPR_NY], l2[8];
     double *b = run(f, 1, &n2, &c2, y2, l2, NULL);
     assert_int_equal(n1, n2);
     assert_int_equal(c1, c2);
@@ -192,7 +201,7 @@ static void test_sampled_inputs_change_nothing_on_hold(void **state)
     for (long k = 0; k < n1; ++k)
         for (int i = 0; i < 8; ++i) same_inputs = same_inputs && a[k * c1 + rc[i]] == b[k * c1 + rc[i]];
     assert_true(same_inputs);
-    assert_int_equal(memcmp(l1, l2, sizeof l1), 0);
+    assert_int_equal(memcmp(l1, l2, sizeof l2), 0);
     /* the motion: the two runs step differently (sampled stops at every 1 ms sample), so they agree
      * to the integration accuracy (rtol 1e-8), far below the 1 mm swing */
     double dpos = 0.0, dang = 0.0;
@@ -210,9 +219,8 @@ static void test_sampled_inputs_change_nothing_on_hold(void **state)
     assert_true(dpos < 1e-8);
     assert_true(dang < 1e-8);
     assert_true(dend < 1e-9);
-    assert_true(vmax < 1e-8);
-    free(a);
     free(b);
+    assert_true(vmax < 1e-8);
 }
 
 /* On a hold the commanded rest lengths are one constant: the table must give exactly the same
@@ -247,11 +255,11 @@ static void test_hold_inputs_are_constant(void **state)
     print_message("hold: commanded rest lengths differ from t = 0 at %d of 2001 instants (by up to %.2g m), rate up to "
                   "%.2g m/s; sampled run: %ld restarts in %ld samples\n", differing, worst, worst_rate, st.resets,
                   st.samples);
+    free(row);
+    cdpr_sim_destroy(sim);
     assert_int_equal(differing, 0);
     assert_true(worst_rate == 0.0);
     assert_int_equal(st.resets, 0);
-    free(row);
-    cdpr_sim_destroy(sim);
 }
 
 int main(void)

@@ -153,9 +153,9 @@ static void test_consistent_near_full_activation(void **state)
         }
     }
     print_message("near full activation: worst |T - law(L - l0 - e)| = %.3g N at b*dl = %.2f\n", worst, worst_bdl);
-    assert_true(worst < 1e-9);
     cdpr_plant_work_destroy(w);
     cdpr_model_destroy(m);
+    assert_true(worst < 1e-9);
 }
 
 /* Two cables on one 12 m tower: A at 10 m to the platform point (3, 3, 2), B at 6 m to (0, 3, 2).
