@@ -244,7 +244,9 @@ cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrid
     memset(out, 0, sizeof *out);
     FILE *f = fopen(path, "rb");
     if (!f) {
-        if (diag) diag(user, path, 0, 0, "", strerror(errno));
+        char msg[256];
+        snprintf(msg, sizeof msg, "cannot read the file: %s", strerror(errno));
+        if (diag) diag(user, path, 0, 0, "", msg);
         return CDPR_ERR_IO;
     }
     size_t cap = 1 << 16, len = 0;
@@ -267,7 +269,7 @@ cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrid
     if (!buf) return CDPR_ERR_NOMEM;
     if (read_error) {
         free(buf);
-        if (diag) diag(user, path, 0, 0, "", "read error");
+        if (diag) diag(user, path, 0, 0, "", "cannot read the file: read error");
         return CDPR_ERR_IO;
     }
     cdpr_status st = cdpr_scenario_load_string(path, buf, len, overrides, n_overrides, out, diag, user);
