@@ -193,6 +193,11 @@ static void test_locate(void **state)
     position_of(text, "[10, -10, 0]", &l2, &c2);
     assert_int_equal(line, l2);
     assert_int_equal(col, c2);
+    /* the trajectory's validation names the orientation by its struct field, rpy */
+    assert_int_equal(cdpr_scenario_locate(&sc, "trajectory.rpy", &line, &col), 1);
+    position_of(text, "orientation: [0, 0, 0]", &l2, &c2);
+    assert_int_equal(line, l2);
+    assert_int_equal(col, c2 + 13);
     const char *file = NULL;
     assert_int_equal(cdpr_scenario_locate_in(&sc, "nothing.here", &file, &line, &col), 0);
     assert_int_equal(line, 0);

@@ -123,18 +123,41 @@ static void bind_sections(io_binder *b, const ynode *root)
     }
 }
 
-/* The path a section's validation uses ("robot.damper.mass") -> the path in the file ("damper.mass"). */
-static void file_path(const char *path, char *out)
+static int starts_segment(const char *path, const char *prefix, size_t n)
 {
-    for (int s = 0; schema_sections[s]; ++s) {
-        const char *sp = schema_sections[s]->struct_path;
-        size_t n = sp ? strlen(sp) : 0;
-        if (n && strncmp(path, sp, n) == 0 && (path[n] == '\0' || path[n] == '.' || path[n] == '[')) {
-            snprintf(out, IO_PATH_MAX, "%s%s", schema_sections[s]->name, path + n);
+    return strncmp(path, prefix, n) == 0 && (path[n] == '\0' || path[n] == '.' || path[n] == '[');
+}
+
+/* A field the section's validation names differently: "trajectory.rpy" -> "trajectory.orientation". */
+static void apply_alias(const schema_section *sec, char *path)
+{
+    size_t n = strlen(sec->name);
+    if (!sec->path_aliases || !starts_segment(path, sec->name, n) || path[n] != '.') return;
+    for (int a = 0; sec->path_aliases[a] && sec->path_aliases[a + 1]; a += 2) {
+        const char *from = sec->path_aliases[a], *to = sec->path_aliases[a + 1];
+        size_t m = strlen(from);
+        if (starts_segment(path + n + 1, from, m)) {
+            char rest[IO_PATH_MAX];
+            snprintf(rest, sizeof rest, "%s", path + n + 1 + m);
+            snprintf(path + n + 1, IO_PATH_MAX - n - 1, "%s%s", to, rest);
             return;
         }
     }
+}
+
+/* The path a section's validation uses ("robot.damper.mass") -> the path in the file ("damper.mass"). */
+static void file_path(const char *path, char *out)
+{
     snprintf(out, IO_PATH_MAX, "%s", path);
+    for (int s = 0; schema_sections[s]; ++s) {
+        const char *sp = schema_sections[s]->struct_path;
+        size_t n = sp ? strlen(sp) : 0;
+        if (n && starts_segment(path, sp, n)) {
+            snprintf(out, IO_PATH_MAX, "%s%s", schema_sections[s]->name, path + n);
+            break;
+        }
+    }
+    for (int s = 0; schema_sections[s]; ++s) apply_alias(schema_sections[s], out);
 }
 
 /* Step 5: one validation issue -> one diagnostic at the field's (or its nearest parent's) position. */

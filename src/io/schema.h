@@ -100,6 +100,9 @@ struct schema_table {
 typedef struct schema_section {
     const char *name;        /**< key in the file, and the first segment of field paths */
     const char *struct_path; /**< the path the validate functions use for it ("robot.damper"), or NULL = name */
+    /** Pairs {validation name, key in the file} of fields the validate function names differently
+     *  ({"rpy", "orientation"}), NULL-terminated; NULL: none. */
+    const char *const *path_aliases;
     const char *doc;         /**< one sentence */
     const schema_table *table;
     size_t offset;           /**< of the section's struct in cdpr_scenario */

@@ -98,8 +98,12 @@ static int trajectory_validate(const cdpr_scenario *sc, cdpr_issue_fn fn, void *
     return cdpr_trajectory_validate(&sc->trajectory, "trajectory", fn, user);
 }
 
+/* cdpr_trajectory_validate names the orientation by its struct field */
+static const char *const trajectory_aliases[] = {"rpy", "orientation", NULL};
+
 const schema_section schema_section_trajectory = {
     .name = "trajectory",
+    .path_aliases = trajectory_aliases,
     .doc = "The target motion of the platform (section IV: a planar curve at 4 m, at most 0.15 m/s).",
     .table = &trajectory_table,
     .offset = offsetof(cdpr_scenario, trajectory),
