@@ -57,6 +57,7 @@ typedef struct cdpr_plant_work {
     cdpr_vec3 moment;      /**< N*m, resultant moment of the cables about the CoM, world */
     double damper_torque;  /**< N*m, torque of the damper on the platform about its z axis (M_d) */
     int tower_iterations;  /**< Newton iterations of the last tower solve (all towers) */
+    long tower_iterations_total; /**< Newton iterations of all tower solves (counter) */
     int tower_failures;    /**< tower solves that did not converge (counter, never reset by the plant) */
     long evaluations;      /**< right-hand-side evaluations (counter) */
 } cdpr_plant_work;

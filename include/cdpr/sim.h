@@ -17,6 +17,10 @@
 #include "cdpr/status.h"
 #include "cdpr/trajectory.h"
 #include "cdpr/wind.h"
+#include "cdpr/control.h"
+#include "cdpr/estimator.h"
+#include "cdpr/filter.h"
+#include "cdpr/sensors.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -99,7 +103,15 @@ typedef struct cdpr_sim_stats {
 /** The optional parts of a run beyond the plant; a NULL pointer or a def with enabled = 0 leaves the
  *  part out. The defs are copied. */
 typedef struct cdpr_sim_modules {
-    const cdpr_wind_def *wind; /**< wind pulsations on the platform (paper III.E) */
+    const cdpr_wind_def *wind;             /**< wind pulsations on the platform (paper III.E) */
+    const cdpr_sensors_def *sensors;       /**< load cells, levels, IMU (III.C); NULL = defaults; n_cables and dt are set by the sim */
+    int sensors_ideal;                     /**< 1 = noise-free, bias-free, unquantised sensors */
+    const cdpr_estimator_def *estimator;   /**< eq. 8-17 settings; NULL = defaults; model and compliance set by the sim */
+    const cdpr_controller_def *controller; /**< the two PID processes (III.D); NULL = defaults; model and dt set by the sim */
+    int control_enabled;                   /**< 1 = closed loop at the sample rate; 0 = the estimator only observes, at the output rate */
+    const cdpr_winch_def *winch;           /**< winch model of each upper cable; NULL = defaults */
+    const cdpr_filter_def *filter_vertical; /**< two-channel block on ez before process (a) (III.E); NULL = pass-through */
+    const cdpr_filter_def *filter_attitude; /**< two-channel block on each dz_b before process (b); NULL = pass-through */
 } cdpr_sim_modules;
 
 /** Builds a simulation: the commanded rest-length table along the trajectory, the initial static
@@ -132,6 +144,9 @@ CDPR_API cdpr_sim_stats cdpr_sim_get_stats(const cdpr_sim *sim);
 CDPR_API const double *cdpr_sim_state(const cdpr_sim *sim);
 /** The rest lengths in force now (n_cables entries). */
 CDPR_API const double *cdpr_sim_rest_lengths(const cdpr_sim *sim);
+/** The estimator's sensitivity at the start, m of height per N of force error (root sum of squares
+ *  over the lower load cells, by a finite difference through the estimator); NAN if not computed. */
+CDPR_API double cdpr_sim_estimator_sensitivity(const cdpr_sim *sim);
 /** The open-loop commanded rest lengths at time t (n_cables entries written to l0), from the table. */
 CDPR_API void cdpr_sim_commanded_rest_lengths(const cdpr_sim *sim, double t, double *l0, double *l0_rate);
 

@@ -40,6 +40,8 @@ double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double
      * stretch; f(dl) is increasing for dl > 0, so Newton converges from the right. */
     double dl = f * l0 / law->ES;
     if (dl < 0.0) dl = 0.0;
+    /* taut: when 1 - activation is below double precision at the linear answer, it is the answer */
+    if (law->act_a - law->act_b * dl < -36.8) return dl;
     double lo = 0.0, hi = dl;
     /* bracket: grow hi until force(hi) >= f */
     for (int i = 0; i < 200 && cdpr_cable_force(law, l0, hi, 0.0) < f; ++i) hi = 2.0 * hi + 1e-9;

@@ -231,6 +231,7 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
     for (int i = 0; i < m->n_cables; ++i)
         if (m->cables[i].def.tower < 0) free_cable_tension(m, w, in, i);
     for (int t = 0; t < m->n_towers; ++t) tower_solve(m, w, in, t);
+    w->tower_iterations_total += w->tower_iterations;
 }
 
 /* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ---- */

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "cdpr/statics.h"
+#include "sim/sim_loop.h"
 
 /* ---- inputs in force at time t (called from the right-hand side: no allocation) ---- */
 
@@ -75,7 +76,8 @@ static int build_columns(cdpr_sim *s)
                                        "roll_ref", "pitch_ref", "yaw_ref", "ex", "ey", "ez", "eroll", "epitch", "eyaw"};
     int nb = (int)(sizeof base / sizeof base[0]);
     int n = s->model->n_cables, nt = s->model->n_towers;
-    s->n_cols = nb + 3 * n + nt;
+    int n_loop = cdpr_sim_loop_columns(s, NULL, 0);
+    s->n_cols = nb + 3 * n + nt + n_loop;
     s->names = calloc((size_t)s->n_cols, sizeof *s->names);
     s->names_buf = calloc((size_t)s->n_cols, 32);
     if (!s->names || !s->names_buf) return -1;
@@ -94,6 +96,8 @@ static int build_columns(cdpr_sim *s)
         snprintf(p, 32, "tower%d_deflection", j + 1);
         s->names[c++] = p;
     }
+    cdpr_sim_loop_columns(s, s->names_buf, c);
+    for (int k = 0; k < n_loop; ++k, ++c) s->names[c] = s->names_buf + 32 * c;
     return 0;
 }
 
@@ -239,7 +243,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         return st == CDPR_ERR_NOMEM ? st : CDPR_ERR_INPUT;
     }
     cdpr_rest_table_eval(&s->table, 0.0, s->held_l0, s->l0_rate_now);
-    if (create_wind(s, mods, fn, user) || initial_state(s, fn, user)) {
+    if (create_wind(s, mods, fn, user) || initial_state(s, fn, user) || cdpr_sim_loop_create(s, mods, fn, user)) {
         cdpr_sim_destroy(s);
         return CDPR_ERR_INPUT;
     }
@@ -252,7 +256,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         return CDPR_ERR_SOLVER;
     }
     s->n_rows = (long)floor(s->duration * out->rate + 1e-9) + 1;
-    s->sampled = def->sampled_inputs;
+    s->sampled = def->sampled_inputs || (s->loop && s->loop->control);
     s->sample_index = 1;
     *sim_out = s;
     return CDPR_OK;
@@ -263,6 +267,7 @@ void cdpr_sim_destroy(cdpr_sim *s)
     if (!s) return;
     cdpr_integrator_destroy(s->integ);
     cdpr_wind_destroy(s->wind);
+    free(s->loop);
     cdpr_rest_table_free(&s->table);
     cdpr_plant_work_destroy(s->work);
     free(s->correction);
@@ -314,6 +319,13 @@ static cdpr_status sample_phase(cdpr_sim *s, double t)
             s->held_l0[i] = s->l0_now[i];
         }
     }
+    if (s->loop && s->loop->control) {
+        int n_c = s->model->n_cables;
+        double before[CDPR_CTRL_MAX_CABLES];
+        memcpy(before, s->correction, sizeof(double) * (size_t)n_c);
+        cdpr_sim_loop_sample(s, t, 1.0 / s->def.sample_rate);
+        for (int i = 0; i < n_c; ++i) changed |= before[i] != s->correction[i];
+    }
     s->stats.samples++;
     if (changed) {
         if (cdpr_integrator_reset(s->integ, t, s->y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
@@ -361,6 +373,7 @@ static void record(cdpr_sim *s, double t, double *row)
         row[c++] = s->work->tension[i];
     }
     for (int j = 0; j < m->n_towers; ++j) row[c++] = cdpr_v3_norm(s->work->tower_tip[j]);
+    cdpr_sim_loop_record(s, t, row + c);
     s->stats.tower_failures = s->work->tower_failures;
 }
 
@@ -384,6 +397,7 @@ int cdpr_sim_columns(const cdpr_sim *s, const char *const **names)
 }
 
 long cdpr_sim_row_count(const cdpr_sim *s) { return s->n_rows; }
+double cdpr_sim_estimator_sensitivity(const cdpr_sim *s) { return s->loop ? s->loop->sensitivity : (double)NAN; }
 double cdpr_sim_duration(const cdpr_sim *s) { return s->duration; }
 const char *cdpr_sim_error(const cdpr_sim *s) { return s->err; }
 const double *cdpr_sim_state(const cdpr_sim *s) { return s->y; }

@@ -40,6 +40,7 @@ struct cdpr_sim {
     cdpr_plant_work *work;
     cdpr_integrator *integ;
     cdpr_wind *wind; /* NULL = no wind */
+    struct cdpr_sim_loop *loop; /* sense/estimate/control; NULL = nothing to observe */
     double y[CDPR_NY];
     double t;
     int sampled; /* 1 when the loop must stop at every sample instant */
