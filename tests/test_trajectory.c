@@ -228,6 +228,11 @@ static void test_lemniscate_stretched(void **state)
     assert_true(ymax <= 3.0 + 1e-12 && ymax > 3.0 - 1e-6);
     assert_vec_near(at(tr, 0.0).p, d.center, 1e-15);
     assert_vec_near(at(tr, T).p, d.center, 1e-11);
+    cdpr_vec3 zero = cdpr_v3(0.0, 0.0, 0.0);
+    assert_vec_near(at(tr, 0.0).v, zero, 0.0);
+    assert_vec_near(at(tr, 0.0).a, zero, 0.0);
+    assert_vec_near(at(tr, T).v, zero, 0.0);
+    assert_vec_near(at(tr, T).a, zero, 0.0);
     cdpr_trajectory_destroy(tr);
 }
 
@@ -473,7 +478,7 @@ static void check_fd(const cdpr_trajectory *tr, double t0, double t1, int n, int
 static void test_finite_differences(void **state)
 {
     (void)state;
-    cdpr_trajectory_def defs[4];
+    cdpr_trajectory_def defs[5];
     defs[0] = closed_def(CDPR_TRAJ_ELLIPSE, 4.0, 3.0);
     defs[0].hold_start = 2.0;
     defs[0].phase = -1.0;
@@ -486,7 +491,9 @@ static void test_finite_differences(void **state)
     defs[3] = closed_def(CDPR_TRAJ_LEMNISCATE, 3.0, 2.0);
     defs[3].z_amplitude = -0.5;
     defs[3].laps = 2;
-    for (int k = 0; k < 4; ++k) {
+    defs[4] = closed_def(CDPR_TRAJ_ELLIPSE, 4.0, 3.0); /* climbing at up to 63 degrees, near the limit */
+    defs[4].z_amplitude = 4.2;
+    for (int k = 0; k < 5; ++k) {
         cdpr_trajectory *tr = make(&defs[k]);
         check_fd(tr, 0.0, cdpr_trajectory_duration(tr), 3000, 1);
         cdpr_trajectory_destroy(tr);
@@ -593,8 +600,10 @@ static void test_validation(void **state)
     d = base, d.kind = (cdpr_traj_kind)7, expect_single(&d, "trajectory.kind");
     /* horizontal length 22.1 m (4:3 ellipse): 10 m of vertical amplitude is far too steep */
     d = base, d.z_amplitude = 10.0, expect_single(&d, "trajectory.z_amplitude");
-    d = base, d.z_amplitude = 1.0;
+    /* the limit is 0.9 Sigma / (2 pi 2E(0.9)/pi) = 0.19203 Sigma = 4.2445 m for Sigma = 22.1035 m */
+    d = base, d.z_amplitude = 4.2;
     assert_int_equal(cdpr_trajectory_validate(&d, "trajectory", NULL, NULL), 0);
+    d = base, d.z_amplitude = -4.3, expect_single(&d, "trajectory.z_amplitude");
     d = closed_def(CDPR_TRAJ_LEMNISCATE, 4.0, 0.0), expect_single(&d, "trajectory.radius_y");
 
     cdpr_trajectory_def poly = cdpr_default_trajectory_def();
