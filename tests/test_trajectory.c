@@ -238,14 +238,15 @@ static void test_lemniscate_stretched(void **state)
 
 /* ---- 3D closed curve ---- */
 
-static void test_vertical_sine(void **state)
+/* An ellipse rx x ry with a vertical sine of amplitude A over `laps` laps. */
+static void check_vertical_sine(double rx, double ry, double A, int laps)
 {
-    (void)state;
-    cdpr_trajectory_def d = closed_def(CDPR_TRAJ_ELLIPSE, 2.0, 1.5);
-    d.z_amplitude = 0.4;
-    d.laps = 2;
+    cdpr_trajectory_def d = closed_def(CDPR_TRAJ_ELLIPSE, rx, ry);
+    d.z_amplitude = A;
+    d.laps = laps;
     cdpr_trajectory *tr = make(&d);
     double S = cdpr_trajectory_length(tr), T = cdpr_trajectory_duration(tr);
+    double Sigma = laps * ellipse_series(rx, ry);
     /* independent lengths from chords of dense samples, Richardson-extrapolated (error O(N^-2)) */
     double L3[2], L2[2];
     for (int r = 0; r < 2; ++r) {
@@ -258,28 +259,41 @@ static void test_vertical_sine(void **state)
             L3[r] += cdpr_v3_norm(dp);
             L2[r] += hypot(dp.x, dp.y);
             /* z = cz + A sin(2 pi s / S), s the travelled 3D length */
-            assert_near(s.p.z, 4.0 + 0.4 * sin(2.0 * PI * s.s / S), 1e-12);
+            assert_near(s.p.z, 4.0 + A * sin(2.0 * PI * s.s / S), 1e-12);
             /* the speed along the 3D path is the profile's */
             assert_near(cdpr_v3_norm(s.v), s.speed, 1e-14);
             prev = s;
         }
     }
     assert_rel((4.0 * L3[1] - L3[0]) / 3.0, S, 1e-10);
-    assert_rel((4.0 * L2[1] - L2[0]) / 3.0, 2.0 * ellipse_series(2.0, 1.5), 1e-10);
+    assert_rel((4.0 * L2[1] - L2[0]) / 3.0, Sigma, 1e-10);
     /* S solves S mean(sqrt(1 - k^2 cos^2)) = Sigma with k = 2 pi A / S; the mean is 2 E(k) / pi,
      * summed here from its power series sum c_n^2 k^2n / (1 - 2n), c_n = (2n-1)!! / (2n)!! */
-    double Sigma = 2.0 * ellipse_series(2.0, 1.5), Sref = Sigma;
-    for (int it = 0; it < 100; ++it) {
-        double k2 = pow(2.0 * PI * 0.4 / Sref, 2.0), c = 1.0, kn = 1.0, mean = 1.0;
-        for (int n = 1; n < 60; ++n) {
+    double lo = fmax(Sigma, 2.0 * PI * fabs(A)), hi = Sigma + 4.0 * fabs(A); /* bisection bracket */
+    for (int it = 0; it < 200; ++it) {
+        double Sm = 0.5 * (lo + hi), k2 = pow(2.0 * PI * A / Sm, 2.0), c = 1.0, kn = 1.0, mean = 1.0;
+        for (int n = 1; n < 400; ++n) {
             c *= (2.0 * n - 1.0) / (2.0 * n);
             kn *= k2;
             mean += c * c * kn / (1.0 - 2.0 * n);
         }
-        Sref = Sigma / mean;
+        if (Sm * mean < Sigma)
+            lo = Sm;
+        else
+            hi = Sm;
     }
+    double Sref = 0.5 * (lo + hi);
     assert_rel(S, Sref, 1e-13);
     cdpr_trajectory_destroy(tr);
+}
+
+static void test_vertical_sine(void **state)
+{
+    (void)state;
+    check_vertical_sine(2.0, 1.5, 0.4, 2);
+    /* 4.2 m on a 22.1 m ellipse: S = 29.48 m, k = 0.895, climbing at up to 63.5 degrees (limit 64) */
+    check_vertical_sine(4.0, 3.0, 4.2, 1);
+    check_vertical_sine(4.0, 3.0, -1.0, 1);
 }
 
 /* ---- polylines ---- */
@@ -491,7 +505,7 @@ static void test_finite_differences(void **state)
     defs[3] = closed_def(CDPR_TRAJ_LEMNISCATE, 3.0, 2.0);
     defs[3].z_amplitude = -0.5;
     defs[3].laps = 2;
-    defs[4] = closed_def(CDPR_TRAJ_ELLIPSE, 4.0, 3.0); /* climbing at up to 63 degrees, near the limit */
+    defs[4] = closed_def(CDPR_TRAJ_ELLIPSE, 4.0, 3.0); /* climbing at up to 63.5 degrees, near the limit */
     defs[4].z_amplitude = 4.2;
     for (int k = 0; k < 5; ++k) {
         cdpr_trajectory *tr = make(&defs[k]);

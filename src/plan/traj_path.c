@@ -313,7 +313,9 @@ static double sigma_rate(const traj_closed *c, double s)
 
 static cdpr_status build_z_table(traj_closed *c, double amplitude)
 {
-    double A = fabs(amplitude), lo = c->planar_len, hi = c->planar_len + 4.0 * A;
+    /* S lies between max(Sigma, 2 pi A) (k <= 1 there) and Sigma + 4A (the vertical travel is 4A);
+     * S mean(k(S)) - Sigma increases with S */
+    double A = fabs(amplitude), lo = fmax(c->planar_len, TWO_PI * A), hi = c->planar_len + 4.0 * A;
     for (int it = 0; it < 200 && hi - lo > 1e-15 * hi; ++it) {
         double S = 0.5 * (lo + hi);
         if (S * climb_mean(TWO_PI * A / S) < c->planar_len)
