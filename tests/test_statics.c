@@ -57,13 +57,13 @@ static void test_distribution_closed_form(void **state)
 static void test_distribution_balances_weight(void **state)
 {
     (void)state;
-    /* level poses (the paper's targets): a tilted or turned platform cannot be held by this
-     * layout without an external moment (every cable's moment restores it), and the distribution
-     * correctly reports -2 there */
-    const cdpr_pose poses[4] = {{cdpr_v3(0, 0, 4), {0, 0, 0}},
+    /* level poses (the paper's targets) and, for the centred platform, two tilted ones */
+    const cdpr_pose poses[6] = {{cdpr_v3(0, 0, 4), {0, 0, 0}},
                                 {cdpr_v3(1.0, -2.0, 6.0), {0, 0, 0}},
                                 {cdpr_v3(-3.0, 2.5, 5.0), {0, 0, 0}},
-                                {cdpr_v3(0.1, 0.05, 4.0), {0, 0, 0}}};
+                                {cdpr_v3(0.1, 0.05, 4.0), {0, 0, 0}},
+                                {cdpr_v3(0, 0, 4.0), {0.03, 0, 0}},
+                                {cdpr_v3(0, 0, 5.0), {0, -0.02, 0}}};
     const cdpr_vec3 coms[2] = {{0, 0, 0}, {0.02, 0.01, -0.05}};
     double worst = 0.0;
     for (int c = 0; c < 2; ++c) {
@@ -72,7 +72,7 @@ static void test_distribution_balances_weight(void **state)
         r.def.platform.com = coms[c];
         cdpr_model *m = test_build(&r);
         double weight = 350.0 * 9.81;
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k < (c == 0 ? 6 : 4); ++k) {
             double T[8];
             assert_int_equal(cdpr_tension_distribution(m, poses[k], T_REF, T), 0);
             for (int i = 0; i < 8; ++i) assert_true(T[i] > 0.0);
@@ -85,6 +85,15 @@ static void test_distribution_balances_weight(void **state)
     }
     print_message("distribution: hand-summed residual wrench, worst %.2g of the weight\n", worst);
     assert_true(worst < 1e-9);
+    /* a yawed platform cannot be held without an external moment: at the centre every cable's yaw
+     * moment has the restoring sign, so no positive tensions cancel it */
+    test_robot r;
+    test_paper_robot(&r, 1);
+    cdpr_model *m = test_build(&r);
+    cdpr_pose yawed = {cdpr_v3(0, 0, 4), {0, 0, 0.01}};
+    double T[8];
+    assert_int_equal(cdpr_tension_distribution(m, yawed, T_REF, T), -2);
+    cdpr_model_destroy(m);
 }
 
 static void test_rest_lengths_for_tensions(void **state)
