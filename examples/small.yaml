@@ -1,5 +1,6 @@
 # A small suspended robot for tests and quick runs: two 8 m towers and one fixed anchor on a
-# wall, three cables holding a 20 kg box that hangs below them (gravity keeps it upright).
+# wall, each holding two cables to a 20 kg box that hangs below them, like NIST's RoboCrane
+# (an upside-down Stewart platform): six cables for six degrees of freedom, kept taut by gravity.
 # SI units; schema in docs/scenario.md.
 
 robot:
@@ -21,10 +22,15 @@ robot:
   cable_defaults:
     diameter: 0.006         # 6 mm rope for a 200 N load
     force_max: 5000
+  # Platform anchors on the top face, radius 0.3 m, half-way between the directions of the
+  # upper anchors; each upper anchor holds the two platform anchors next to it.
   cables:
-    - {name: left, role: upper, tower: 1, height: 8, distal: [-0.3, -0.3, 0.15]}
-    - {name: right, role: upper, tower: 2, height: 8, distal: [0.3, -0.3, 0.15]}
-    - {name: wall, role: upper, point: [0, 6, 8], distal: [0, 0.3, 0.15]}
+    - {name: left_a, role: upper, tower: 1, height: 8, distal: [0, -0.3, 0.15]}
+    - {name: left_c, role: upper, tower: 1, height: 8, distal: [-0.25980762113533157, 0.15, 0.15]}
+    - {name: right_a, role: upper, tower: 2, height: 8, distal: [0, -0.3, 0.15]}
+    - {name: right_b, role: upper, tower: 2, height: 8, distal: [0.25980762113533157, 0.15, 0.15]}
+    - {name: wall_b, role: upper, point: [0, 6, 8], distal: [0.25980762113533157, 0.15, 0.15]}
+    - {name: wall_c, role: upper, point: [0, 6, 8], distal: [-0.25980762113533157, 0.15, 0.15]}
 
 trajectory:
   kind: polyline

@@ -416,11 +416,17 @@ static void test_example_files(void **state)
         assert_int_equal(st, CDPR_OK);
         if (k == 1) {
             assert_int_equal(sc.robot.n_towers, 2);
-            assert_int_equal(sc.robot.n_cables, 3);
-            assert_int_equal(sc.robot.cables[2].tower, -1);
+            assert_int_equal(sc.robot.n_cables, 6);
+            assert_int_equal(sc.robot.cables[3].tower, 1);
+            assert_int_equal(sc.robot.cables[4].tower, -1);
+            assert_true(sc.robot.cables[4].point.y == 6.0);
             assert_int_equal(sc.trajectory.n_waypoints, 3);
             assert_true(sc.trajectory.waypoints[2].z == 4.5);
-            assert_string_equal(cdpr_scenario_cable_name(&sc, 2), "wall");
+            assert_string_equal(cdpr_scenario_cable_name(&sc, 5), "wall_c");
+            /* 6 mm rope: pi d^2 / 4 */
+            assert_rel(sc.robot.cables[0].area, pi() * 0.003 * 0.003, 1e-15);
+            /* box 0.6 x 0.6 x 0.3 of 20 kg: J_zz = m (a^2 + b^2) / 12 */
+            assert_near(sc.robot.platform.inertia.m[8], 20.0 * (0.36 + 0.36) / 12.0, 1e-14);
         }
         if (k == 2) {
             assert_int_equal(sc.robot.towers[0].rigid, 1);
