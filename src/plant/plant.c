@@ -158,7 +158,7 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
         for (int b = 0; b < k; ++b) G[a][b] = C[a * K + b] * (hx[b] * qx + hy[b] * qy);
     }
     /* Exact solution of the taut linear law (activation 1): (I + K G) T = K g + c grate. When every
-     * cable's activation is 1 to double precision there (1 - activation < 1e-10, i.e. a - b dl < -23.03), this is the answer. */
+     * cable's activation is 1 to double precision there (1 - activation below double precision, i.e. a - b dl < -36.8), this is the answer. */
     int taut = 1;
     {
         double A[K][K];
@@ -175,7 +175,7 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
             const cdpr_cable *c = &m->cables[tw->cables[a]];
             double e = 0.0;
             for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
-            taut = c->law.act_a - c->law.act_b * (g[a] - e) < -23.03 && T[a] > 0.0; /* 1 - activation < 1e-10 */
+            taut = c->law.act_a - c->law.act_b * (g[a] - e) < -36.8 && T[a] > 0.0; /* 1 - activation below double precision */
         }
         if (!taut)
             for (int a = 0; a < k; ++a)

@@ -89,12 +89,13 @@ void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, doub
     double s = u - (double)k;
     if (s > 1.0) s = 1.0;
     double s2 = s * s, s3 = s2 * s, h = tab->dt;
-    double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-    double d00 = (6 * s2 - 6 * s) / h, d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
+    /* written as a + h01 (b - a) + ... (h00 = 1 - h01) so that constant data stay exactly constant */
+    double h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+    double d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
     const double *a = tab->l0 + (long)k * n, *b = a + n, *ma = tab->rate + (long)k * n, *mb = ma + n;
     for (int i = 0; i < n; ++i) {
-        l0[i] = h00 * a[i] + h10 * h * ma[i] + h01 * b[i] + h11 * h * mb[i];
-        if (rate) rate[i] = d00 * a[i] + d10 * ma[i] + d01 * b[i] + d11 * mb[i];
+        l0[i] = a[i] + h01 * (b[i] - a[i]) + h * (h10 * ma[i] + h11 * mb[i]);
+        if (rate) rate[i] = d01 * (b[i] - a[i]) + d10 * ma[i] + d11 * mb[i];
     }
 }
 

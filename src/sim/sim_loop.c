@@ -164,7 +164,7 @@ void cdpr_sim_loop_sample(cdpr_sim *s, double t, double dt)
     predicted_shifts(s, target, rd.tension);
     cdpr_est_input ei = {rd.tension, in.rest_length, rd.rise, L->shift, {rd.rpy[0], rd.rpy[1], rd.rpy[2]}, ts.p};
     cdpr_estimator_step(&L->est, &ei, &L->out);
-    if (!isfinite(L->sensitivity)) cdpr_estimator_sensitivity(&L->est, &ei, 1.0, &L->sensitivity);
+    if (!isfinite(L->sensitivity)) L->sensitivity = cdpr_estimator_sensitivity(&L->est, &ei, 1.0, NULL);
     if (!L->control) return;
     /* filter (III.E) and control (III.D), then the winches */
     L->ez_filtered = cdpr_filter_step(&L->fz, L->out.ez);
