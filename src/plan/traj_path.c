@@ -279,6 +279,7 @@ static cdpr_status build_lap_table(traj_closed *c)
         c->knot[i + 1] = sig;
     }
     c->lap_len = sig;
+    c->inv_lap_len = 1.0 / sig;
     free(buf.v);
     return build_buckets(c);
 }
@@ -371,7 +372,7 @@ void traj_closed_free(traj_closed *c)
 /* Horizontal point at horizontal arc length sig: offset from the centre, unit tangent, curvature. */
 static void planar_eval(const traj_closed *c, double sig, double p[2], double T[2], double K[2])
 {
-    int lap = (int)(sig / c->lap_len);
+    int lap = (int)(sig * c->inv_lap_len);
     if (lap > c->laps - 1) lap = c->laps - 1;
     if (lap < 0) lap = 0;
     double sl = sig - lap * c->lap_len, x = sl * c->bucket_inv_w;
@@ -383,10 +384,16 @@ static void planar_eval(const traj_closed *c, double sig, double p[2], double T[
     lo = lo > 0 ? lo - 1 : 0;
     hi = hi < c->n_iv ? hi : c->n_iv - 1;
     const double *k = c->coef + 8 * (lo + find_interval(c->knot + lo, hi - lo + 1, sl));
-    double u = horner5(k + 2, (sl - k[0]) * k[1]) + TWO_PI * lap;
+    double t = (sl - k[0]) * k[1];
+    double u = horner5(k + 2, t) + TWO_PI * lap;
     double d1[2], d2[2];
     curve_at(c, u, p, d1, d2);
-    double inv = 1.0 / sqrt(d1[0] * d1[0] + d1[1] * d1[1]);
+    /* 1/|c'|: the table's du/dsigma is within 1e-10 of it; two Newton steps for 1/sqrt(q) make
+     * it exact to rounding without the latency of a square root and a division */
+    double q = d1[0] * d1[0] + d1[1] * d1[1], inv = horner5_dt(k + 2, t) * k[1];
+    inv = inv * (1.5 - 0.5 * q * inv * inv);
+    inv = inv * (1.5 - 0.5 * q * inv * inv);
+    if (!(fabs(q * inv * inv - 1.0) < 1e-14)) inv = 1.0 / sqrt(q); /* far outside the table only */
     T[0] = d1[0] * inv, T[1] = d1[1] * inv;
     double along = d2[0] * T[0] + d2[1] * T[1], inv2 = inv * inv;
     K[0] = (d2[0] - along * T[0]) * inv2;

@@ -28,6 +28,7 @@ typedef struct traj_closed {
     double u0;             /**< rad, curve parameter at the start */
     int laps;              /**< laps */
     double lap_len;        /**< m, horizontal length of one lap */
+    double inv_lap_len;    /**< 1/m */
     double planar_len;     /**< m, horizontal length of all laps */
     double length;         /**< m, 3D length of the path */
     size_t n_iv;           /**< intervals of the u(sigma) table (one lap) */
