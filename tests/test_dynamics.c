@@ -1,9 +1,10 @@
 /* test_dynamics.c — the equations of motion (eq. 5-6 with gyroscopic terms, eq. 18 damper).
  *
  *  (a) energy: the paper robot without any dissipation (eta = 0, no media damping, rigid towers,
- *      no damper) keeps kinetic + gravity + cable potential energy; driven by cdpr_sim (DP45, hold
- *      trajectory, displaced initial state, rtol 1e-10 / atol 1e-12); the cable potential is the
- *      integral of cdpr_cable_force over the stretch, by Gauss-Legendre quadrature in the test;
+ *      no damper) keeps kinetic + gravity + cable potential energy to 1e-6 of the oscillation's
+ *      energy; driven by cdpr_sim (DP45, hold trajectory, displaced initial state, rtol 1e-10 /
+ *      atol 1e-12) for 10 s with the paper's cables and for 100 s with 100x softer ones; the cable
+ *      potential is the integral of cdpr_cable_force over the stretch (Gauss-Legendre in the test);
  *  (b) a mass on one vertical cable: frequency sqrt(k/m) and damping ratio c / (2 sqrt(k m)), k = ES/l0,
  *      c = eta S / l0, fitted from zero crossings and the logarithmic decrement;
  *  (c) the damper of eq. 18 on a spinning platform: axial angular momentum J w_z + J_d W_d is kept
