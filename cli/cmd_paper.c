@@ -1,0 +1,1170 @@
+/* cmd_paper.c — `cdpr paper [SCENARIO.yaml] [-o DIR] [--only NAME] [--set KEY=VALUE] [--force] [--quiet]`
+ *
+ * Runs the scenarios behind the paper's figures 1-11 (each one the paper scenario plus a few
+ * overrides, table `paper_runs` below), draws the figures with gnuplot and writes DIR/results.md.
+ * The runs go to DIR/runs/<name>/ (timeseries.csv, summary.json, resolved.yaml, plots/).
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cdpr/estimator.h"
+#include "cdpr/kinematics.h"
+#include "cli.h"
+#include "plot.h"
+
+/* ==== The runs behind the figures: the one place to change what each run is. ====
+ * Each run is the base scenario plus these overrides (the `--set` syntax), applied in order,
+ * then the user's own --set values. A run whose overrides the loader rejects is reported as
+ * skipped in results.md, with the loader's message. */
+enum { PAPER_MAX_SETS = 8 };
+
+typedef struct paper_run_def {
+    const char *name;  /* directory under DIR/runs, and the name --only takes */
+    const char *label; /* legend entry in the figures */
+    const char *color; /* its colour in the figures */
+    const char *what;  /* one line for results.md */
+    const char *sets[PAPER_MAX_SETS];
+} paper_run_def;
+
+static const paper_run_def paper_runs[] = {
+    {"open_loop", "open loop", "#D55E00", "no compensation, no wind, no damper (the baseline of III.A-B)",
+     {"control.enabled=false", "wind.enabled=false", "damper.enabled=false"}},
+    {"compensated", "compensated", "#0072B2", "PID compensation from the lower-cable estimator (III.C-D), ideal sensors",
+     {"control.enabled=true", "sensors.ideal=true", "wind.enabled=false", "damper.enabled=false"}},
+    {"wind_open_loop", "open loop (wind)", "#D55E00", "wind pulsations (III.E), no compensation",
+     {"control.enabled=false", "wind.enabled=true", "damper.enabled=false"}},
+    {"wind_unfiltered", "unfiltered (wind)", "#E69F00", "wind; compensation on the raw error signals",
+     {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=false", "damper.enabled=false"}},
+    {"wind_filtered", "filtered (wind)", "#0072B2", "wind; compensation through the two-channel filter (III.E)",
+     {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=true", "damper.enabled=false"}},
+    {"damper", "damper (wind)", "#009E73", "as wind_filtered, plus the torsional dynamic damper (III.F)",
+     {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=true", "damper.enabled=true"}},
+    {"final", "final", "#CC79A7", "as damper, with the default (noisy) sensors (IV)",
+     {"control.enabled=true", "sensors.ideal=false", "wind.enabled=true", "filter.enabled=true", "damper.enabled=true"}},
+};
+enum { N_RUNS = (int)(sizeof paper_runs / sizeof paper_runs[0]) };
+
+/* ==== The figures: which paper figure, drawn how, from which runs. ==== */
+typedef enum fig_kind {
+    FK_ROBOT,       /* 3-D view of the model */
+    FK_FRUSTUM,     /* the lower cables' geometry of eq. 8-10 */
+    FK_ESTIMATE,    /* estimated vs true vertical error */
+    FK_POSITION,    /* ex, ey, ez: a panel each, a colour per run */
+    FK_ORIENTATION, /* eroll, epitch, eyaw: a panel each, a colour per run */
+    FK_ERRORS,      /* one run: position errors and orientation errors */
+    FK_YAW,         /* one run: yaw angles and moments of platform and damper */
+    FK_LOADS        /* one run: cable tensions and tower deflections */
+} fig_kind;
+
+typedef struct paper_fig_def {
+    const char *name;  /* file stem in DIR */
+    const char *paper; /* the paper's figure and section */
+    const char *title;
+    fig_kind kind;
+    const char *runs[3]; /* the runs it draws (FK_FRUSTUM: where the real drop is read) */
+} paper_fig_def;
+
+static const paper_fig_def paper_figs[] = {
+    {"fig01", "Fig. 1, I", "The robot: towers, cables, platform and trajectory", FK_ROBOT, {NULL}},
+    {"fig02", "Fig. 2, III.C", "Geometry of the lower cables (eq. 8–10)", FK_FRUSTUM, {"open_loop"}},
+    {"fig03", "Fig. 3, III.C", "Estimation of the vertical position error", FK_ESTIMATE, {"compensated"}},
+    {"fig04", "Fig. 4, III.D", "Position errors without and with compensation", FK_POSITION, {"open_loop", "compensated"}},
+    {"fig05", "Fig. 5, III.D", "Orientation errors without and with compensation", FK_ORIENTATION,
+     {"open_loop", "compensated"}},
+    {"fig06", "Fig. 6, III.E", "Position errors with wind: open loop, compensation unfiltered and filtered", FK_POSITION,
+     {"wind_open_loop", "wind_unfiltered", "wind_filtered"}},
+    {"fig07", "Fig. 7, III.E", "Orientation errors with wind: open loop, compensation unfiltered and filtered", FK_ORIENTATION,
+     {"wind_open_loop", "wind_unfiltered", "wind_filtered"}},
+    {"fig08", "Fig. 8, III.F", "Position and orientation errors with the damper", FK_ERRORS, {"damper"}},
+    {"fig09", "Fig. 9, III.F", "Angles of rotation and moments of platform and damper", FK_YAW, {"damper"}},
+    {"fig10", "Fig. 10, IV", "Position and orientation errors, final configuration", FK_ERRORS, {"final"}},
+    {"fig11", "Fig. 11, IV", "Cable tensions and tower deflections, final configuration", FK_LOADS, {"final"}},
+};
+enum { N_FIGS = (int)(sizeof paper_figs / sizeof paper_figs[0]) };
+
+/* ==== State of one invocation ==== */
+
+typedef enum run_status { RUN_NOT_SELECTED, RUN_PENDING, RUN_SKIPPED, RUN_COMPLETE, RUN_FAILED, RUN_INTERRUPTED } run_status;
+
+typedef struct run_state {
+    run_status status;
+    char reason[400];   /* why skipped / failed */
+    cli_run_result res; /* statistics (res.summary) when it ran */
+    int ran;
+    double plot_time;   /* s, drawing its plots/ */
+    plot_csv csv;       /* the scanned time series, for the figures */
+    int have_csv;
+    char data[160];     /* its CSV relative to DIR */
+} run_state;
+
+typedef enum fig_status { FIG_NOT_DRAWN, FIG_DRAWN, FIG_SKIPPED, FIG_FAILED, FIG_SCRIPT_ONLY } fig_status;
+
+typedef struct fig_state {
+    fig_status status;
+    char note[300];
+} fig_state;
+
+typedef struct paper_ctx {
+    const char *dir;
+    const char *scenario;          /* NULL: the embedded paper scenario */
+    const char **user_sets;
+    int n_user_sets;
+    int force, quiet, tty, formats;
+    run_state runs[N_RUNS];
+    fig_state figs[N_FIGS];
+    int n_selected;
+    int stop_sig;                  /* the signal that stopped us, 0 if none */
+    int gnuplot_missing;
+    double t0, t_figs;             /* s */
+    cdpr_scenario base;            /* the base scenario with the user's --set (figures 1-2) */
+    cli_world world;
+} paper_ctx;
+
+static int find_run(const char *name)
+{
+    for (int k = 0; k < N_RUNS; ++k)
+        if (!strcmp(paper_runs[k].name, name)) return k;
+    return -1;
+}
+
+/* ==== Loading a run's scenario, keeping the loader's first message ==== */
+
+typedef struct capture {
+    int count;
+    char first[360];
+} capture;
+
+static void capture_diag(void *user, const char *file, int line, int col, const char *path, const char *message)
+{
+    capture *c = user;
+    if (c->count++ > 0) return;
+    if (line > 0)
+        snprintf(c->first, sizeof c->first, "%.60s:%d:%d: %.80s%s%.200s", file, line, col, path ? path : "",
+                 path && path[0] ? ": " : "", message);
+    else
+        snprintf(c->first, sizeof c->first, "%.60s: %.80s%s%.200s", file, path ? path : "", path && path[0] ? ": " : "",
+                 message);
+}
+
+/* Same as cli_load_scenario, but the first problem is kept for results.md instead of printed. */
+static int load_run_scenario(const paper_ctx *ctx, const char *const *sets, int n, cdpr_scenario *sc, capture *cap)
+{
+    cdpr_status st;
+    memset(cap, 0, sizeof *cap);
+    if (ctx->scenario) {
+        st = cdpr_scenario_load_file(ctx->scenario, sets, n, sc, capture_diag, cap);
+    } else {
+        const char *text = cdpr_paper_scenario_yaml();
+        st = cdpr_scenario_load_string("<embedded paper scenario>", text, strlen(text), sets, n, sc, capture_diag, cap);
+    }
+    if (st != CDPR_OK && cap->count == 0) snprintf(cap->first, sizeof cap->first, "%s", cdpr_status_string(st));
+    return st == CDPR_OK ? 0 : -1;
+}
+
+/* ==== One run ==== */
+
+/* Copies text into dst (size n), cut if needed. */
+static void copy_text(char *dst, size_t n, const char *src)
+{
+    size_t k = 0;
+    for (; k + 1 < n && src[k]; ++k) dst[k] = src[k];
+    if (n) dst[k] = 0;
+}
+
+static int run_sets(const paper_ctx *ctx, int k, const char **sets)
+{
+    int n = 0;
+    for (int i = 0; i < PAPER_MAX_SETS && paper_runs[k].sets[i]; ++i) sets[n++] = paper_runs[k].sets[i];
+    for (int i = 0; i < ctx->n_user_sets; ++i) sets[n++] = ctx->user_sets[i];
+    return n;
+}
+
+static void run_dir(const paper_ctx *ctx, int k, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/runs/%s", ctx->dir, paper_runs[k].name);
+}
+
+/* Scans the run's time series (the partial one of a failed run) for the figures. */
+static void scan_run_csv(paper_ctx *ctx, int k)
+{
+    run_state *r = &ctx->runs[k];
+    char path[4096], err[600];
+    const char *file = r->status == RUN_FAILED ? "timeseries.csv.partial" : "timeseries.csv";
+    snprintf(path, sizeof path, "%s/runs/%s/%s", ctx->dir, paper_runs[k].name, file);
+    snprintf(r->data, sizeof r->data, "runs/%s/%s", paper_runs[k].name, file);
+    r->have_csv = plot_csv_scan(path, &r->csv, err, sizeof err) == 0;
+    if (!r->have_csv && r->status == RUN_COMPLETE) fprintf(stderr, "cdpr paper: %s\n", err);
+}
+
+static void plot_run(paper_ctx *ctx, int k)
+{
+    run_state *r = &ctx->runs[k];
+    if (ctx->gnuplot_missing || !r->have_csv || cli_stop_signal) return;
+    char dir[4096];
+    run_dir(ctx, k, dir, sizeof dir);
+    double t = cli_now();
+    plot_run_report rep;
+    if (plot_run_figures(dir, PLOT_PNG, &rep) != 0) {
+        if (rep.status == PLOT_RUN_NO_GNUPLOT) ctx->gnuplot_missing = 1;
+        else if (!cli_stop_signal) fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, rep.message);
+    }
+    r->plot_time = cli_now() - t;
+}
+
+static void report_run(const paper_ctx *ctx, int k, int index)
+{
+    const run_state *r = &ctx->runs[k];
+    if (ctx->quiet) return;
+    fprintf(stderr, "cdpr paper: [%d/%d] %s: ", index, ctx->n_selected, paper_runs[k].name);
+    if (r->status == RUN_COMPLETE)
+        fprintf(stderr, "%.1f s simulated in %.2f s (%.0fx real time), plots %.1f s\n", r->res.stats.t, r->res.wall_time,
+                r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : 0.0, r->plot_time);
+    else if (r->status == RUN_SKIPPED)
+        fprintf(stderr, "skipped: %s\n", r->reason);
+    else if (r->status == RUN_FAILED)
+        fprintf(stderr, "failed: %s\n", r->reason);
+    else
+        fprintf(stderr, "interrupted: %s\n", r->reason);
+}
+
+static void do_run(paper_ctx *ctx, int k, int index)
+{
+    run_state *r = &ctx->runs[k];
+    const char **sets = calloc((size_t)(PAPER_MAX_SETS + ctx->n_user_sets + 1), sizeof *sets);
+    cdpr_scenario sc;
+    capture cap;
+    if (!sets) {
+        r->status = RUN_FAILED;
+        snprintf(r->reason, sizeof r->reason, "out of memory");
+        return;
+    }
+    int n = run_sets(ctx, k, sets);
+    int loaded = load_run_scenario(ctx, sets, n, &sc, &cap) == 0;
+    free(sets);
+    if (!loaded) {
+        r->status = RUN_SKIPPED;
+        snprintf(r->reason, sizeof r->reason, "the scenario loader rejected its overrides: %.350s", cap.first);
+        report_run(ctx, k, index);
+        return;
+    }
+    char dir[4096], runs[4096], label[64];
+    snprintf(runs, sizeof runs, "%s/runs", ctx->dir);
+    run_dir(ctx, k, dir, sizeof dir);
+    if (mkdir(runs, 0777) != 0 && errno != EEXIST) {
+        r->status = RUN_FAILED;
+        snprintf(r->reason, sizeof r->reason, "cannot create %.300s: %.60s", runs, strerror(errno));
+    } else if (cli_prepare_output_dir(dir, ctx->force) != CLI_OK) {
+        r->status = RUN_FAILED;
+        snprintf(r->reason, sizeof r->reason, "cannot use the directory %.300s (see the message above)", dir);
+    } else {
+        snprintf(label, sizeof label, "[%d/%d] %s", index, ctx->n_selected, paper_runs[k].name);
+        cli_run_opts opts = {dir, label, ctx->tty && !ctx->quiet};
+        int rc = cli_run_scenario(&sc, &opts, &r->res);
+        r->ran = 1;
+        if (rc == CLI_OK) {
+            r->status = RUN_COMPLETE;
+        } else if (rc == CLI_SIGINT || rc == CLI_SIGTERM) {
+            r->status = RUN_INTERRUPTED;
+            ctx->stop_sig = cli_stop_signal ? (int)cli_stop_signal : (rc == CLI_SIGTERM ? SIGTERM : SIGINT);
+            copy_text(r->reason, sizeof r->reason, r->res.message);
+        } else {
+            r->status = RUN_FAILED;
+            copy_text(r->reason, sizeof r->reason,
+                      r->res.message[0] ? r->res.message : "the simulation could not be set up (see the messages above)");
+        }
+    }
+    cdpr_scenario_free(&sc);
+    if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) scan_run_csv(ctx, k);
+    if (r->status == RUN_COMPLETE) plot_run(ctx, k);
+    report_run(ctx, k, index);
+}
+
+/* ==== Figures 1 and 2: geometry from the model ==== */
+
+typedef struct dat_writer {
+    FILE *f;
+    int blocks; /* data blocks written (gnuplot `index` numbers) */
+    int open;   /* points written in the current block */
+} dat_writer;
+
+static void dat_point(dat_writer *w, cdpr_vec3 p)
+{
+    fprintf(w->f, "%.9g %.9g %.9g\n", p.x, p.y, p.z);
+    w->open++;
+}
+
+/* A segment as one row "x y z dx dy dz" (drawn `with vectors nohead`: no surface mesh between rows). */
+static void dat_segment(dat_writer *w, cdpr_vec3 a, cdpr_vec3 b)
+{
+    fprintf(w->f, "%.9g %.9g %.9g %.9g %.9g %.9g\n", a.x, a.y, a.z, b.x - a.x, b.y - a.y, b.z - a.z);
+    w->open++;
+}
+
+/* Ends the current block; returns its index, or -1 if it was empty. */
+static int dat_end_block(dat_writer *w)
+{
+    if (w->open == 0) return -1;
+    fputs("\n\n", w->f);
+    w->open = 0;
+    return w->blocks++;
+}
+
+static cdpr_pose start_pose(const cli_world *w)
+{
+    cdpr_traj_sample s;
+    cdpr_trajectory_eval(w->traj, 0.0, &s);
+    cdpr_pose pose;
+    pose.p = s.p;
+    for (int k = 0; k < 3; ++k) pose.rpy[k] = s.rpy[k];
+    return pose;
+}
+
+/* Sorts points by angle about their centroid in the xy plane (a closed polygon through them). */
+static void sort_around(cdpr_vec3 *p, int n)
+{
+    cdpr_vec3 c = cdpr_v3(0, 0, 0);
+    for (int i = 0; i < n; ++i) c = cdpr_v3_add(c, cdpr_v3_scale(p[i], 1.0 / n));
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && atan2(p[j].y - c.y, p[j].x - c.x) < atan2(p[j - 1].y - c.y, p[j - 1].x - c.x); --j) {
+            cdpr_vec3 t = p[j];
+            p[j] = p[j - 1];
+            p[j - 1] = t;
+        }
+}
+
+/* A closed polygon as segments. */
+static void dat_polygon(dat_writer *w, cdpr_vec3 *p, int n)
+{
+    if (n == 2) dat_segment(w, p[0], p[1]);
+    for (int i = 0; n > 2 && i < n; ++i) dat_segment(w, p[i], p[(i + 1) % n]);
+}
+
+/* The platform's outline: its distal anchors grouped by height (platform frame), each group a
+ * polygon, and an edge between anchors of two groups above one another. */
+static void dat_platform(dat_writer *w, const cdpr_model *m, cdpr_pose pose)
+{
+    int n = m->n_cables;
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_vec3 *world = malloc(sizeof *world * (size_t)(2 * n + 1));
+    int *done = calloc((size_t)n + 1, sizeof *done);
+    if (!world || !done) goto out;
+    for (int i = 0; i < n; ++i) {
+        if (done[i]) continue;
+        int g = 0;
+        for (int j = i; j < n; ++j) {
+            if (done[j] || fabs(m->cables[j].def.distal.z - m->cables[i].def.distal.z) > 1e-6) continue;
+            done[j] = 1;
+            world[g++] = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->cables[j].def.distal));
+        }
+        sort_around(world, g);
+        dat_polygon(w, world, g);
+    }
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            cdpr_vec3 a = m->cables[i].def.distal, b = m->cables[j].def.distal;
+            if (fabs(a.x - b.x) < 1e-6 && fabs(a.y - b.y) < 1e-6 && fabs(a.z - b.z) > 1e-6)
+                dat_segment(w, cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, a)), cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, b)));
+        }
+out:
+    free(world);
+    free(done);
+}
+
+typedef struct robot_blocks {
+    int towers, ground, upper, lower, other, platform, path;
+} robot_blocks;
+
+typedef struct robot_ctx {
+    const cli_world *w;
+    robot_blocks *b;
+} robot_ctx;
+
+static int write_robot_dat(FILE *f, const void *vctx)
+{
+    const robot_ctx *rc = vctx;
+    const cdpr_model *m = rc->w->model;
+    dat_writer w = {f, 0, 0};
+    cdpr_pose pose = start_pose(rc->w);
+    int n = m->n_cables;
+    cdpr_vec3 *l = malloc(sizeof *l * (size_t)n), *feet = malloc(sizeof *feet * (size_t)(m->n_towers + 1));
+    if (!l || !feet) {
+        free(l);
+        free(feet);
+        return -1;
+    }
+    fputs("# x y z (m), world frame; blocks: towers, ground, upper/lower/other cables, platform, trajectory\n", f);
+    for (int j = 0; j < m->n_towers; ++j) {
+        cdpr_vec3 base = m->towers[j].def.base;
+        dat_segment(&w, base, cdpr_v3_add(base, cdpr_v3(0, 0, m->towers[j].def.height)));
+        feet[j] = base;
+    }
+    rc->b->towers = dat_end_block(&w);
+    sort_around(feet, m->n_towers);
+    dat_polygon(&w, feet, m->n_towers);
+    rc->b->ground = dat_end_block(&w);
+    cdpr_cable_vectors(m, pose, l, NULL);
+    static const cdpr_cable_role roles[3] = {CDPR_ROLE_UPPER, CDPR_ROLE_LOWER, CDPR_ROLE_OTHER};
+    int *slot[3] = {&rc->b->upper, &rc->b->lower, &rc->b->other};
+    for (int r = 0; r < 3; ++r) {
+        for (int i = 0; i < n; ++i)
+            if (m->cables[i].def.role == roles[r])
+                dat_segment(&w, m->cables[i].proximal, cdpr_v3_sub(m->cables[i].proximal, l[i]));
+        *slot[r] = dat_end_block(&w);
+    }
+    dat_platform(&w, m, pose);
+    rc->b->platform = dat_end_block(&w);
+    double T = cdpr_trajectory_duration(rc->w->traj);
+    for (int k = 0; k <= 600; ++k) {
+        cdpr_traj_sample s;
+        cdpr_trajectory_eval(rc->w->traj, T * k / 600.0, &s);
+        dat_point(&w, s.p);
+    }
+    rc->b->path = dat_end_block(&w);
+    free(l);
+    free(feet);
+    return ferror(f) ? -1 : 0;
+}
+
+#define SEGMENTS "using 1:2:3:4:5:6 with vectors nohead"
+
+/* One splot clause of a .dat block (nothing when the block is empty). */
+static void splot_clause(FILE *f, int *first, const char *dat, int index, const char *style, const char *title)
+{
+    if (index < 0) return;
+    fputs(*first ? "  splot " : ", \\\n        ", f);
+    *first = 0;
+    plot_quote(f, dat);
+    fprintf(f, " index %d %s title ", index, style);
+    plot_quote(f, title);
+}
+
+typedef struct robot_script_ctx {
+    const paper_fig_def *def;
+    const cli_world *w;
+    const robot_blocks *b;
+    int formats;
+} robot_script_ctx;
+
+static int write_robot_script(FILE *f, const void *vctx)
+{
+    const robot_script_ctx *c = vctx;
+    const cdpr_model *m = c->w->model;
+    char dat[64], title[300];
+    snprintf(dat, sizeof dat, "%s.dat", c->def->name);
+    fprintf(f, "# %s (%s): %s\n", c->def->name, c->def->paper, c->def->title);
+    plot_script_begin(f, c->def->name, "cdpr paper", c->formats, PLOT_WIDTH, PLOT_HEIGHT_1 + 60);
+    snprintf(title, sizeof title, "%s — %s\\n{/*0.85 %d towers, %d cables; platform at the start of the trajectory}",
+             c->def->paper, c->def->title, m->n_towers, m->n_cables);
+    fputs("  set title \"", f);
+    fputs(title, f);
+    fputs("\" font ',12'\n"
+          "  set datafile separator whitespace\n"
+          "  set view 60, 30, 1.1\n"
+          "  set view equal xyz\n"
+          "  set xyplane at 0\n"
+          "  set xlabel 'x (m)'\n  set ylabel 'y (m)'\n  set zlabel 'z (m)' rotate parallel\n"
+          "  set grid\n"
+          "  set key outside right top\n",
+          f);
+    for (int j = 0; j < m->n_towers; ++j) {
+        cdpr_vec3 top = cdpr_v3_add(m->towers[j].def.base, cdpr_v3(0, 0, m->towers[j].def.height));
+        fprintf(f, "  set label %d 'tower%d' at %.6g,%.6g,%.6g offset 0.5,0.8 font ',9'\n", j + 1, j + 1, top.x, top.y,
+                top.z);
+    }
+    int first = 1;
+    splot_clause(f, &first, dat, c->b->towers, SEGMENTS " lw 6 lc rgb '#606060'", "towers");
+    splot_clause(f, &first, dat, c->b->ground, SEGMENTS " lw 1 dt 3 lc rgb '#A0A0A0'", "footprint");
+    splot_clause(f, &first, dat, c->b->upper, SEGMENTS " lw 1.5 lc rgb '#0072B2'", "upper cables");
+    splot_clause(f, &first, dat, c->b->lower, SEGMENTS " lw 1.5 lc rgb '#D55E00'", "lower cables");
+    splot_clause(f, &first, dat, c->b->other, SEGMENTS " lw 1.5 lc rgb '#009E73'", "other cables");
+    splot_clause(f, &first, dat, c->b->platform, SEGMENTS " lw 2 lc rgb '#000000'", "platform");
+    splot_clause(f, &first, dat, c->b->path, "using 1:2:3 with lines lw 2 lc rgb '#CC79A7'", "trajectory");
+    fputc('\n', f);
+    for (int j = 0; j < m->n_towers; ++j) fprintf(f, "  unset label %d\n", j + 1);
+    plot_script_end(f);
+    return ferror(f) ? -1 : 0;
+}
+
+/* --- figure 2 --- */
+
+typedef struct frustum {
+    cdpr_vec3 prox[4], dist[4]; /* proximal anchors; distal anchors at the target, lowered by the drop */
+    double d, a, c, b;          /* m, eq. 8-10: proximal/distal sides (1-4 and 1-2) */
+    double drop;                /* m, drawn */
+    double real_drop;           /* m, |ez| at the start of the open-loop run, NAN if unknown */
+    double l[4], h1, h2, h;     /* lengths drawn and eq. 8-10 evaluated on them */
+    int idx[4];                 /* cable indices */
+} frustum;
+
+static int build_frustum(const paper_ctx *ctx, frustum *fr, char *why, size_t why_size)
+{
+    const cdpr_model *m = ctx->world.model;
+    int n = 0;
+    memset(fr, 0, sizeof *fr);
+    for (int i = 0; i < m->n_cables; ++i)
+        if (m->cables[i].def.role == CDPR_ROLE_LOWER) {
+            if (n < 4) fr->idx[n] = i;
+            ++n;
+        }
+    if (n != 4) {
+        snprintf(why, why_size, "eq. 8-10 need four lower cables; the model has %d", n);
+        return -1;
+    }
+    cdpr_pose pose = start_pose(&ctx->world);
+    cdpr_vec3 l[64];
+    if (m->n_cables > 64) {
+        snprintf(why, why_size, "more than 64 cables");
+        return -1;
+    }
+    cdpr_cable_vectors(m, pose, l, NULL);
+    for (int k = 0; k < 4; ++k) {
+        int i = fr->idx[k];
+        fr->prox[k] = m->cables[i].proximal;
+        fr->dist[k] = cdpr_v3_sub(m->cables[i].proximal, l[i]);
+    }
+    fr->d = cdpr_v3_norm(cdpr_v3_sub(fr->prox[0], fr->prox[3]));
+    fr->a = cdpr_v3_norm(cdpr_v3_sub(fr->dist[0], fr->dist[3]));
+    fr->c = cdpr_v3_norm(cdpr_v3_sub(fr->prox[0], fr->prox[1]));
+    fr->b = cdpr_v3_norm(cdpr_v3_sub(fr->dist[0], fr->dist[1]));
+    /* exaggerated so that the pyramid can be seen: 15 % of the smaller side */
+    fr->drop = 0.15 * (fr->c < fr->d ? fr->c : fr->d);
+    for (int k = 0; k < 4; ++k) {
+        fr->dist[k].z -= fr->drop;
+        fr->l[k] = cdpr_v3_norm(cdpr_v3_sub(fr->prox[k], fr->dist[k]));
+    }
+    unsigned flags = 0;
+    fr->h = cdpr_frustum_height(fr->l, fr->d, fr->a, fr->c, fr->b, 1e-3, &fr->h1, &fr->h2, &flags);
+    fr->real_drop = NAN;
+    int k = find_run("open_loop");
+    if (k >= 0 && ctx->runs[k].have_csv) {
+        int col = plot_csv_find(&ctx->runs[k].csv, "ez");
+        if (col >= 0) fr->real_drop = fabs(ctx->runs[k].csv.first[col]);
+    }
+    return 0;
+}
+
+static cdpr_vec3 mid(cdpr_vec3 a, cdpr_vec3 b) { return cdpr_v3_scale(cdpr_v3_add(a, b), 0.5); }
+
+static int write_frustum_dat(FILE *f, const void *vctx)
+{
+    const frustum *fr = vctx;
+    dat_writer w = {f, 0, 0};
+    cdpr_vec3 P[4], D[4];
+    for (int k = 0; k < 4; ++k) P[k] = fr->prox[k], D[k] = fr->dist[k];
+    fputs("# x y z (m); blocks: proximal square, distal square (lowered), lower cables, h1 and h2, section (c, b), h\n", f);
+    dat_polygon(&w, P, 4);
+    dat_end_block(&w);
+    dat_polygon(&w, D, 4);
+    dat_end_block(&w);
+    for (int k = 0; k < 4; ++k) dat_segment(&w, P[k], D[k]);
+    dat_end_block(&w);
+    cdpr_vec3 M14 = mid(P[0], P[3]), m14 = mid(D[0], D[3]), M23 = mid(P[1], P[2]), m23 = mid(D[1], D[2]);
+    dat_segment(&w, M14, m14);
+    dat_segment(&w, M23, m23);
+    dat_end_block(&w);
+    dat_segment(&w, M14, M23);
+    dat_segment(&w, m14, m23);
+    dat_end_block(&w);
+    cdpr_vec3 top = mid(M14, M23), bottom = mid(m14, m23);
+    dat_segment(&w, top, cdpr_v3(top.x, top.y, bottom.z));
+    dat_end_block(&w);
+    return ferror(f) ? -1 : 0;
+}
+
+typedef struct frustum_script_ctx {
+    const paper_fig_def *def;
+    const frustum *fr;
+    int formats;
+} frustum_script_ctx;
+
+static void label3(FILE *f, int tag, const char *text, cdpr_vec3 p, const char *extra)
+{
+    fprintf(f, "  set label %d \"%s\" at %.6g,%.6g,%.6g %s\n", tag, text, p.x, p.y, p.z, extra);
+}
+
+static int write_frustum_script(FILE *f, const void *vctx)
+{
+    const frustum_script_ctx *c = vctx;
+    const frustum *fr = c->fr;
+    char text[200], real[120];
+    fprintf(f, "# %s (%s): %s\n", c->def->name, c->def->paper, c->def->title);
+    plot_script_begin(f, c->def->name, "cdpr paper", c->formats, PLOT_WIDTH, PLOT_HEIGHT_1 + 60);
+    if (isfinite(fr->real_drop))
+        snprintf(real, sizeof real, "%.0f× the real %.3g mm of run open\\\\_loop", fr->drop / fr->real_drop,
+                 1e3 * fr->real_drop);
+    else
+        snprintf(real, sizeof real, "the real drop is a few mm: see run open\\\\_loop");
+    fprintf(f, "  set title \"%s — %s\\n{/*0.85 at the target pose; drop drawn %.2f m, %s}\" font ',12'\n", c->def->paper,
+            c->def->title, fr->drop, real);
+    fputs("  set datafile separator whitespace\n"
+          "  set view 56, 22, 1.1\n"
+          "  set view equal xy\n"
+          "  unset xtics\n  unset ytics\n  unset ztics\n  unset border\n"
+          "  set key outside right top samplen 2\n",
+          f);
+    fprintf(f, "  set zrange [%.6g:%.6g]\n", fr->dist[0].z - 0.2 * fr->drop, fr->prox[0].z + 0.2 * fr->drop);
+    cdpr_vec3 M14 = mid(fr->prox[0], fr->prox[3]);
+    cdpr_vec3 m14 = mid(fr->dist[0], fr->dist[3]), m12 = mid(fr->dist[0], fr->dist[1]);
+    cdpr_vec3 m23 = mid(fr->dist[1], fr->dist[2]), M23 = mid(fr->prox[1], fr->prox[2]);
+    cdpr_vec3 top = mid(M14, M23);
+    snprintf(text, sizeof text, "d = %.2f m", fr->d);
+    label3(f, 1, text, M14, "right offset -0.8,0 font ',10'");
+    snprintf(text, sizeof text, "c = %.2f m", fr->c);
+    label3(f, 2, text, mid(fr->prox[3], fr->prox[2]), "center offset 0,0.9 font ',10'");
+    for (int k = 0; k < 4; ++k) {
+        snprintf(text, sizeof text, "%d", k + 1);
+        label3(f, 10 + k, text, fr->prox[k], "center offset 0,0.9 font ',10' point pt 7 ps 0.8");
+        snprintf(text, sizeof text, "l^*_%d", k + 1);
+        label3(f, 20 + k, text, mid(fr->prox[k], fr->dist[k]), "center offset 0,0.8 font ',10' textcolor rgb '#0072B2'");
+    }
+    /* a and b: the distal square is small at this scale, so their labels point at it from aside */
+    cdpr_vec3 la = cdpr_v3(m14.x - 0.22 * fr->c, m14.y + 0.10 * fr->d, m14.z);
+    cdpr_vec3 lb = cdpr_v3(m12.x + 0.06 * fr->c, m12.y - 0.25 * fr->d, m12.z);
+    snprintf(text, sizeof text, "a = %.3f m", fr->a);
+    label3(f, 3, text, la, "right font ',10' textcolor rgb '#D55E00'");
+    snprintf(text, sizeof text, "b = %.3f m", fr->b);
+    label3(f, 4, text, lb, "left font ',10' textcolor rgb '#D55E00'");
+    fprintf(f, "  set arrow 1 from %.6g,%.6g,%.6g to %.6g,%.6g,%.6g lw 1 lc rgb '#D55E00'\n", la.x, la.y, la.z, m14.x, m14.y,
+            m14.z);
+    fprintf(f, "  set arrow 2 from %.6g,%.6g,%.6g to %.6g,%.6g,%.6g lw 1 lc rgb '#D55E00'\n", lb.x, lb.y, lb.z, m12.x, m12.y,
+            m12.z);
+    label3(f, 5, "h_1", mid(M14, m14), "right offset -0.6,0 font ',10' textcolor rgb '#009E73'");
+    label3(f, 6, "h_2", mid(M23, m23), "left offset 0.8,-0.3 font ',10' textcolor rgb '#009E73'");
+    label3(f, 7, "h", cdpr_v3(top.x, top.y, top.z - 0.5 * fr->drop), "left offset 0.8,0 font ',11'");
+    snprintf(text, sizeof text,
+             "eq. 8–10 on the drawn lengths: h_1 = %.3f m, h_2 = %.3f m, h = %.4f m (drop drawn: %.4f m)", fr->h1, fr->h2,
+             fr->h, fr->drop);
+    fprintf(f, "  set label 8 \"%s\" at screen 0.02,0.03 left font ',9'\n", text);
+    fprintf(f, "  splot '%s.dat' index 0 " SEGMENTS " lw 2 lc rgb '#606060' title 'proximal (towers)', \\\n"
+               "        '' index 1 " SEGMENTS " lw 2 lc rgb '#D55E00' title 'distal (platform), lowered', \\\n"
+               "        '' index 2 " SEGMENTS " lw 1.5 lc rgb '#0072B2' title 'lower cables l^*_i', \\\n"
+               "        '' index 3 " SEGMENTS " lw 1.5 dt 2 lc rgb '#009E73' title 'h_1, h_2 (eq. 8, 9)', \\\n"
+               "        '' index 4 " SEGMENTS " lw 1 dt 3 lc rgb '#999999' title 'section c, b, h_1, h_2', \\\n"
+               "        '' index 5 " SEGMENTS " lw 2.5 lc rgb '#000000' title 'h (eq. 10)'\n",
+            c->def->name);
+    fputs("  unset label\n  unset arrow\n", f);
+    plot_script_end(f);
+    return ferror(f) ? -1 : 0;
+}
+
+/* ==== Figures 3-11: time series of the runs ==== */
+
+/* The runs of a figure that have data: their indices into paper_runs; returns their number, and the
+ * names of those missing in `missing`. */
+static int available_runs(const paper_ctx *ctx, const paper_fig_def *def, int *idx, char *missing, size_t missing_size)
+{
+    int n = 0;
+    missing[0] = 0;
+    for (int i = 0; i < 3 && def->runs[i]; ++i) {
+        int k = find_run(def->runs[i]);
+        if (k >= 0 && ctx->runs[k].have_csv) {
+            idx[n++] = k;
+        } else {
+            size_t len = strlen(missing);
+            snprintf(missing + len, missing_size - len, "%s%s", len ? ", " : "", def->runs[i]);
+        }
+    }
+    return n;
+}
+
+static void run_legend(const paper_ctx *ctx, int k, char *buf, size_t n)
+{
+    const run_state *r = &ctx->runs[k];
+    if (r->status == RUN_FAILED)
+        snprintf(buf, n, "%s (failed at t = %.1f s)", paper_runs[k].label, r->csv.t_last);
+    else
+        snprintf(buf, n, "%s", paper_runs[k].label);
+}
+
+/* Figures with a panel per component and a curve per run (4-7). */
+static void build_components(const paper_ctx *ctx, plot_figure *fig, const int *idx, int n, int first)
+{
+    fig->key_first_only = 1;
+    for (int c = 0; c < 3; ++c) {
+        const plot_component *pc = plot_error_component(first + c);
+        char ylabel[64];
+        snprintf(ylabel, sizeof ylabel, "%s (%s)", pc->label, pc->unit);
+        plot_panel *p = plot_add_panel(fig, "", ylabel);
+        for (int i = 0; i < n; ++i) {
+            const run_state *r = &ctx->runs[idx[i]];
+            char legend[128];
+            run_legend(ctx, idx[i], legend, sizeof legend);
+            if (plot_csv_find(&r->csv, pc->column) < 0) continue;
+            plot_curve *cv = plot_add_curve(p, r->data, "t", pc->column, pc->scale, legend, paper_runs[idx[i]].color,
+                                            plot_every(&r->csv));
+            if (cv) cv->literal = 1;
+        }
+    }
+}
+
+/* Fills fig for a time-series figure; returns NULL or why it cannot be drawn. */
+static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def *def, plot_figure *fig, const int *idx,
+                                       int n)
+{
+    char title[200];
+    snprintf(title, sizeof title, "%s — %s", def->paper, def->title);
+    plot_figure_init(fig, def->name, title);
+    const run_state *r0 = &ctx->runs[idx[0]];
+    const char *d0 = r0->data;
+    char sub[160];
+    snprintf(sub, sizeof sub, "run %s", paper_runs[idx[0]].name);
+    switch (def->kind) {
+    case FK_ESTIMATE:
+        if (!plot_csv_has(&r0->csv, "ez_est")) return "the run has no estimate (column ez_est missing or all zero)";
+        plot_add_estimate_curves(plot_add_panel(fig, sub, "vertical error (mm)"), &r0->csv, d0);
+        {
+            plot_panel *p = plot_add_panel(fig, "estimation error", "Δh − e_z (mm)");
+            plot_curve *c = plot_add_curve(p, d0, "t", "ez_est", 1e3, "Δh − e_z", plot_color(2), plot_every(&r0->csv));
+            if (c) snprintf(c->minus, sizeof c->minus, "ez");
+        }
+        break;
+    case FK_POSITION: build_components(ctx, fig, idx, n, 0); break;
+    case FK_ORIENTATION: build_components(ctx, fig, idx, n, 3); break;
+    case FK_ERRORS:
+        plot_add_error_curves(plot_add_panel(fig, "position errors", "error (mm)"), &r0->csv, d0, 0);
+        plot_add_error_curves(plot_add_panel(fig, "orientation errors", "error (°)"), &r0->csv, d0, 3);
+        break;
+    case FK_YAW:
+        if (!plot_csv_has(&r0->csv, "damper_angle") && !plot_csv_has(&r0->csv, "damper_torque"))
+            return "the run has no damper data (columns damper_angle, damper_torque missing or all zero)";
+        plot_add_yaw_angle_curves(plot_add_panel(fig, "angles of rotation about the vertical axis", "angle (°)"), &r0->csv, d0);
+        plot_add_yaw_moment_curves(plot_add_panel(fig, "moments about the vertical axis", "moment (N·m)"), &r0->csv, d0);
+        break;
+    case FK_LOADS: {
+        plot_cables cables;
+        char dir[4096];
+        run_dir(ctx, idx[0], dir, sizeof dir);
+        plot_read_cables(dir, &r0->csv, &cables);
+        plot_add_tension_curves(plot_add_panel(fig, "cable tensions (upper solid, lower dashed)", "tension (N)"), &r0->csv, d0,
+                                &cables);
+        plot_add_deflection_curves(plot_add_panel(fig, "tower deflections (free end)", "deflection (mm)"), &r0->csv, d0);
+        break;
+    }
+    default: return "not a time-series figure";
+    }
+    if (plot_drop_empty_panels(fig) == 0) return "none of its columns are in the run's time series";
+    if (n == 1 && (def->kind == FK_ERRORS || def->kind == FK_LOADS))
+        snprintf(fig->title, sizeof fig->title, "%s — %s (run %s)", def->paper, def->title, paper_runs[idx[0]].name);
+    plot_note_thinning(fig, &r0->csv);
+    return NULL;
+}
+
+/* ==== Drawing ==== */
+
+static void draw_script(paper_ctx *ctx, int f)
+{
+    fig_state *fs = &ctx->figs[f];
+    if (ctx->gnuplot_missing) {
+        fs->status = FIG_SCRIPT_ONLY;
+        snprintf(fs->note, sizeof fs->note, "script written; gnuplot is not installed");
+        return;
+    }
+    char msg[400];
+    plot_run_status st = plot_run_gnuplot(ctx->dir, paper_figs[f].name, ctx->formats, msg, sizeof msg);
+    if (st == PLOT_RUN_OK) {
+        fs->status = FIG_DRAWN;
+    } else if (st == PLOT_RUN_NO_GNUPLOT) {
+        ctx->gnuplot_missing = 1;
+        fs->status = FIG_SCRIPT_ONLY;
+        snprintf(fs->note, sizeof fs->note, "script written; gnuplot is not installed");
+    } else {
+        fs->status = FIG_FAILED;
+        snprintf(fs->note, sizeof fs->note, "%.295s", msg);
+    }
+}
+
+static void write_failed(fig_state *fs, const char *name)
+{
+    fs->status = FIG_FAILED;
+    snprintf(fs->note, sizeof fs->note, "cannot write %s", name);
+}
+
+static void draw_model_figure(paper_ctx *ctx, int f)
+{
+    const paper_fig_def *def = &paper_figs[f];
+    fig_state *fs = &ctx->figs[f];
+    char dat[64], gp[64];
+    snprintf(dat, sizeof dat, "%s.dat", def->name);
+    snprintf(gp, sizeof gp, "%s.gp", def->name);
+    if (def->kind == FK_ROBOT) {
+        robot_blocks b;
+        robot_ctx rc = {&ctx->world, &b};
+        robot_script_ctx sc = {def, &ctx->world, &b, ctx->formats};
+        if (cli_write_file_atomic(ctx->dir, dat, write_robot_dat, &rc) != 0) {
+            write_failed(fs, dat);
+            return;
+        }
+        if (cli_write_file_atomic(ctx->dir, gp, write_robot_script, &sc) != 0) {
+            write_failed(fs, gp);
+            return;
+        }
+    } else {
+        frustum fr;
+        char why[200];
+        if (build_frustum(ctx, &fr, why, sizeof why) != 0) {
+            fs->status = FIG_SKIPPED;
+            snprintf(fs->note, sizeof fs->note, "%s", why);
+            return;
+        }
+        frustum_script_ctx sc = {def, &fr, ctx->formats};
+        if (cli_write_file_atomic(ctx->dir, dat, write_frustum_dat, &fr) != 0) {
+            write_failed(fs, dat);
+            return;
+        }
+        if (cli_write_file_atomic(ctx->dir, gp, write_frustum_script, &sc) != 0) {
+            write_failed(fs, gp);
+            return;
+        }
+        snprintf(fs->note, sizeof fs->note, "drop drawn %.2f m; eq. 10 on the drawn lengths gives h = %.4f m", fr.drop, fr.h);
+    }
+    draw_script(ctx, f);
+}
+
+static void draw_series_figure(paper_ctx *ctx, int f)
+{
+    const paper_fig_def *def = &paper_figs[f];
+    fig_state *fs = &ctx->figs[f];
+    int idx[3];
+    char missing[200];
+    int n = available_runs(ctx, def, idx, missing, sizeof missing);
+    if (n == 0) {
+        fs->status = FIG_SKIPPED;
+        snprintf(fs->note, sizeof fs->note, "no data: run %s not made (see the runs table)", missing);
+        return;
+    }
+    plot_figure *fig = malloc(sizeof *fig);
+    if (!fig) {
+        write_failed(fs, "the figure (out of memory)");
+        return;
+    }
+    const char *why = build_series_figure(ctx, def, fig, idx, n);
+    if (why) {
+        fs->status = FIG_SKIPPED;
+        snprintf(fs->note, sizeof fs->note, "%s", why);
+    } else if (plot_write_figure_script(ctx->dir, fig, ctx->formats, "cdpr paper") != 0) {
+        write_failed(fs, "the script");
+    } else {
+        draw_script(ctx, f);
+        if (missing[0] && fs->status == FIG_DRAWN) snprintf(fs->note, sizeof fs->note, "drawn without %s (not made)", missing);
+    }
+    free(fig);
+}
+
+static void draw_figures(paper_ctx *ctx)
+{
+    double t = cli_now();
+    for (int f = 0; f < N_FIGS && !cli_stop_signal; ++f) {
+        if (paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM) draw_model_figure(ctx, f);
+        else draw_series_figure(ctx, f);
+    }
+    if (cli_stop_signal) ctx->stop_sig = (int)cli_stop_signal;
+    ctx->t_figs = cli_now() - t;
+}
+
+/* ==== results.md ==== */
+
+static void md_num(FILE *f, double v)
+{
+    if (isfinite(v)) fprintf(f, " %.4g |", v);
+    else fputs(" – |", f);
+}
+
+static double stat_of(const run_state *r, const char *name, int max)
+{
+    if (!r->ran || !r->res.summary || r->status != RUN_COMPLETE) return NAN;
+    return max ? cdpr_summary_max_abs(r->res.summary, name) : cdpr_summary_rms(r->res.summary, name);
+}
+
+static const char *status_word(run_status s)
+{
+    static const char *const w[] = {"not selected", "not made", "skipped", "complete", "failed", "interrupted"};
+    return w[s];
+}
+
+static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
+{
+    fprintf(f, "| run | %s e_x (mm) | e_y (mm) | e_z (mm) | e_roll (deg) | e_pitch (deg) | e_yaw (deg) | "
+               "estimator ez_est − ez (mm) | %s |\n",
+            max ? "max |.|:" : "RMS:", max ? "tension min … max (N) | max tower deflection (mm)" : "real-time factor | status");
+    fputs(max ? "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n" : "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n", f);
+    for (int k = 0; k < N_RUNS; ++k) {
+        const run_state *r = &ctx->runs[k];
+        if (r->status == RUN_NOT_SELECTED) continue;
+        fprintf(f, "| %s |", paper_runs[k].name);
+        for (int c = 0; c < 6; ++c) {
+            const plot_component *pc = plot_error_component(c);
+            md_num(f, pc->scale * stat_of(r, pc->column, max));
+        }
+        md_num(f, 1e3 * stat_of(r, "ez_est_error", max));
+        int done = r->status == RUN_COMPLETE && r->res.summary;
+        if (!max) {
+            md_num(f, done && r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : (double)NAN);
+            fprintf(f, " %s |\n", status_word(r->status));
+            continue;
+        }
+        double tmin = INFINITY, tmax = -INFINITY, dmax = -INFINITY;
+        for (int i = 0; done && i < r->res.n_cols; ++i) {
+            const char *nm = r->res.names[i];
+            double lo, hi;
+            size_t len = strlen(nm);
+            if (cdpr_summary_range(r->res.summary, nm, &lo, &hi) != 0) continue;
+            if (len > 8 && !strcmp(nm + len - 8, "_tension")) tmin = fmin(tmin, lo), tmax = fmax(tmax, hi);
+            if (len > 11 && !strcmp(nm + len - 11, "_deflection")) dmax = fmax(dmax, fmax(fabs(lo), fabs(hi)));
+        }
+        if (isfinite(tmin)) fprintf(f, " %.4g … %.4g |", tmin, tmax);
+        else fputs(" – |", f);
+        md_num(f, 1e3 * dmax);
+        fputc('\n', f);
+    }
+}
+
+static void md_ratio_row(FILE *f, const paper_ctx *ctx, const char *what, const char *num, const char *den)
+{
+    const run_state *a = &ctx->runs[find_run(num)], *b = &ctx->runs[find_run(den)];
+    fprintf(f, "| %s | %s / %s |", what, num, den);
+    for (int c = 0; c < 6; ++c) {
+        const char *col = plot_error_component(c)->column;
+        md_num(f, stat_of(a, col, 0) / stat_of(b, col, 0));
+    }
+    fputc('\n', f);
+}
+
+static void md_effects(FILE *f, const paper_ctx *ctx)
+{
+    fputs("\n## Effects (ratios of RMS errors; > 1 means the second run is better)\n\n"
+          "| effect | ratio | e_x | e_y | e_z | e_roll | e_pitch | e_yaw |\n|---|---|---:|---:|---:|---:|---:|---:|\n",
+          f);
+    md_ratio_row(f, ctx, "compensation (III.D)", "open_loop", "compensated");
+    md_ratio_row(f, ctx, "compensation under wind (III.E)", "wind_open_loop", "wind_filtered");
+    md_ratio_row(f, ctx, "filter under wind (III.E)", "wind_unfiltered", "wind_filtered");
+    md_ratio_row(f, ctx, "damper (III.F)", "wind_filtered", "damper");
+    const run_state *w = &ctx->runs[find_run("wind_filtered")], *d = &ctx->runs[find_run("damper")];
+    double yw = stat_of(w, "eyaw", 0), yd = stat_of(d, "eyaw", 0);
+    fputs("\nDamper: RMS yaw error", f);
+    if (isfinite(yw) && isfinite(yd))
+        fprintf(f, " without (wind_filtered) %.4g deg, with (damper) %.4g deg: %.3g times smaller with the damper.\n",
+                yw * plot_error_component(5)->scale, yd * plot_error_component(5)->scale, yw / yd);
+    else
+        fputs(": needs the runs wind_filtered and damper (not both made).\n", f);
+}
+
+static void md_runs(FILE *f, const paper_ctx *ctx)
+{
+    fputs("\n## Runs\n\nEach run is the base scenario plus these overrides (then the --set values given to `cdpr paper`).\n\n"
+          "| run | what | overrides | simulated (s) | wall (s) | plots (s) | notes |\n|---|---|---|---:|---:|---:|---|\n",
+          f);
+    for (int k = 0; k < N_RUNS; ++k) {
+        const run_state *r = &ctx->runs[k];
+        fprintf(f, "| %s | %s | ", paper_runs[k].name, paper_runs[k].what);
+        for (int i = 0; i < PAPER_MAX_SETS && paper_runs[k].sets[i]; ++i) fprintf(f, "%s`%s`", i ? " " : "", paper_runs[k].sets[i]);
+        fputs(" |", f);
+        if (r->ran) {
+            md_num(f, r->res.stats.t);
+            md_num(f, r->res.wall_time);
+            md_num(f, r->plot_time);
+        } else {
+            fputs(" – | – | – |", f);
+        }
+        fprintf(f, " %s%s%s |\n", status_word(r->status), r->reason[0] ? ": " : "", r->reason);
+    }
+    if (ctx->n_user_sets > 0) {
+        fputs("\n--set applied to every run:", f);
+        for (int i = 0; i < ctx->n_user_sets; ++i) fprintf(f, " `%s`", ctx->user_sets[i]);
+        fputc('\n', f);
+    }
+}
+
+static void md_figures(FILE *f, const paper_ctx *ctx)
+{
+    static const char *const word[] = {"not drawn", "drawn", "skipped", "failed", "script only"};
+    fputs("\n## Figures\n\n| file | paper | content | runs | status |\n|---|---|---|---|---|\n", f);
+    for (int k = 0; k < N_FIGS; ++k) {
+        const paper_fig_def *d = &paper_figs[k];
+        const fig_state *s = &ctx->figs[k];
+        fprintf(f, "| [%s.png](%s.png) | %s | %s | ", d->name, d->name, d->paper, d->title);
+        if (d->kind == FK_ROBOT || d->kind == FK_FRUSTUM) fputs("model", f);
+        for (int i = 0; i < 3 && d->runs[i] && d->kind != FK_ROBOT; ++i)
+            fprintf(f, "%s%s", d->kind == FK_FRUSTUM ? " (drop: " : i ? ", " : "", d->runs[i]);
+        fprintf(f, "%s | %s%s%s |\n", d->kind == FK_FRUSTUM ? ")" : "", word[s->status], s->note[0] ? ": " : "", s->note);
+    }
+}
+
+static int write_results(FILE *f, const void *vctx)
+{
+    const paper_ctx *ctx = vctx;
+    fprintf(f, "# Results of `cdpr paper`\n\nScenario: %s. Output: runs/<name>/ (timeseries.csv, summary.json, "
+               "resolved.yaml, plots/), fig01–fig11 (.png, .svg, .gp).\n\n",
+            ctx->scenario ? ctx->scenario : "the embedded paper scenario (examples/paper.yaml)");
+    if (ctx->stop_sig)
+        fprintf(f, "**INTERRUPTED** by signal %d: the runs and figures below stop where it came; this is not a "
+                   "complete reproduction.\n\n",
+                ctx->stop_sig);
+    fputs("## Errors of each run (RMS over the whole run)\n\n", f);
+    md_error_table(f, ctx, 0);
+    fputs("\n## Largest values of each run\n\n", f);
+    md_error_table(f, ctx, 1);
+    md_effects(f, ctx);
+    md_runs(f, ctx);
+    md_figures(f, ctx);
+    fprintf(f, "\nWall time: %.1f s in all (figures %.1f s).\n", cli_now() - ctx->t0, ctx->t_figs);
+    return ferror(f) ? -1 : 0;
+}
+
+/* ==== The command ==== */
+
+static void usage(FILE *f)
+{
+    fputs("usage: cdpr paper [SCENARIO.yaml] [-o DIR] [--only RUN ...] [--set KEY=VALUE ...] [--force] [--quiet]\n"
+          "\n"
+          "Reproduces the paper's figures 1-11: runs the scenarios behind them on the paper scenario\n"
+          "(embedded; or SCENARIO.yaml), each into DIR/runs/RUN/, draws DIR/fig01.png ... fig11.png (and .svg,\n"
+          "with the gnuplot script .gp beside each) and writes DIR/results.md (errors, ratios, timings).\n"
+          "\n"
+          "  -o DIR            output directory (default: out/paper)\n"
+          "  --only RUN        make only this run (repeatable, or comma-separated); figures 1-2 are always drawn\n"
+          "  --set KEY=VALUE   override applied to every run, after the run's own, e.g. --set simulation.duration=20\n"
+          "  --force           write into a non-empty directory that holds no previous cdpr output\n"
+          "  --quiet           no progress\n"
+          "runs:",
+          f);
+    for (int k = 0; k < N_RUNS; ++k) fprintf(f, " %s", paper_runs[k].name);
+    fputs("\nExit status: 0 all made, 1 something was skipped or failed (see results.md), 2 bad input,\n"
+          "130/143 interrupted (results.md marks it).\n",
+          f);
+}
+
+static int select_runs(paper_ctx *ctx, char *list)
+{
+    for (char *tok = strtok(list, ","); tok; tok = strtok(NULL, ",")) {
+        int k = find_run(tok);
+        if (k < 0) {
+            fprintf(stderr, "cdpr paper: --only: no run named '%s'\n", tok);
+            return -1;
+        }
+        ctx->runs[k].status = RUN_PENDING;
+    }
+    return 0;
+}
+
+static int parse_args(paper_ctx *ctx, int argc, char **argv, int *only)
+{
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return 1; }
+        else if (!strcmp(a, "-o") && i + 1 < argc) ctx->dir = argv[++i];
+        else if (!strcmp(a, "--set") && i + 1 < argc) ctx->user_sets[ctx->n_user_sets++] = argv[++i];
+        else if (!strncmp(a, "--set=", 6)) ctx->user_sets[ctx->n_user_sets++] = a + 6;
+        else if ((!strcmp(a, "--only") && i + 1 < argc) || !strncmp(a, "--only=", 7)) {
+            char buf[512];
+            snprintf(buf, sizeof buf, "%s", a[6] == '=' ? a + 7 : argv[++i]);
+            if (select_runs(ctx, buf) != 0) return -1;
+            *only = 1;
+        }
+        else if (!strcmp(a, "--force")) ctx->force = 1;
+        else if (!strcmp(a, "--quiet")) ctx->quiet = 1;
+        else if (a[0] == '-') { fprintf(stderr, "cdpr paper: unknown or incomplete option '%s'\n", a); usage(stderr); return -1; }
+        else if (!ctx->scenario) ctx->scenario = a;
+        else { fprintf(stderr, "cdpr paper: more than one scenario file given ('%s')\n", a); return -1; }
+    }
+    return 0;
+}
+
+/* Removes what a previous `cdpr paper` wrote at the top of DIR (figures, results.md). */
+static void clear_previous(const paper_ctx *ctx)
+{
+    char p[4096];
+    for (int f = 0; f < N_FIGS; ++f) plot_remove_figure_files(ctx->dir, paper_figs[f].name);
+    snprintf(p, sizeof p, "%s/results.md", ctx->dir);
+    unlink(p);
+}
+
+static void print_where(const paper_ctx *ctx)
+{
+    int drawn = 0;
+    for (int f = 0; f < N_FIGS; ++f) drawn += ctx->figs[f].status == FIG_DRAWN;
+    printf("results: %s/results.md\n", ctx->dir);
+    printf("figures: %d of %d drawn: %s/fig*.png%s (gnuplot scripts %s/fig*.gp)\n", drawn, N_FIGS, ctx->dir,
+           ctx->formats & PLOT_SVG ? " and .svg" : "", ctx->dir);
+    printf("runs:    %s/runs/<name>/ (timeseries.csv, summary.json, resolved.yaml, plots/)\n", ctx->dir);
+}
+
+static int finish(paper_ctx *ctx)
+{
+    if (cli_write_file_atomic(ctx->dir, "results.md", write_results, ctx) != 0) {
+        fprintf(stderr, "cdpr paper: cannot write %s/results.md\n", ctx->dir);
+        return CLI_FAILED;
+    }
+    if (ctx->gnuplot_missing) plot_report_no_gnuplot("cdpr paper", ctx->dir);
+    print_where(ctx);
+    if (ctx->stop_sig) return cli_exit_for_signal(ctx->stop_sig);
+    int ok = !ctx->gnuplot_missing;
+    for (int k = 0; k < N_RUNS; ++k) ok &= ctx->runs[k].status == RUN_NOT_SELECTED || ctx->runs[k].status == RUN_COMPLETE;
+    for (int f = 0; f < N_FIGS; ++f) {
+        int needed = paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM;
+        for (int i = 0; i < 3 && paper_figs[f].runs[i] && !needed; ++i)
+            needed = ctx->runs[find_run(paper_figs[f].runs[i])].status != RUN_NOT_SELECTED;
+        if (needed && ctx->figs[f].status != FIG_DRAWN) ok = 0;
+    }
+    return ok ? CLI_OK : CLI_FAILED;
+}
+
+static void free_ctx(paper_ctx *ctx)
+{
+    for (int k = 0; k < N_RUNS; ++k) {
+        if (ctx->runs[k].ran) cli_run_result_free(&ctx->runs[k].res);
+        if (ctx->runs[k].have_csv) plot_csv_free(&ctx->runs[k].csv);
+    }
+    cli_free_world(&ctx->world);
+    cdpr_scenario_free(&ctx->base);
+    free((void *)ctx->user_sets);
+}
+
+int cmd_paper(int argc, char **argv)
+{
+    paper_ctx *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) return CLI_FAILED;
+    ctx->dir = "out/paper";
+    ctx->formats = PLOT_PNG | PLOT_SVG;
+    ctx->t0 = cli_now();
+    ctx->user_sets = calloc((size_t)argc + 1, sizeof *ctx->user_sets);
+    int only = 0, rc = ctx->user_sets ? parse_args(ctx, argc, argv, &only) : -1;
+    if (rc != 0) {
+        free((void *)ctx->user_sets);
+        free(ctx);
+        return rc > 0 ? CLI_OK : CLI_BAD_INPUT;
+    }
+    for (int k = 0; k < N_RUNS; ++k)
+        if (!only) ctx->runs[k].status = RUN_PENDING;
+    for (int k = 0; k < N_RUNS; ++k) ctx->n_selected += ctx->runs[k].status == RUN_PENDING;
+    ctx->tty = cli_stderr_is_tty();
+    /* the base scenario (with the user's --set) must load: it gives figures 1-2 and catches typos once */
+    rc = cli_load_scenario(ctx->scenario, ctx->user_sets, ctx->n_user_sets, &ctx->base);
+    if (rc == CLI_OK) rc = cli_build_world(&ctx->base, &ctx->world);
+    if (rc == CLI_OK) rc = cli_prepare_output_dir(ctx->dir, ctx->force);
+    if (rc != CLI_OK) {
+        free_ctx(ctx);
+        free(ctx);
+        return rc;
+    }
+    clear_previous(ctx);
+    cli_install_signal_handlers();
+    for (int k = 0, i = 0; k < N_RUNS && !ctx->stop_sig; ++k) {
+        if (ctx->runs[k].status != RUN_PENDING) continue;
+        if (cli_stop_signal) {
+            ctx->stop_sig = (int)cli_stop_signal;
+            break;
+        }
+        do_run(ctx, k, ++i);
+    }
+    if (cli_stop_signal && !ctx->stop_sig) ctx->stop_sig = (int)cli_stop_signal;
+    if (!ctx->stop_sig) draw_figures(ctx);
+    rc = finish(ctx);
+    free_ctx(ctx);
+    free(ctx);
+    return rc;
+}

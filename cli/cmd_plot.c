@@ -1,0 +1,78 @@
+/* cmd_plot.c — `cdpr plot DIR [--format png|svg|both] [--quiet]`: the standard figures of a finished run. */
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+#include "plot.h"
+
+static void usage(FILE *f)
+{
+    fputs("usage: cdpr plot DIR [--format png|svg|both] [--quiet]\n"
+          "\n"
+          "Draws the standard figures of a run (the output directory of `cdpr run`) from DIR/timeseries.csv\n"
+          "into DIR/plots: position_errors (mm), orientation_errors (deg), tensions (N), deflections (mm), and,\n"
+          "when the run has them, ez_estimate (estimated vs true vertical error, mm) and yaw_damper (angles in\n"
+          "deg, moments M, M_f, M_d in N*m). Each figure is a gnuplot script beside its images\n"
+          "(DIR/plots/NAME.gp): edit it and re-run `gnuplot DIR/plots/NAME.gp`. Needs gnuplot.\n"
+          "\n"
+          "  --format F   png (default), svg or both\n"
+          "  --quiet      print nothing but errors\n"
+          "Exit status: 0 done, 1 gnuplot missing or failed, 2 bad input.\n",
+          f);
+}
+
+/* Parses a --format value into a PLOT_* mask; 0 if unknown. */
+static int parse_format(const char *s)
+{
+    if (!strcmp(s, "png")) return PLOT_PNG;
+    if (!strcmp(s, "svg")) return PLOT_SVG;
+    if (!strcmp(s, "both")) return PLOT_PNG | PLOT_SVG;
+    return 0;
+}
+
+static void print_made(const char *dir, const plot_run_report *rep, int formats)
+{
+    printf("figures in %s/plots:", dir);
+    for (int k = 0; k < rep->made && k < 8; ++k) {
+        printf(" %s%s%s", rep->made_names[k], formats & PLOT_PNG ? ".png" : "",
+               formats == (PLOT_PNG | PLOT_SVG) ? "/.svg" : formats == PLOT_SVG ? ".svg" : "");
+    }
+    printf("\n");
+    for (int k = 0; k < rep->skipped && k < 8; ++k) printf("  not drawn: %s\n", rep->skip_notes[k]);
+    printf("scripts: %s/plots/*.gp (edit and re-run with gnuplot)\n", dir);
+}
+
+int cmd_plot(int argc, char **argv)
+{
+    const char *dir = NULL;
+    int formats = PLOT_PNG, quiet = 0;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); return CLI_OK; }
+        else if ((!strcmp(a, "--format") && i + 1 < argc) || !strncmp(a, "--format=", 9)) {
+            const char *v = a[8] == '=' ? a + 9 : argv[++i];
+            if (!(formats = parse_format(v))) {
+                fprintf(stderr, "cdpr plot: unknown format '%s' (png, svg or both)\n", v);
+                return CLI_BAD_INPUT;
+            }
+        }
+        else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (a[0] == '-') { fprintf(stderr, "cdpr plot: unknown or incomplete option '%s'\n", a); usage(stderr); return CLI_BAD_INPUT; }
+        else if (!dir) dir = a;
+        else { fprintf(stderr, "cdpr plot: more than one directory given ('%s')\n", a); return CLI_BAD_INPUT; }
+    }
+    if (!dir) { fprintf(stderr, "cdpr plot: which run? give its output directory\n"); usage(stderr); return CLI_BAD_INPUT; }
+    plot_run_report rep;
+    if (plot_run_figures(dir, formats, &rep) != 0) {
+        if (rep.status == PLOT_RUN_NO_GNUPLOT) {
+            char where[4200];
+            snprintf(where, sizeof where, "%s/plots", dir);
+            plot_report_no_gnuplot("cdpr plot", where);
+            return CLI_FAILED;
+        }
+        fprintf(stderr, "cdpr plot: %s\n", rep.message);
+        return rep.made == 0 && strstr(rep.message, "timeseries") ? CLI_BAD_INPUT : CLI_FAILED;
+    }
+    if (!quiet) print_made(dir, &rep, formats);
+    return CLI_OK;
+}
