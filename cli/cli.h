@@ -80,6 +80,7 @@ int cli_parse_list(const char *s, double *out, int n);
 int cmd_run(int argc, char **argv);
 int cmd_ik(int argc, char **argv);
 int cmd_check(int argc, char **argv);
+int cmd_schema(int argc, char **argv);
 int cmd_paper(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_tune_damper(int argc, char **argv);

@@ -33,7 +33,8 @@ int cmd_check(int argc, char **argv)
     if (rc == CLI_OK) {
         cli_diag d = {0, &sc};
         cdpr_sim *sim = NULL;
-        cdpr_status st = cdpr_sim_create(w.model, w.traj, &sc.simulation, &sc.output, &sim, cli_print_issue, &d);
+        cdpr_sim_modules mods = cdpr_scenario_modules(&sc);
+        cdpr_status st = cdpr_sim_create_with(w.model, w.traj, &sc.simulation, &sc.output, &mods, &sim, cli_print_issue, &d);
         if (st != CDPR_OK) rc = st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED;
         else
             printf("%s: valid: %d towers, %d cables, %.1f s of trajectory\n", file, w.model->n_towers, w.model->n_cables,

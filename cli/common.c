@@ -51,8 +51,10 @@ void cli_print_issue(void *user, const char *path, const char *message)
     int line = 0, col = 0;
     const char *file = "<input>";
     if (d && d->sc) {
-        cdpr_scenario_locate(d->sc, path, &line, &col);
         file = d->sc->source ? d->sc->source : file;
+        const char *where = NULL;
+        cdpr_scenario_locate_in(d->sc, path, &where, &line, &col);
+        if (where) file = where;
     }
     cli_print_diag(user, file, line, col, path, message);
 }

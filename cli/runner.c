@@ -60,7 +60,8 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
     cli_diag d = {0, sc};
     cdpr_sim *sim = NULL;
-    cdpr_status st = cdpr_sim_create(w.model, w.traj, &sc->simulation, &sc->output, &sim, cli_print_issue, &d);
+    cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+    cdpr_status st = cdpr_sim_create_with(w.model, w.traj, &sc->simulation, &sc->output, &mods, &sim, cli_print_issue, &d);
     if (st != CDPR_OK) {
         if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));
         cli_free_world(&w);
@@ -148,6 +149,11 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         info.stats = res->stats;
         info.method = cdpr_method_name(sc->simulation.method);
         info.wall_time = res->wall_time;
+        const char *extra_names[] = {"estimator_sensitivity_mm_per_N"};
+        double extra_values[] = {1e3 * cdpr_sim_estimator_sensitivity(sim)};
+        info.n_extra = 1;
+        info.extra_names = extra_names;
+        info.extra_values = extra_values;
         summary_ctx ctx = {res->summary, &info};
         if (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
             cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0) {

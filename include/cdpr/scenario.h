@@ -15,6 +15,11 @@
 #include "cdpr/sim.h"
 #include "cdpr/status.h"
 #include "cdpr/trajectory.h"
+#include "cdpr/control.h"
+#include "cdpr/estimator.h"
+#include "cdpr/filter.h"
+#include "cdpr/sensors.h"
+#include "cdpr/wind.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -23,6 +28,27 @@ extern "C" {
 /** Receives one diagnostic: file name, 1-based line and column (0 when unknown), dotted field
  *  path (may be empty) and message. */
 typedef void (*cdpr_diag_fn)(void *user, const char *file, int line, int col, const char *path, const char *message);
+
+/** The `sensors` section: the measuring chain of III.C. */
+typedef struct cdpr_sensors_section {
+    int ideal;              /**< 1 = noise-free, bias-free, unquantised sensors */
+    cdpr_sensors_def def;   /**< noise model; n_cables and dt are set by the simulation */
+} cdpr_sensors_section;
+
+/** The `control` section: estimator, the two PID processes of III.D and the winches. */
+typedef struct cdpr_control_section {
+    int enabled;                    /**< 1 = closed loop; 0 = the estimator only observes */
+    cdpr_estimator_def estimator;   /**< eq. 8-17 settings (model and compliance set by the simulation) */
+    cdpr_controller_def controller; /**< the processes' gains and limits (model and dt set by the simulation) */
+    cdpr_winch_def winch;           /**< winch model of each upper cable */
+} cdpr_control_section;
+
+/** The `filter` section: the two-channel low-pass blocks of III.E. */
+typedef struct cdpr_filter_section {
+    int enabled;               /**< 1 = filter the errors before the controllers */
+    cdpr_filter_def vertical;  /**< block on ez before the synchronized lifting */
+    cdpr_filter_def attitude;  /**< block on each dz_b before the separate lifting */
+} cdpr_filter_section;
 
 /** A loaded scenario. All arrays are owned by the scenario (free with cdpr_scenario_free). */
 typedef struct cdpr_scenario {
@@ -34,8 +60,15 @@ typedef struct cdpr_scenario {
     cdpr_vec3 *waypoints;             /**< owned waypoints */
     cdpr_sim_def simulation;          /**< numerical settings */
     cdpr_output_def output;           /**< output settings */
+    cdpr_sensors_section sensors;     /**< sensors (III.C) */
+    cdpr_control_section control;     /**< estimator and compensation (III.C-D) */
+    cdpr_wind_def wind;               /**< wind pulsations (III.E) */
+    cdpr_filter_section filter;       /**< filter blocks (III.E) */
     struct cdpr_scenario_marks *marks; /**< private: where each field path stood in the source */
 } cdpr_scenario;
+
+/** The simulation modules of a scenario (pointers into sc; valid while sc lives). */
+CDPR_API cdpr_sim_modules cdpr_scenario_modules(const cdpr_scenario *sc);
 
 /** The YAML text of the paper's scenario (examples/paper.yaml, embedded at build time). */
 CDPR_API const char *cdpr_paper_scenario_yaml(void);

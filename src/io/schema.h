@@ -21,7 +21,7 @@
 #include "io/yaml_tree.h"
 
 /** The sections of a scenario file, in the order they are bound and written. */
-#define CDPR_SCHEMA_SECTIONS(X) X(robot) X(trajectory) X(simulation) X(output) X(damper)
+#define CDPR_SCHEMA_SECTIONS(X) X(robot) X(trajectory) X(simulation) X(output) X(damper) X(sensors) X(control) X(wind) X(filter)
 
 /** Field types. */
 typedef enum schema_type {
@@ -31,7 +31,8 @@ typedef enum schema_type {
     ST_VEC,        /**< n doubles from a list of exactly n numbers (cdpr_vec3 is 3 doubles) */
     ST_ENUM,       /**< int from a name of aux (schema_enum) */
     ST_MAP,        /**< nested mapping of aux (schema_table), fields relative to base + offset */
-    ST_CUSTOM      /**< anything else: aux is a schema_custom */
+    ST_CUSTOM,     /**< anything else: aux is a schema_custom */
+    ST_SEED        /**< uint64_t from decimal digits (random seeds) */
 } schema_type;
 
 /** Field flags. */

@@ -6,6 +6,7 @@
  * binding of the other fields.
  */
 #include <errno.h>
+#include <stdint.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -328,6 +329,21 @@ void io_bind_field(io_binder *b, const ynode *node, const char *path, const sche
     case ST_DOUBLE: {
         double v;
         if (io_get_double(b, node, path, &v) == 0) memcpy(target, &v, sizeof v);
+        break;
+    }
+    case ST_SEED: {
+        if (node->poisoned || expect_plain_scalar(b, node, path, "an unsigned integer") != 0) break;
+        const char *t = node->text;
+        int ok = *t != '\0';
+        for (const char *q = t; *q; ++q) ok = ok && *q >= '0' && *q <= '9';
+        errno = 0;
+        unsigned long long v = ok ? strtoull(t, NULL, 10) : 0;
+        if (!ok || errno == ERANGE) {
+            io_error(b, node, path, "expected an unsigned integer below 2^64, got '%s'", t);
+            break;
+        }
+        uint64_t u = (uint64_t)v;
+        memcpy(target, &u, sizeof u);
         break;
     }
     case ST_INT:

@@ -4,6 +4,7 @@
  * Doubles are printed with "%.17g": 17 significant digits identify every double uniquely, so
  * reading the text back with strtod gives the same bits (C17 7.21.6.1 with DECIMAL_DIG = 17).
  */
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -47,6 +48,13 @@ void io_write_field(io_writer *w, const schema_field *f, const void *base)
         io_w_double(w->f, dv);
         fputc('\n', w->f);
         break;
+    case ST_SEED: {
+        uint64_t u;
+        memcpy(&u, target, sizeof u);
+        io_w_key(w, f->key);
+        fprintf(w->f, " %llu\n", (unsigned long long)u);
+        break;
+    }
     case ST_INT:
     case ST_BOOL:
     case ST_ENUM:
@@ -114,6 +122,7 @@ static void type_text(const schema_field *f, char *out, size_t size)
     switch (f->type) {
     case ST_DOUBLE: snprintf(out, size, "number"); break;
     case ST_INT: snprintf(out, size, "integer"); break;
+    case ST_SEED: snprintf(out, size, "unsigned integer"); break;
     case ST_BOOL: snprintf(out, size, "true/false"); break;
     case ST_VEC:
         if (f->n == 3) snprintf(out, size, "[x, y, z]");
@@ -152,6 +161,12 @@ static void default_text(const schema_field *f, const void *base, char *out, siz
     switch (f->type) {
     case ST_DOUBLE: memcpy(&dv, target, sizeof dv); snprintf(out, size, "%.10g", dv); break;
     case ST_INT: memcpy(&iv, target, sizeof iv); snprintf(out, size, "%d", iv); break;
+    case ST_SEED: {
+        uint64_t u;
+        memcpy(&u, target, sizeof u);
+        snprintf(out, size, "%llu", (unsigned long long)u);
+        break;
+    }
     case ST_BOOL: memcpy(&iv, target, sizeof iv); snprintf(out, size, "%s", iv ? "true" : "false"); break;
     case ST_ENUM: memcpy(&iv, target, sizeof iv); snprintf(out, size, "`%s`", io_enum_name(f->aux, iv)); break;
     case ST_VEC: {
