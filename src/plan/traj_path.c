@@ -90,7 +90,7 @@ static void quotient(double N, double N1, double N2, double iD, double D1, doubl
  * Lemniscate: x = ax sin u / (1 + cos^2 u), y = ay sin u cos u / (1 + cos^2 u); with ay = 2 sqrt(2) b
  *             the half-height is b, and ay = ax gives Bernoulli's curve (r^2 = a^2 cos 2 phi).
  *             u = 0 is the crossing point, heading to +x, +y. */
-static void curve_at(const traj_closed *c, double u, double p[2], double d1[2], double d2[2])
+static inline void curve_at(const traj_closed *c, double u, double p[2], double d1[2], double d2[2])
 {
     double sn = sin(u), cs = cos(u);
     if (!c->lemniscate) {
