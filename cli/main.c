@@ -14,6 +14,7 @@ static const command commands[] = {
     {"run", cmd_run, "simulate a scenario (default: the paper's) and write its results"},
     {"ik", cmd_ik, "cable vectors, lengths and J^T at a pose"},
     {"check", cmd_check, "validate a robot or scenario file"},
+    {"tune-damper", cmd_tune_damper, "the platform's yaw frequency and the Den Hartog damper for it"},
     {"schema", cmd_schema, "print the reference of every scenario key (Markdown)"},
     {"paper", cmd_paper, "run the paper's scenarios and draw its figures 1-11 with a results table"},
     {"plot", cmd_plot, "draw the standard figures of a finished run with gnuplot"},

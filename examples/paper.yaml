@@ -130,10 +130,31 @@ output:
   rate: 100                 # resolves the ~10 Hz vertical mode with 10 points per period
   precision: 10             # enough digits for um-scale errors on 10 m coordinates
 
+# The paper's final configuration (Figs. 10-11): compensation with filtered errors under wind
+# pulsations, with the torsional damper. `cdpr paper` switches parts off to draw Figs. 3-9.
+
 damper:
-  enabled: false            # the paper adds the damper in section III.F; off for the baseline run
+  enabled: true             # section III.F: the final configuration carries the damper
   inertia: 4                # paper: J_d
   mass: 50                  # paper: m_d
-  stiffness: 3.0728         # paper: c_d
-  damping: 0.6171           # paper: b_d
+  stiffness: 391.417        # Den Hartog for this robot's yaw mode (cdpr tune-damper: 11.3 rad/s); the paper's 3.0728 suits a 1.0 rad/s mode
+  damping: 17.1337          # Den Hartog optimum (zeta 0.19) for the same mode; the paper's 0.6171 is zeta 0.077 at 1.0 rad/s
   transverse_inertia: 2.1666666666666665  # 50*(3*0.16+0.04)/12: a 0.2 m tall solid cylinder of radius 0.4
+
+sensors:
+  ideal: false              # realistic sensors (noise figures in docs/estimation.md)
+  seed: 1                   # same seed, same readings
+
+control:
+  enabled: true             # section III.D: both PID processes on the upper cables
+
+wind:
+  enabled: true             # section III.E: wind pulsations
+  seed: 1                   # same seed, same wind
+  spectrum: white           # the paper: white noise, band-limited
+  mean_speed: 5             # a moderate breeze on a construction site
+  turbulence_intensity: 0.15  # typical of open terrain
+  cutoff_hz: 2              # above the 1.8 Hz yaw mode, below the 8.5 Hz vertical mode
+
+filter:
+  enabled: true             # section III.E: both regulators see filtered errors

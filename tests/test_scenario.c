@@ -140,8 +140,16 @@ static void test_paper_values(void **state)
     assert_true(sc.output.rate == 100.0);
     assert_int_equal(sc.output.precision, 10);
     const cdpr_damper_def *d = &r->damper;
-    assert_int_equal(d->enabled, 0);
-    assert_true(d->inertia == 4.0 && d->mass == 50.0 && d->stiffness == 3.0728 && d->damping == 0.6171);
+    /* the final configuration (Figs. 10-11): the paper's J_d and m_d, c_d and b_d tuned by Den Hartog
+     * to this robot's yaw mode; compensation, filters and wind on */
+    assert_int_equal(d->enabled, 1);
+    assert_true(d->inertia == 4.0 && d->mass == 50.0 && d->stiffness == 391.417 && d->damping == 17.1337);
+    assert_int_equal(sc.control.enabled, 1);
+    assert_int_equal(sc.filter.enabled, 1);
+    assert_int_equal(sc.filter.vertical.enabled, 1);
+    assert_int_equal(sc.wind.enabled, 1);
+    assert_true(sc.wind.seed == 1 && sc.wind.mean_speed == 5.0 && sc.wind.cutoff_hz == 2.0);
+    assert_int_equal(sc.sensors.ideal, 0);
     /* J_d = m_d r^2 / 2 = 50 * 0.16 / 2 = 4 for r = 0.4 m; transverse (3 r^2 + h^2) m / 12 with h = 0.2 */
     assert_near(d->transverse_inertia, 50.0 * (3 * 0.16 + 0.04) / 12.0, 1e-15);
     assert_near(0.5 * d->mass * 0.16, d->inertia, 1e-15);

@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "cdpr/export.h"
+#include "cdpr/kinematics.h"
 #include "cdpr/model.h"
 #include "cdpr/status.h"
 #include "cdpr/trajectory.h"
@@ -82,6 +83,10 @@ CDPR_API int cdpr_method_from_name(const char *name, cdpr_method *out);
 CDPR_API const char *cdpr_rest_mode_name(cdpr_rest_mode m);
 /** Parses a rest-mode name; 0 on success, -1 if unknown. */
 CDPR_API int cdpr_rest_mode_from_name(const char *name, cdpr_rest_mode *out);
+/** The open-loop commanded rest lengths (l0, n_cables entries) for a target pose, by the rest mode of
+ *  def (rigid inverse kinematics or the pre-tension distribution). Returns 0, or -2 when the cables
+ *  cannot hold the platform there with positive tensions. */
+CDPR_API int cdpr_rest_lengths_for_pose(const cdpr_model *model, const cdpr_sim_def *def, cdpr_pose pose, double *l0);
 /** Checks a sim def; reports problems through fn under prefix and returns their number. */
 CDPR_API int cdpr_sim_def_validate(const cdpr_sim_def *def, const char *prefix, cdpr_issue_fn fn, void *user);
 

@@ -26,6 +26,16 @@ CDPR_API cdpr_status cdpr_static_equilibrium(const cdpr_model *model, cdpr_plant
                                              cdpr_vec3 ext_force, cdpr_vec3 ext_moment, cdpr_pose guess,
                                              cdpr_pose *out, double *relative_residual);
 
+/** Static stiffness at pose: K[6*i + j] = -d res_i / d x_j (N/m, N, N*m/rad), x = centre-of-mass
+ *  displacement (world) and a small world rotation vector, by central differences of
+ *  cdpr_static_residual. Returns 0, or 1 when a value is not finite. */
+CDPR_API int cdpr_static_stiffness(const cdpr_model *model, cdpr_plant_work *work, const double *rest_length,
+                                   cdpr_pose pose, double K[36]);
+
+/** The yaw stiffness (N*m/rad) at pose with the other five coordinates free to settle (static
+ *  condensation of K: k = K_yy - K_yr K_rr^-1 K_ry). */
+CDPR_API double cdpr_condensed_yaw_stiffness(const double K[36]);
+
 /** Tension distribution at pose for rigid towers: the tensions closest to T_ref (least squares) whose
  *  wrench holds the platform's weight; T has n_cables entries. Returns 0, -1 if the structure matrix is
  *  rank deficient, -2 if some tension is not positive (the cables cannot hold the platform there). */

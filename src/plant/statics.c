@@ -142,6 +142,36 @@ static int min_norm_correction(int n, const double *W, const int *is_free, const
     return big > 1e-6 * scale ? -1 : 0;
 }
 
+int cdpr_static_stiffness(const cdpr_model *m, cdpr_plant_work *w, const double *rest_length, cdpr_pose pose,
+                          double K[36])
+{
+    const double h[6] = {1e-7, 1e-7, 1e-7, 1e-7, 1e-7, 1e-7};
+    int bad = 0;
+    for (int k = 0; k < 6; ++k) {
+        double x[6] = {0}, rp[6], rm[6];
+        x[k] = h[k];
+        bad |= cdpr_static_residual(m, w, rest_length, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), perturb(m, pose, x), rp);
+        x[k] = -h[k];
+        bad |= cdpr_static_residual(m, w, rest_length, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), perturb(m, pose, x), rm);
+        for (int i = 0; i < 6; ++i) K[6 * i + k] = -(rp[i] - rm[i]) / (2.0 * h[k]);
+    }
+    return bad;
+}
+
+double cdpr_condensed_yaw_stiffness(const double K[36])
+{
+    /* k = K55 - K5r Krr^-1 Kr5 over r = 0..4 */
+    double A[25], b[5];
+    for (int i = 0; i < 5; ++i) {
+        for (int j = 0; j < 5; ++j) A[5 * i + j] = K[6 * i + j];
+        b[i] = K[6 * i + 5];
+    }
+    if (cdpr_dense_solve(5, A, b) != 0) return K[35];
+    double k = K[35];
+    for (int i = 0; i < 5; ++i) k -= K[30 + i] * b[i];
+    return k;
+}
+
 int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;

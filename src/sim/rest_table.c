@@ -6,11 +6,8 @@
 #include "cdpr/statics.h"
 #include "sim/sim_internal.h"
 
-int cdpr_rest_lengths_at(const cdpr_model *m, const cdpr_trajectory *traj, const cdpr_sim_def *def, double t, double *l0)
+int cdpr_rest_lengths_for_pose(const cdpr_model *m, const cdpr_sim_def *def, cdpr_pose pose, double *l0)
 {
-    cdpr_traj_sample ts;
-    cdpr_trajectory_eval(traj, t, &ts);
-    cdpr_pose pose = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
     if (def->rest_mode == CDPR_REST_RIGID) {
         cdpr_cable_vectors(m, pose, NULL, l0);
         return 0;
@@ -30,6 +27,14 @@ int cdpr_rest_lengths_at(const cdpr_model *m, const cdpr_trajectory *traj, const
     if (rc == 0) cdpr_rest_lengths_for_tensions(m, pose, tt, l0);
     if (tref != Tref) { free(tref); free(tt); }
     return rc;
+}
+
+int cdpr_rest_lengths_at(const cdpr_model *m, const cdpr_trajectory *traj, const cdpr_sim_def *def, double t, double *l0)
+{
+    cdpr_traj_sample ts;
+    cdpr_trajectory_eval(traj, t, &ts);
+    cdpr_pose pose = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
+    return cdpr_rest_lengths_for_pose(m, def, pose, l0);
 }
 
 cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, const cdpr_trajectory *traj,
