@@ -247,6 +247,8 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_sim_destroy(s);
         return CDPR_ERR_INPUT;
     }
+    /* the first sample is at t = 0: the controller acts from the start */
+    if (s->loop && s->loop->control) cdpr_sim_loop_sample(s, 0.0, 1.0 / def->sample_rate);
     cdpr_integrator_opts o = {def->method, def->rtol, def->atol, def->initial_step, def->max_step};
     char err[256] = "";
     s->integ = cdpr_integrator_create(&o, CDPR_NY, 0.0, s->y, sim_rhs, s, err, sizeof err);
