@@ -72,7 +72,8 @@ typedef struct paper_fig_def {
 static const paper_fig_def paper_figs[] = {
     {"fig01", "Fig. 1, I", "The robot: towers, cables, platform and trajectory", FK_ROBOT, {NULL}},
     {"fig02", "Fig. 2, III.C", "Geometry of the lower cables (eq. 8–10)", FK_FRUSTUM, {"open_loop"}},
-    {"fig03", "Fig. 3, III.C", "Estimation of the vertical position error", FK_ESTIMATE, {"compensated"}},
+    {"fig03", "Fig. 3, III.C", "Estimation of the vertical position error: estimate Δh vs true e_z", FK_ESTIMATE,
+     {"compensated", "open_loop"}},
     {"fig04", "Fig. 4, III.D", "Position errors without and with compensation", FK_POSITION, {"open_loop", "compensated"}},
     {"fig05", "Fig. 5, III.D", "Orientation errors without and with compensation", FK_ORIENTATION,
      {"open_loop", "compensated"}},
@@ -209,7 +210,7 @@ static void plot_run(paper_ctx *ctx, int k)
     run_dir(ctx, k, dir, sizeof dir);
     double t = cli_now();
     plot_run_report rep;
-    if (plot_run_figures(dir, PLOT_PNG, &rep) != 0) {
+    if (plot_run_figures_scanned(dir, &r->csv, strrchr(r->data, '/') + 1, PLOT_PNG, &rep) != 0) {
         if (rep.status == PLOT_RUN_NO_GNUPLOT) ctx->gnuplot_missing = 1;
         else if (!cli_stop_signal) fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, rep.message);
     }
@@ -714,15 +715,18 @@ static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def
     char sub[160];
     snprintf(sub, sizeof sub, "run %s", paper_runs[idx[0]].name);
     switch (def->kind) {
-    case FK_ESTIMATE:
-        if (!plot_csv_has(&r0->csv, "ez_est")) return "the run has no estimate (column ez_est missing or all zero)";
-        plot_add_estimate_curves(plot_add_panel(fig, sub, "vertical error (mm)"), &r0->csv, d0);
-        {
-            plot_panel *p = plot_add_panel(fig, "estimation error", "Δh − e_z (mm)");
-            plot_curve *c = plot_add_curve(p, d0, "t", "ez_est", 1e3, "Δh − e_z", plot_color(2), plot_every(&r0->csv));
-            if (c) snprintf(c->minus, sizeof c->minus, "ez");
+    case FK_ESTIMATE: {
+        int drawn = 0;
+        for (int i = 0; i < n; ++i) {
+            const run_state *r = &ctx->runs[idx[i]];
+            if (!plot_csv_has(&r->csv, "ez_est")) continue;
+            snprintf(sub, sizeof sub, "run %s", paper_runs[idx[i]].name);
+            plot_add_estimate_curves(plot_add_panel(fig, sub, "vertical error (mm)"), &r->csv, r->data);
+            ++drawn;
         }
+        if (!drawn) return "its runs have no estimate (column ez_est missing or all zero)";
         break;
+    }
     case FK_POSITION: build_components(ctx, fig, idx, n, 0); break;
     case FK_ORIENTATION: build_components(ctx, fig, idx, n, 3); break;
     case FK_ERRORS:
@@ -947,7 +951,8 @@ static void md_effects(FILE *f, const paper_ctx *ctx)
     double yw = stat_of(w, "eyaw", 0), yd = stat_of(d, "eyaw", 0);
     fputs("\nDamper: RMS yaw error", f);
     if (isfinite(yw) && isfinite(yd))
-        fprintf(f, " without (wind_filtered) %.4g deg, with (damper) %.4g deg: %.3g times smaller with the damper.\n",
+        fprintf(f, " without it (wind_filtered) %.4g deg, with it (damper) %.4g deg; without / with = %.3g "
+                   "(> 1: the damper reduces the torsional error).\n",
                 yw * plot_error_component(5)->scale, yd * plot_error_component(5)->scale, yw / yd);
     else
         fputs(": needs the runs wind_filtered and damper (not both made).\n", f);

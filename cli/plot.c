@@ -208,7 +208,7 @@ static const char *formats_string(int formats)
     return (formats & PLOT_SVG) ? "svg" : "png";
 }
 
-void plot_script_begin(FILE *f, const char *name, const char *generator, int formats, int width, int height)
+void plot_script_head(FILE *f, const char *name, const char *generator, int formats)
 {
     fprintf(f, "# %s.gp, written by %s.\n", name, generator);
     fputs("# Edit it and re-run it from anywhere: gnuplot path/to/this/script.gp\n"
@@ -217,10 +217,13 @@ void plot_script_begin(FILE *f, const char *name, const char *generator, int for
     fputs("# go to the directory of this script (ARG0 is its path when run as `gnuplot FILE`)\n"
           "here = \".\"\n"
           "do for [i = strlen(ARG0):1:-1] { if (ARG0[i:i] eq \"/\") { here = (i > 1) ? ARG0[1:i-1] : \"/\"; break } }\n"
-          "cd here\n\n"
-          "set datafile separator ','\n"
+          "cd here\n"
           "set encoding utf8\n\n",
           f);
+}
+
+void plot_script_loop(FILE *f, const char *name, int width, int height)
+{
     fputs("do for [fmt in formats] {\n", f);
     fprintf(f,
             "  if (fmt eq \"svg\") {\n"
@@ -230,6 +233,13 @@ void plot_script_begin(FILE *f, const char *name, const char *generator, int for
             "  }\n",
             width, height, width, height);
     fprintf(f, "  set output '%s.'.fmt\n", name);
+}
+
+void plot_script_begin(FILE *f, const char *name, const char *generator, int formats, int width, int height)
+{
+    plot_script_head(f, name, generator, formats);
+    fputs("set datafile separator whitespace\n\n", f);
+    plot_script_loop(f, name, width, height);
 }
 
 void plot_script_end(FILE *f)
@@ -242,16 +252,73 @@ static int figure_height(int n_panels)
     return n_panels <= 1 ? PLOT_HEIGHT_1 : n_panels == 2 ? PLOT_HEIGHT_2 : PLOT_HEIGHT_3;
 }
 
-static void write_curve(FILE *f, const plot_curve *c, int first)
+/* The data of a figure: each data file is read once, every n-th row, into a datablock whose
+ * columns are the x column and each curve's y expression (gnuplot re-reads a file for every curve
+ * otherwise, which made drawing slower than simulating). */
+typedef struct table_plan {
+    int n_tables;
+    const char *data[PLOT_MAX_PANELS * PLOT_MAX_CURVES]; /* file of table k */
+    long every[PLOT_MAX_PANELS * PLOT_MAX_CURVES];
+    int n_cols[PLOT_MAX_PANELS * PLOT_MAX_CURVES];       /* columns of table k, x included */
+    int table[PLOT_MAX_PANELS][PLOT_MAX_CURVES];         /* curve -> table */
+    int col[PLOT_MAX_PANELS][PLOT_MAX_CURVES];           /* curve -> its column in the table (1-based) */
+} table_plan;
+
+static void plan_tables(const plot_figure *fig, table_plan *tp)
 {
-    fputs(first ? "  plot " : ", \\\n       ", f);
-    plot_quote(f, c->data);
-    if (c->minus[0])
-        fprintf(f, " every %ld using \"%s\":((column(\"%s\")-column(\"%s\"))*%.17g)", c->every, c->x, c->y, c->minus,
-                c->scale);
-    else
-        fprintf(f, " every %ld using \"%s\":(column(\"%s\")*%.17g)", c->every, c->x, c->y, c->scale);
-    fprintf(f, " with lines lw %.3g lc rgb '%s' dt %d title ", c->width, c->color, c->dash);
+    memset(tp, 0, sizeof *tp);
+    for (int i = 0; i < fig->n_panels; ++i)
+        for (int k = 0; k < fig->panels[i].n_curves; ++k) {
+            const plot_curve *c = &fig->panels[i].curves[k];
+            int t = 0;
+            while (t < tp->n_tables && (strcmp(tp->data[t], c->data) || tp->every[t] != c->every)) ++t;
+            if (t == tp->n_tables) {
+                tp->data[t] = c->data;
+                tp->every[t] = c->every;
+                tp->n_cols[t] = 1;
+                tp->n_tables++;
+            }
+            tp->table[i][k] = t;
+            tp->col[i][k] = ++tp->n_cols[t];
+        }
+}
+
+static void write_tables(FILE *f, const plot_figure *fig, const table_plan *tp)
+{
+    fputs("# the data: each CSV is read once, columns by name, into a datablock ($d1, ...)\n"
+          "set datafile separator ','\n",
+          f);
+    for (int t = 0; t < tp->n_tables; ++t) {
+        const char *x = NULL;
+        fprintf(f, "# $d%d <- %s, 1 row in %ld; its columns:", t + 1, tp->data[t], tp->every[t]);
+        for (int i = 0; i < fig->n_panels; ++i)
+            for (int k = 0; k < fig->panels[i].n_curves; ++k) {
+                const plot_curve *c = &fig->panels[i].curves[k];
+                if (tp->table[i][k] != t) continue;
+                if (!x) fprintf(f, "\n#   1: %s", x = c->x);
+                fprintf(f, "\n#   %d: %s%s%s, times %.6g", tp->col[i][k], c->y, c->minus[0] ? " - " : "", c->minus, c->scale);
+            }
+        fprintf(f, "\nset table $d%d\nplot ", t + 1);
+        plot_quote(f, tp->data[t]);
+        fprintf(f, " every %ld using (column(\"%s\"))", tp->every[t], x);
+        for (int i = 0; i < fig->n_panels; ++i)
+            for (int k = 0; k < fig->panels[i].n_curves; ++k) {
+                const plot_curve *c = &fig->panels[i].curves[k];
+                if (tp->table[i][k] != t) continue;
+                if (c->minus[0])
+                    fprintf(f, ":((column(\"%s\")-column(\"%s\"))*%.17g)", c->y, c->minus, c->scale);
+                else
+                    fprintf(f, ":(column(\"%s\")*%.17g)", c->y, c->scale);
+            }
+        fputs(" with table\nunset table\n", f);
+    }
+    fputs("set datafile separator whitespace\n\n", f);
+}
+
+static void write_curve(FILE *f, const plot_curve *c, int table, int col, int first)
+{
+    fprintf(f, "%s$d%d using 1:%d with lines lw %.3g lc rgb '%s' dt %d title ", first ? "  plot " : ", \\\n       ",
+            table + 1, col, c->width, c->color, c->dash);
     plot_quote(f, c->title);
     if (c->literal) fputs(" noenhanced", f);
 }
@@ -272,8 +339,13 @@ static int write_figure(FILE *f, const void *vctx)
     /* pixels: bottom for the x label and the note, top for the title (and a panel title), between
      * panels for the x tic labels (and the next panel's title) */
     double bottom = 70.0 / H, top = 1.0 - (titled ? 62.0 : 42.0) / H, spacing = (titled ? 74.0 : 50.0) / H;
+    table_plan *tp = malloc(sizeof *tp);
+    if (!tp) return -1;
+    plan_tables(fig, tp);
     fprintf(f, "# %s\n", fig->title);
-    plot_script_begin(f, fig->name, ctx->generator, ctx->formats, PLOT_WIDTH, H);
+    plot_script_head(f, fig->name, ctx->generator, ctx->formats);
+    write_tables(f, fig, tp);
+    plot_script_loop(f, fig->name, PLOT_WIDTH, H);
     fprintf(f, "  set multiplot layout %d,1 margins 0.09,0.79,%.3f,%.3f spacing 0.0,%.3f title ", fig->n_panels, bottom,
             top, spacing);
     plot_quote(f, fig->title);
@@ -298,12 +370,13 @@ static int write_figure(FILE *f, const void *vctx)
             fputs(" at screen 0.01,0.015 left font ',8' textcolor rgb '#555555' noenhanced\n", f);
         }
         if (fig->key_first_only && i == 1) fputs("  unset key\n", f);
-        for (int k = 0; k < p->n_curves; ++k) write_curve(f, &p->curves[k], k == 0);
+        for (int k = 0; k < p->n_curves; ++k) write_curve(f, &p->curves[k], tp->table[i][k], tp->col[i][k], k == 0);
         fputc('\n', f);
         if (last && fig->note[0]) fputs("  unset label 99\n", f);
     }
     fputs("  unset multiplot\n", f);
     plot_script_end(f);
+    free(tp);
     return ferror(f) ? -1 : 0;
 }
 
@@ -320,7 +393,7 @@ void plot_remove_figure_files(const char *dir, const char *name)
     static const char *const ext[] = {"gp", "png", "svg", "dat"};
     char p[4096];
     for (size_t k = 0; k < sizeof ext / sizeof ext[0]; ++k) {
-        snprintf(p, sizeof p, "%s/%s.%s", dir, name, ext[k]);
+        snprintf(p, sizeof p, "%.4000s/%.31s.%s", dir, name, ext[k]);
         unlink(p);
     }
 }
@@ -496,7 +569,7 @@ void plot_note_thinning(plot_figure *fig, const plot_csv *csv)
 {
     long every = plot_every(csv);
     if (every > 1)
-        snprintf(fig->note, sizeof fig->note, "1 row in %ld of %ld drawn (edit 'every %ld' in %s.gp to draw all)", every,
+        snprintf(fig->note, sizeof fig->note, "1 row in %ld of %ld drawn (edit 'every %ld' in %s.gp to draw them all)", every,
                  csv->rows, every, fig->name);
 }
 
@@ -542,7 +615,7 @@ void plot_add_deflection_curves(plot_panel *p, const plot_csv *csv, const char *
 void plot_add_estimate_curves(plot_panel *p, const plot_csv *csv, const char *data)
 {
     add_series(p, csv, data, "ez", 1e3, "true e_z", plot_color(0));
-    plot_curve *c = add_series(p, csv, data, "ez_est", 1e3, "estimated Δh (eq. 8–15)", plot_color(1));
+    plot_curve *c = add_series(p, csv, data, "ez_est", 1e3, "estimate Δh (eq. 15)", plot_color(1));
     if (c) c->dash = 2;
 }
 
@@ -631,20 +704,26 @@ static int make_dir(const char *d)
     return mkdir(d, 0777) == 0 || errno == EEXIST ? 0 : -1;
 }
 
+/* Finds the run's time series: timeseries.csv, or the partial one of a failed run. */
+static int locate_series(const char *run_dir, char *path, size_t n, char *rel, size_t rel_n)
+{
+    snprintf(path, n, "%s/timeseries.csv", run_dir);
+    snprintf(rel, rel_n, "../timeseries.csv");
+    if (access(path, F_OK) == 0) return 0;
+    snprintf(path, n, "%s/timeseries.csv.partial", run_dir);
+    snprintf(rel, rel_n, "../timeseries.csv.partial");
+    return access(path, F_OK) == 0 ? 0 : -1;
+}
+
 int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep)
 {
     memset(rep, 0, sizeof *rep);
-    char csv_path[4096], plots[4096], data[64] = "../timeseries.csv", err[600];
-    snprintf(csv_path, sizeof csv_path, "%s/timeseries.csv", run_dir);
-    if (access(csv_path, F_OK) != 0) {
-        snprintf(csv_path, sizeof csv_path, "%s/timeseries.csv.partial", run_dir);
-        if (access(csv_path, F_OK) != 0) {
-            snprintf(rep->message, sizeof rep->message, "%s: no timeseries.csv (is it the output directory of `cdpr run`?)",
-                     run_dir);
-            rep->status = PLOT_RUN_FAILED;
-            return -1;
-        }
-        snprintf(data, sizeof data, "../timeseries.csv.partial");
+    char csv_path[4096], data[64], err[600];
+    if (locate_series(run_dir, csv_path, sizeof csv_path, data, sizeof data) != 0) {
+        snprintf(rep->message, sizeof rep->message, "%.300s: no timeseries.csv (is it the output directory of `cdpr run`?)",
+                 run_dir);
+        rep->status = PLOT_RUN_FAILED;
+        return -1;
     }
     plot_csv csv;
     if (plot_csv_scan(csv_path, &csv, err, sizeof err) != 0) {
@@ -652,19 +731,29 @@ int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep)
         rep->status = PLOT_RUN_FAILED;
         return -1;
     }
+    int rc = plot_run_figures_scanned(run_dir, &csv, data + 3, formats, rep);
+    plot_csv_free(&csv);
+    return rc;
+}
+
+int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
+                             plot_run_report *rep)
+{
+    char plots[4096], data[160];
+    memset(rep, 0, sizeof *rep);
+    snprintf(data, sizeof data, "../%.150s", csv_name);
     snprintf(plots, sizeof plots, "%s/plots", run_dir);
     if (make_dir(plots) != 0) {
         snprintf(rep->message, sizeof rep->message, "%.280s: cannot create the directory: %.80s", plots, strerror(errno));
         rep->status = PLOT_RUN_FAILED;
-        plot_csv_free(&csv);
         return -1;
     }
     plot_cables rc;
-    plot_read_cables(run_dir, &csv, &rc);
+    plot_read_cables(run_dir, csv, &rc);
     plot_figure *fig = malloc(sizeof *fig);
     int rcode = fig ? 0 : -1;
     for (int k = 0; fig && k < STD_N && rcode == 0; ++k) {
-        const char *why = build_standard(k, fig, &csv, data, &rc);
+        const char *why = build_standard(k, fig, csv, data, &rc);
         if (why) skip(rep, plots, fig->name, why);
         else rcode = draw(plots, fig, formats, rep);
     }
@@ -673,6 +762,5 @@ int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep)
         rep->status = PLOT_RUN_FAILED;
     }
     free(fig);
-    plot_csv_free(&csv);
     return rcode;
 }

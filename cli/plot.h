@@ -90,8 +90,11 @@ int plot_drop_empty_panels(plot_figure *fig);
 /* Writes DIR/NAME.gp for a time-series figure (atomically); returns 0 or -1. */
 int plot_write_figure_script(const char *dir, const plot_figure *fig, int formats, const char *generator);
 
-/* Parts of a hand-written script (3-D figures): the header that finds the script's directory and
- * opens the loop over formats, and the footer that closes it. */
+/* Parts of a script: the head (comments, `formats`, going to the script's directory), the opening
+ * of the loop over formats (terminal and output), and the end of the loop. plot_script_begin is
+ * head + whitespace-separated data + loop, for hand-written scripts of .dat files (3-D figures). */
+void plot_script_head(FILE *f, const char *name, const char *generator, int formats);
+void plot_script_loop(FILE *f, const char *name, int width, int height);
 void plot_script_begin(FILE *f, const char *name, const char *generator, int formats, int width, int height);
 void plot_script_end(FILE *f);
 /* Writes s as a gnuplot single-quoted string. */
@@ -155,6 +158,9 @@ typedef struct plot_run_report {
  * and, when their columns hold data, ez_estimate and yaw_damper. Returns 0 when all went well, -1
  * otherwise (rep->status tells whether gnuplot was missing). */
 int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep);
+/* Same, from a time series already scanned; csv_name is its file name in run_dir. */
+int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
+                             plot_run_report *rep);
 
 /* The colours used for series 0, 1, 2, ... (a palette readable by colour-blind people). */
 const char *plot_color(int k);
