@@ -11,6 +11,8 @@
 #include "cdpr/plant.h"
 #include "cdpr/scenario.h"
 #include "cdpr/sim.h"
+#include "sim/sim_internal.h"
+#include "sim/sim_loop.h"
 
 static double now(void)
 {
@@ -47,8 +49,10 @@ static int run(const char *const *sets, int n_sets, run_fig *fig, double *state_
     cdpr_sim *s = NULL;
     if (cdpr_model_create(&sc.robot, &m, err, sizeof err) != CDPR_OK ||
         cdpr_trajectory_create(&sc.trajectory, &tr, err, sizeof err) != CDPR_OK ||
-        cdpr_sim_create(m, tr, &sc.simulation, &sc.output, &s, issue, NULL) != CDPR_OK)
+        0)
         return -1;
+    cdpr_sim_modules mods = cdpr_scenario_modules(&sc);
+    if (cdpr_sim_create_with(m, tr, &sc.simulation, &sc.output, &mods, &s, issue, NULL) != CDPR_OK) return -1;
     int nc = cdpr_sim_columns(s, NULL);
     double *row = malloc(sizeof(double) * (size_t)nc);
     double t0 = now();
@@ -72,34 +76,87 @@ static int run(const char *const *sets, int n_sets, run_fig *fig, double *state_
     return 0;
 }
 
+/* One estimator + filter + controller step (what a robot controller runs per sample), timed on the
+ * inputs of a real closed-loop sample 10 s into the paper run. */
+static double loop_step_cost(int repeats)
+{
+    const char *sets[] = {"simulation.duration=10"};
+    const char *text = cdpr_paper_scenario_yaml();
+    cdpr_scenario sc;
+    if (cdpr_scenario_load_string("paper", text, strlen(text), sets, 1, &sc, diag, NULL) != CDPR_OK) return -1;
+    cdpr_model *m = NULL;
+    cdpr_trajectory *tr = NULL;
+    char err[256];
+    cdpr_sim *s = NULL;
+    cdpr_model_create(&sc.robot, &m, err, sizeof err);
+    cdpr_trajectory_create(&sc.trajectory, &tr, err, sizeof err);
+    cdpr_sim_modules mods = cdpr_scenario_modules(&sc);
+    if (cdpr_sim_create_with(m, tr, &sc.simulation, &sc.output, &mods, &s, issue, NULL) != CDPR_OK) return -1;
+    double *row = malloc(sizeof(double) * (size_t)cdpr_sim_columns(s, NULL));
+    while (cdpr_sim_next_row(s, row) == CDPR_OK) {
+    }
+    cdpr_sim_loop *L = s->loop;
+    /* the readings of one sample, then the embeddable chain on them */
+    cdpr_plant_inputs in;
+    cdpr_sim_inputs_at(s, s->t, &in);
+    cdpr_plant_forces(m, s->work, &in, s->y);
+    cdpr_pose p = cdpr_plant_pose(m, s->y);
+    double rise[CDPR_SENSORS_MAX_CABLES];
+    for (int i = 0; i < m->n_cables; ++i) rise[i] = L->rise[i];
+    cdpr_est_input ei = {s->work->tension, in.rest_length, rise, L->shift, {p.rpy[0], p.rpy[1], p.rpy[2]}, p.p};
+    cdpr_est_output eo;
+    cdpr_ctrl_output co;
+    double best = 1e9, acc = 0.0;
+    long N = 200000;
+    for (int r = 0; r < repeats; ++r) {
+        double t0 = now();
+        for (long k = 0; k < N; ++k) {
+            cdpr_estimator_step(&L->est, &ei, &eo);
+            double ez = cdpr_filter_step(&L->fz, eo.ez);
+            double dzf[CDPR_CTRL_MAX_CABLES] = {0};
+            for (int u = 0; u < L->n_upper; ++u) dzf[L->upper[u]] = cdpr_filter_step(&L->fb[u], eo.dz_b[L->upper[u]]);
+            cdpr_ctrl_input ci = {ez, dzf, eo.valid};
+            cdpr_controller_step(&L->ctrl, &ci, &co);
+            acc += co.correction[0];
+        }
+        double per = (now() - t0) / (double)N;
+        if (per < best) best = per;
+    }
+    if (acc == 12345.678) printf("%g", acc); /* keep the loop */
+    free(row);
+    cdpr_sim_destroy(s);
+    cdpr_trajectory_destroy(tr);
+    cdpr_model_destroy(m);
+    cdpr_scenario_free(&sc);
+    return best;
+}
+
 int main(int argc, char **argv)
 {
     int repeats = argc > 1 ? atoi(argv[1]) : 3;
     if (repeats < 1) repeats = 1;
     const char *open_loop[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",
-                               "simulation.sampled_inputs=false"};
+                               "filter.enabled=false", "simulation.sampled_inputs=false"};
     const char *sampled[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",
-                             "simulation.sampled_inputs=true", "simulation.sample_rate=1000"};
-    /* older scenarios may lack the control/wind sections: fall back to the core keys */
-    int n_skip = 0;
+                             "filter.enabled=false", "simulation.sampled_inputs=true"};
+    const char *closed_bare[] = {"control.enabled=true", "wind.enabled=false", "damper.enabled=false", "filter.enabled=true"};
+    const char *closed_full[] = {"control.enabled=true", "wind.enabled=true", "damper.enabled=true", "filter.enabled=true"};
     double y[CDPR_NY], l0[64];
-    run_fig a, b;
-    if (run(open_loop, 4, &a, y, l0) != 0) {
-        n_skip = 3;
-        if (run(open_loop + 3, 1, &a, y, l0) != 0) return 1;
-    }
-    double best_a = a.wall, best_b;
+    run_fig a, b, c, d;
+    if (run(open_loop, 5, &a, y, l0) != 0 || run(sampled, 5, &b, NULL, NULL) != 0 || run(closed_bare, 4, &c, NULL, NULL) != 0 ||
+        run(closed_full, 4, &d, NULL, NULL) != 0)
+        return 1;
+    /* interleaved repeats, best of each: the machine is shared and noisy */
     for (int r = 1; r < repeats; ++r) {
         run_fig t;
-        run(open_loop + n_skip, 4 - n_skip, &t, NULL, NULL);
-        if (t.wall < best_a) best_a = t.wall;
-    }
-    if (run(sampled + n_skip, 5 - n_skip, &b, NULL, NULL) != 0) return 1;
-    best_b = b.wall;
-    for (int r = 1; r < repeats; ++r) {
-        run_fig t;
-        run(sampled + n_skip, 5 - n_skip, &t, NULL, NULL);
-        if (t.wall < best_b) best_b = t.wall;
+        run(open_loop, 5, &t, NULL, NULL);
+        if (t.wall < a.wall) a.wall = t.wall;
+        run(sampled, 5, &t, NULL, NULL);
+        if (t.wall < b.wall) b.wall = t.wall;
+        run(closed_bare, 4, &t, NULL, NULL);
+        if (t.wall < c.wall) c.wall = t.wall;
+        run(closed_full, 4, &t, NULL, NULL);
+        if (t.wall < d.wall) d.wall = t.wall;
     }
 
     /* one right-hand-side evaluation at the state halfway through the open-loop run */
@@ -122,15 +179,22 @@ int main(int argc, char **argv)
         double per = (now() - t0) / (double)N;
         if (per < best_rhs) best_rhs = per;
     }
-    fprintf(stderr, "tower iterations per evaluation at the benchmark state: %d\n", w->tower_iterations);
-    printf("machine: see bench/results/README.md; best of %d repeats\n", repeats);
-    printf("rhs_eval_us            %.3f   (8 cables, 4 flexible towers; target <= 0.3)  [checksum %.6g]\n", 1e6 * best_rhs, acc);
+    double loop_us = 1e6 * loop_step_cost(repeats);
+    printf("best of %d interleaved repeats; machine: bench/results/README.md\n", repeats);
+    printf("rhs_eval_us            %.3f   (8 cables, 4 flexible towers, %d tower Newton iterations; target <= 0.3)\n", 1e6 * best_rhs,
+           w->tower_iterations);
     printf("open_loop_rtf          %.0f   (%.1f s simulated in %.3f s, %ld steps, %ld rhs; target >= 5000)\n",
-           a.sim_t / best_a, a.sim_t, best_a, a.steps, a.rhs);
+           a.sim_t / a.wall, a.sim_t, a.wall, a.steps, a.rhs);
     printf("sampled_1khz_rtf       %.0f   (%.1f s simulated in %.3f s, %ld steps, %ld rhs; target >= 300)\n",
-           b.sim_t / best_b, b.sim_t, best_b, b.steps, b.rhs);
+           b.sim_t / b.wall, b.sim_t, b.wall, b.steps, b.rhs);
     printf("rhs_share_open_loop    %.2f   (fraction of the open-loop wall time spent in the right-hand side)\n",
-           (double)a.rhs * best_rhs / best_a);
+           (double)a.rhs * best_rhs / a.wall);
+    printf("rhs_share_sampled      %.2f   (the same, inputs sampled at 1 kHz)\n", (double)b.rhs * best_rhs / b.wall);
+    printf("closed_loop_rtf        %.0f   (estimator + filter blocks + controller at 1 kHz, no wind, no damper: %.3f s)\n", c.sim_t / c.wall, c.wall);
+    printf("full_config_rtf        %.0f   (plus wind pulsations and the damper: %.3f s)\n", d.sim_t / d.wall, d.wall);
+    printf("wind_damper_overhead   %+.1f %%   (full / closed loop - 1; target <= +20 %% with the filter's cost below)\n", 100.0 * (d.wall / c.wall - 1.0));
+    printf("estimator_controller_step_us %.3f   (estimator + filter blocks + both PID processes, one sample; target <= 1)\n", loop_us);
+    if (acc == 12345.678) printf("%g\n", acc);
     cdpr_plant_work_destroy(w);
     cdpr_model_destroy(m);
     cdpr_scenario_free(&sc);

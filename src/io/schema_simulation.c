@@ -7,8 +7,9 @@
 static_assert(sizeof(cdpr_method) == sizeof(int), "enums are bound as int");
 static_assert(sizeof(cdpr_rest_mode) == sizeof(int), "enums are bound as int");
 
-static const schema_enum_value method_values[] = {{"dp45", CDPR_METHOD_DP45}, {"dirk", CDPR_METHOD_DIRK}, {"bdf", CDPR_METHOD_BDF}};
-static const schema_enum method_enum = {method_values, 3};
+static const schema_enum_value method_values[] = {
+    {"dp45", CDPR_METHOD_DP45}, {"dirk", CDPR_METHOD_DIRK}, {"bdf", CDPR_METHOD_BDF}, {"arkode-dp45", CDPR_METHOD_ARK_DP45}};
+static const schema_enum method_enum = {method_values, 4};
 static const schema_enum_value rest_values[] = {{"rigid", CDPR_REST_RIGID}, {"pretension", CDPR_REST_PRETENSION}};
 static const schema_enum rest_enum = {rest_values, 2};
 
@@ -45,7 +46,7 @@ static const schema_field simulation_fields[] = {
     {.key = "duration", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, duration), .unit = "s",
      .doc = "simulated time; 0 = the trajectory's duration"},
     {.key = "method", .type = ST_ENUM, .offset = offsetof(cdpr_sim_def, method), .unit = "",
-     .doc = "integrator: explicit Dormand-Prince 5(4) (ode45's), implicit SDIRK, or BDF", .aux = &method_enum},
+     .doc = "integrator: dp45 (explicit Dormand-Prince 5(4), ode45's tableau, built in), arkode-dp45 (the same through ARKODE), dirk (ARKODE SDIRK) or bdf (CVODE)", .aux = &method_enum},
     {.key = "rtol", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, rtol), .unit = "1", .doc = "relative tolerance"},
     {.key = "atol", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, atol), .unit = "state units",
      .doc = "absolute tolerance"},

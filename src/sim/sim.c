@@ -248,7 +248,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         return CDPR_ERR_INPUT;
     }
     /* the first sample is at t = 0: the controller acts from the start */
-    if (s->loop && s->loop->control) cdpr_sim_loop_sample(s, 0.0, 1.0 / def->sample_rate);
+    if (s->loop && s->loop->control) cdpr_sim_loop_sample(s, 0.0, 0);
     cdpr_integrator_opts o = {def->method, def->rtol, def->atol, def->initial_step, def->max_step};
     char err[256] = "";
     s->integ = cdpr_integrator_create(&o, CDPR_NY, 0.0, s->y, sim_rhs, s, err, sizeof err);
@@ -325,7 +325,7 @@ static cdpr_status sample_phase(cdpr_sim *s, double t)
         int n_c = s->model->n_cables;
         double before[CDPR_CTRL_MAX_CABLES];
         memcpy(before, s->correction, sizeof(double) * (size_t)n_c);
-        cdpr_sim_loop_sample(s, t, 1.0 / s->def.sample_rate);
+        cdpr_sim_loop_sample(s, t, 0);
         for (int i = 0; i < n_c; ++i) changed |= before[i] != s->correction[i];
     }
     s->stats.samples++;

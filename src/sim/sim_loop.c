@@ -142,16 +142,15 @@ static void predicted_shifts(cdpr_sim *s, cdpr_pose target, const double *tensio
     }
 }
 
-void cdpr_sim_loop_sample(cdpr_sim *s, double t, double dt)
+void cdpr_sim_loop_sample(cdpr_sim *s, double t, int forces_fresh)
 {
     cdpr_sim_loop *L = s->loop;
     if (!L) return;
     const cdpr_model *m = s->model;
-    (void)dt;
     /* sense: the true state through the sensor models */
     cdpr_plant_inputs in;
     cdpr_sim_inputs_at(s, t, &in);
-    cdpr_plant_forces(m, s->work, &in, s->y);
+    if (!forces_fresh) cdpr_plant_forces(m, s->work, &in, s->y);
     for (int i = 0; i < m->n_cables; ++i) L->rise[i] = cdpr_rise_angle(deformed_vector(s, i));
     cdpr_pose p = cdpr_plant_pose(m, s->y);
     cdpr_sensor_truth truth = {s->work->tension, L->rise, {p.rpy[0], p.rpy[1], p.rpy[2]}};
@@ -202,7 +201,7 @@ void cdpr_sim_loop_record(cdpr_sim *s, double t, double *row)
 {
     const cdpr_model *m = s->model;
     cdpr_sim_loop *L = s->loop;
-    if (L && !L->control) cdpr_sim_loop_sample(s, t, 1.0 / s->out.rate); /* observe at the output rate */
+    if (L && !L->control) cdpr_sim_loop_sample(s, t, 1); /* observe at the output rate; record() just evaluated the plant */
     int c = 0;
     row[c++] = L ? L->out.ez : 0.0;
     for (int i = 0; i < m->n_cables; ++i)

@@ -33,9 +33,9 @@ typedef struct cdpr_sim_loop {
 struct cdpr_sim;
 /* Builds the loop (always: the estimator observes even in open loop). Returns 0, or 1 after reporting. */
 int cdpr_sim_loop_create(struct cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_fn fn, void *user);
-/* One sample at time t: sense the true state, estimate, and (closed loop) filter, control and move the
+/* One sample at time t (forces_fresh: the plant was just evaluated at this state and inputs): sense the true state, estimate, and (closed loop) filter, control and move the
  * winches, writing s->correction. Allocates nothing. */
-void cdpr_sim_loop_sample(struct cdpr_sim *s, double t, double dt);
+void cdpr_sim_loop_sample(struct cdpr_sim *s, double t, int forces_fresh);
 /* Extra output columns: their number, and names written to names (n entries, 32 chars each). */
 int cdpr_sim_loop_columns(const struct cdpr_sim *s, char *names, int first);
 /* Fills the loop's columns of a row. */
