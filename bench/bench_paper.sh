@@ -8,6 +8,7 @@ CDPR=${1:-build/cdpr}
 OUT=${2:-$(mktemp -d)/paper}
 BUDGET=60
 [ -x "$CDPR" ] || { echo "bench_paper: no cdpr binary at $CDPR (give its path)"; exit 2; }
+mkdir -p "$(dirname "$OUT")" || exit 2
 pin=()
 command -v taskset >/dev/null && pin=(taskset -c 0) # one core, as the budget says
 

@@ -32,19 +32,20 @@ typedef struct paper_run_def {
 } paper_run_def;
 
 static const paper_run_def paper_runs[] = {
-    {"open_loop", "open loop", "#D55E00", "no compensation, no wind, no damper (the baseline of III.A-B)",
-     {"control.enabled=false", "wind.enabled=false", "damper.enabled=false"}},
+    {"open_loop", "open loop", "#D55E00",
+     "no compensation, no wind, no damper (the baseline of III.A-B); ideal sensors feed only the estimate",
+     {"control.enabled=false", "sensors.ideal=true", "wind.enabled=false", "damper.enabled=false"}},
     {"compensated", "compensated", "#0072B2", "PID compensation from the lower-cable estimator (III.C-D), ideal sensors",
      {"control.enabled=true", "sensors.ideal=true", "wind.enabled=false", "damper.enabled=false"}},
-    {"wind_open_loop", "open loop (wind)", "#D55E00", "wind pulsations (III.E), no compensation",
-     {"control.enabled=false", "wind.enabled=true", "damper.enabled=false"}},
-    {"wind_unfiltered", "unfiltered (wind)", "#E69F00", "wind; compensation on the raw error signals",
+    {"wind_open_loop", "open loop (wind)", "#D55E00", "wind pulsations (III.E), no compensation; ideal sensors",
+     {"control.enabled=false", "sensors.ideal=true", "wind.enabled=true", "damper.enabled=false"}},
+    {"wind_unfiltered", "unfiltered (wind)", "#CC79A7", "wind; compensation on the raw error signals",
      {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=false", "damper.enabled=false"}},
     {"wind_filtered", "filtered (wind)", "#0072B2", "wind; compensation through the two-channel filter (III.E)",
      {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=true", "damper.enabled=false"}},
     {"damper", "damper (wind)", "#009E73", "as wind_filtered, plus the torsional dynamic damper (III.F)",
      {"control.enabled=true", "sensors.ideal=true", "wind.enabled=true", "filter.enabled=true", "damper.enabled=true"}},
-    {"final", "final", "#CC79A7", "as damper, with the default (noisy) sensors (IV)",
+    {"final", "final", "#000000", "as damper, with the default (noisy) sensors (IV)",
      {"control.enabled=true", "sensors.ideal=false", "wind.enabled=true", "filter.enabled=true", "damper.enabled=true"}},
 };
 enum { N_RUNS = (int)(sizeof paper_runs / sizeof paper_runs[0]) };
@@ -682,6 +683,18 @@ static void run_legend(const paper_ctx *ctx, int k, char *buf, size_t n)
         snprintf(buf, n, "%s", paper_runs[k].label);
 }
 
+/* name with gnuplot's enhanced-text characters escaped (open_loop would show a subscript l). */
+static const char *enhanced_literal(const char *name, char *buf, size_t n)
+{
+    size_t k = 0;
+    for (; *name && k + 2 < n; ++name) {
+        if (strchr("_^{}@&~", *name)) buf[k++] = '\\';
+        buf[k++] = *name;
+    }
+    buf[k] = 0;
+    return buf;
+}
+
 /* Figures with a panel per component and a curve per run (4-7). */
 static void build_components(const paper_ctx *ctx, plot_figure *fig, const int *idx, int n, int first)
 {
@@ -712,15 +725,14 @@ static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def
     plot_figure_init(fig, def->name, title);
     const run_state *r0 = &ctx->runs[idx[0]];
     const char *d0 = r0->data;
-    char sub[160];
-    snprintf(sub, sizeof sub, "run %s", paper_runs[idx[0]].name);
+    char sub[160], esc[96];
     switch (def->kind) {
     case FK_ESTIMATE: {
         int drawn = 0;
         for (int i = 0; i < n; ++i) {
             const run_state *r = &ctx->runs[idx[i]];
             if (!plot_csv_has(&r->csv, "ez_est")) continue;
-            snprintf(sub, sizeof sub, "run %s", paper_runs[idx[i]].name);
+            snprintf(sub, sizeof sub, "run %s", enhanced_literal(paper_runs[idx[i]].name, esc, sizeof esc));
             plot_add_estimate_curves(plot_add_panel(fig, sub, "vertical error (mm)"), &r->csv, r->data);
             ++drawn;
         }
@@ -753,7 +765,8 @@ static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def
     }
     if (plot_drop_empty_panels(fig) == 0) return "none of its columns are in the run's time series";
     if (n == 1 && (def->kind == FK_ERRORS || def->kind == FK_LOADS))
-        snprintf(fig->title, sizeof fig->title, "%s — %s (run %s)", def->paper, def->title, paper_runs[idx[0]].name);
+        snprintf(fig->title, sizeof fig->title, "%s — %s (run %s)", def->paper, def->title,
+                 enhanced_literal(paper_runs[idx[0]].name, esc, sizeof esc));
     plot_note_thinning(fig, &r0->csv);
     return NULL;
 }

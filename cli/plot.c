@@ -614,23 +614,26 @@ void plot_add_deflection_curves(plot_panel *p, const plot_csv *csv, const char *
 
 void plot_add_estimate_curves(plot_panel *p, const plot_csv *csv, const char *data)
 {
-    add_series(p, csv, data, "ez", 1e3, "true e_z", plot_color(0));
+    /* the estimate first and thin (it may be noisy), the true error over it */
     plot_curve *c = add_series(p, csv, data, "ez_est", 1e3, "estimate Δh (eq. 15)", plot_color(1));
-    if (c) c->dash = 2;
+    if (c) c->width = 1.0;
+    c = add_series(p, csv, data, "ez", 1e3, "true e_z", plot_color(0));
+    if (c) c->width = 2.0;
 }
 
+/* The larger signal first, the smaller over it: with noisy signals the last curve hides the others. */
 void plot_add_yaw_angle_curves(plot_panel *p, const plot_csv *csv, const char *data)
 {
-    if (plot_csv_has(csv, "yaw")) add_series(p, csv, data, "yaw", RAD2DEG, "platform yaw φ", plot_color(0));
-    if (plot_csv_has(csv, "damper_angle")) add_series(p, csv, data, "damper_angle", RAD2DEG, "damper angle", plot_color(1));
+    if (plot_csv_has(csv, "damper_angle")) add_series(p, csv, data, "damper_angle", RAD2DEG, "damper φ_d", plot_color(1));
+    if (plot_csv_has(csv, "yaw")) add_series(p, csv, data, "yaw", RAD2DEG, "platform φ (yaw)", plot_color(0));
 }
 
 void plot_add_yaw_moment_curves(plot_panel *p, const plot_csv *csv, const char *data)
 {
     if (plot_csv_has(csv, "yaw_torque")) add_series(p, csv, data, "yaw_torque", 1.0, "M (on the platform)", "#999999");
+    if (plot_csv_has(csv, "damper_torque")) add_series(p, csv, data, "damper_torque", 1.0, "M_d (of the damper)", plot_color(1));
     if (plot_csv_has(csv, "yaw_torque_filtered"))
         add_series(p, csv, data, "yaw_torque_filtered", 1.0, "M_f (M filtered)", plot_color(0));
-    if (plot_csv_has(csv, "damper_torque")) add_series(p, csv, data, "damper_torque", 1.0, "M_d (of the damper)", plot_color(1));
 }
 
 /* ---- the standard figures of one run ---- */
