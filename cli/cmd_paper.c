@@ -282,7 +282,7 @@ static void do_run(paper_ctx *ctx, int k, int index)
     }
     cdpr_scenario_free(&sc);
     if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) scan_run_csv(ctx, k);
-    if (r->status == RUN_COMPLETE) plot_run(ctx, k);
+    if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) plot_run(ctx, k); /* a failed run: as far as it went */
     report_run(ctx, k, index);
 }
 

@@ -71,8 +71,11 @@ int cmd_plot(int argc, char **argv)
             return CLI_FAILED;
         }
         fprintf(stderr, "cdpr plot: %s\n", rep.message);
-        return rep.made == 0 && strstr(rep.message, "timeseries") ? CLI_BAD_INPUT : CLI_FAILED;
+        return rep.bad_input ? CLI_BAD_INPUT : CLI_FAILED;
     }
+    if (rep.partial)
+        fprintf(stderr, "cdpr plot: %s holds the partial time series of a failed run (timeseries.csv.partial; why: "
+                        "error.txt): drawn as far as it goes\n", dir);
     if (!quiet) print_made(dir, &rep, formats);
     return CLI_OK;
 }

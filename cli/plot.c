@@ -726,15 +726,18 @@ int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep)
         snprintf(rep->message, sizeof rep->message, "%.300s: no timeseries.csv (is it the output directory of `cdpr run`?)",
                  run_dir);
         rep->status = PLOT_RUN_FAILED;
+        rep->bad_input = 1;
         return -1;
     }
     plot_csv csv;
     if (plot_csv_scan(csv_path, &csv, err, sizeof err) != 0) {
         snprintf(rep->message, sizeof rep->message, "%.390s", err);
         rep->status = PLOT_RUN_FAILED;
+        rep->bad_input = 1;
         return -1;
     }
     int rc = plot_run_figures_scanned(run_dir, &csv, data + 3, formats, rep);
+    rep->partial = strstr(data, ".partial") != NULL;
     plot_csv_free(&csv);
     return rc;
 }
@@ -745,6 +748,12 @@ int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const cha
     char plots[4096], data[160];
     memset(rep, 0, sizeof *rep);
     snprintf(data, sizeof data, "../%.150s", csv_name);
+    if (plot_csv_find(csv, "t") < 0) {
+        snprintf(rep->message, sizeof rep->message, "%.250s/%.100s: no column 't' (not a cdpr time series)", run_dir, csv_name);
+        rep->status = PLOT_RUN_FAILED;
+        rep->bad_input = 1;
+        return -1;
+    }
     snprintf(plots, sizeof plots, "%s/plots", run_dir);
     if (make_dir(plots) != 0) {
         snprintf(rep->message, sizeof rep->message, "%.280s: cannot create the directory: %.80s", plots, strerror(errno));

@@ -151,6 +151,8 @@ typedef struct plot_run_report {
     char made_names[8][32];
     char skip_notes[8][160];
     plot_run_status status;
+    int bad_input;      /* 1: the directory holds no usable time series */
+    int partial;        /* 1: drawn from the partial time series of a failed run */
     char message[400];
 } plot_run_report;
 

@@ -92,5 +92,16 @@ CDPR_GNUPLOT=/nonexistent/gnuplot "$CDPR" plot "$T/run" 2>"$T/e2"; rc=$?
 CDPR_GNUPLOT=false "$CDPR" plot "$T/run" 2>"$T/e3"; rc=$?
 [ $rc -eq 1 ] && grep -q "failed (exit status 1)" "$T/e3" || fail "gnuplot failing: exit $rc, $(cat "$T/e3")"
 
+# a failed run keeps timeseries.csv.partial: drawn, and said so
+mkdir -p "$T/failed" && cp "$T/run/timeseries.csv" "$T/failed/timeseries.csv.partial"
+"$CDPR" plot "$T/failed" --quiet 2>"$T/e4" || fail "a partial time series: exit $?"
+grep -q "partial time series of a failed run" "$T/e4" || fail "a partial time series is not reported as such"
+png_ok "$T/failed/plots/position_errors.png" 10000
+grep -q "'../timeseries.csv.partial'" "$T/failed/plots/position_errors.gp" || fail "the script does not read the partial file"
+# a CSV that is not a cdpr time series
+mkdir -p "$T/alien" && printf 'a,b\n1,2\n' >"$T/alien/timeseries.csv"
+"$CDPR" plot "$T/alien" 2>/dev/null; rc=$?
+[ $rc -eq 2 ] || fail "a CSV without a t column: exit $rc"
+
 if [ $fails -ne 0 ]; then echo "cli_plot: $fails failure(s)"; exit 1; fi
 echo "cli_plot: all checks passed"
