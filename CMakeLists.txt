@@ -20,7 +20,7 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS arkode cvode nvecserial sunlinsold
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 set(CDPR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wmissing-prototypes -Wvla
-    -Wstrict-prototypes -Wdouble-promotion -Wno-unused-parameter)
+    -Wstrict-prototypes -Wdouble-promotion -Wno-unused-parameter -Wno-missing-field-initializers)
 if(CDPR_WERROR)
   list(APPEND CDPR_WARNINGS -Werror)
 endif()
@@ -91,3 +91,8 @@ file(WRITE ${PROJECT_BINARY_DIR}/generated/embedded_paper.c.tmp
 configure_file(${PROJECT_BINARY_DIR}/generated/embedded_paper.c.tmp
   ${PROJECT_BINARY_DIR}/generated/embedded_paper.c COPYONLY)
 target_sources(cdpr PRIVATE ${PROJECT_BINARY_DIR}/generated/embedded_paper.c)
+
+# ---- libFuzzer targets (clang only; fuzz/CMakeLists.txt, docs/reliability.md) ----
+if(CDPR_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -40,6 +40,8 @@ typedef struct cdpr_plant_inputs {
     const double *rest_length_rate; /**< m/s, its time derivative (NULL = all zero) */
     cdpr_vec3 force;                /**< N, external force at the centre of mass, world (wind) */
     cdpr_vec3 moment;               /**< N*m, external moment about the centre of mass, world (wind) */
+    cdpr_vec3 wind_velocity;        /**< m/s, wind at the cables, world (used when cable_drag > 0) */
+    double cable_drag;              /**< 1/2 rho C_d of the cables (kg/m^3); 0 = no wind drag on cables */
 } cdpr_plant_inputs;
 
 /** Scratch memory and the results of the last evaluation; one per simulation (not shared between threads).

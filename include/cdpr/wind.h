@@ -76,6 +76,8 @@ typedef struct cdpr_wind_def {
     double eccentricity;         /**< m, e: centre of pressure to the right of the reference, M_z = e F; 0.1 */
     double pressure_height;      /**< m, h: centre of pressure above the reference; roll/pitch moment h F; 0 */
     int linearized;              /**< 1 = F = F_mean + rho C_d A U u; 0 = quadratic drag (default) */
+    double cable_drag_coefficient; /**< 1, drag coefficient of the cables for wind drag on them (beyond the
+                                        paper; half of each cable's drag acts on the platform); 0 = none (default) */
 } cdpr_wind_def;
 
 /** The wind: an immutable table built by cdpr_wind_create. */

@@ -49,6 +49,7 @@ cdpr_wind_def cdpr_wind_default_def(void)
     d.eccentricity = 0.1;
     d.pressure_height = 0.0;
     d.linearized = 0;
+    d.cable_drag_coefficient = 0.0;
     return d;
 }
 

@@ -272,12 +272,20 @@ cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrid
         if (diag) diag(user, path, 0, 0, "", msg);
         return CDPR_ERR_IO;
     }
+    /* a scenario is a few kB; refuse anything past 16 MiB before parsing it (also endless inputs) */
+    const size_t limit = (size_t)16 << 20;
     size_t cap = 1 << 16, len = 0;
     char *buf = malloc(cap);
     while (buf) {
         size_t got = fread(buf + len, 1, cap - len, f);
         len += got;
         if (len < cap) break;
+        if (len > limit) {
+            free(buf);
+            fclose(f);
+            if (diag) diag(user, path, 0, 0, "", "the file is too large: scenario files are at most 16 MiB");
+            return CDPR_ERR_INPUT;
+        }
         char *bigger = realloc(buf, 2 * cap);
         if (!bigger) {
             free(buf);

@@ -28,14 +28,19 @@ static const schema_field wind_fields[] = {
     W(eccentricity, ST_DOUBLE, "m", "centre of pressure beside the reference point: yaw moment e F"),
     W(pressure_height, ST_DOUBLE, "m", "centre of pressure above the reference point: roll/pitch moment h F"),
     W(linearized, ST_BOOL, "", "true: F = F_mean + rho C_d A U u; false: quadratic drag"),
+    W(cable_drag_coefficient, ST_DOUBLE, "", "drag coefficient of the cables (beyond the paper: half of each cable's wind drag acts on the platform); 0 = none"),
 };
-static const schema_table wind_table = {wind_fields, 16, NULL, NULL};
+static const schema_table wind_table = {wind_fields, 17, NULL, NULL};
 
 static void wind_defaults(cdpr_scenario *sc) { sc->wind = cdpr_wind_default_def(); }
 
 static int wind_validate(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user)
 {
     char err[256] = "";
+    if (!(sc->wind.cable_drag_coefficient >= 0.0 && sc->wind.cable_drag_coefficient < 100.0)) {
+        if (fn) fn(user, "wind.cable_drag_coefficient", "must be zero (no cable drag) or a positive drag coefficient");
+        return 1;
+    }
     if (cdpr_wind_validate(&sc->wind, err, sizeof err) == CDPR_OK) return 0;
     if (fn) {
         char path[96] = "wind";

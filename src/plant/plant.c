@@ -236,11 +236,18 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
 
 /* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ---- */
 
-static void wrench(const cdpr_model *m, cdpr_plant_work *w, const body_kin *b)
+static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const body_kin *b)
 {
     cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
     for (int i = 0; i < m->n_cables; ++i) {
         cdpr_vec3 f = cdpr_v3_scale(w->unit[i], w->tension[i]);
+        if (in->cable_drag > 0.0) {
+            /* cross-flow drag of the wind on a straight cable; the platform carries half of it */
+            cdpr_vec3 v = in->wind_velocity, u = w->unit[i];
+            cdpr_vec3 vn = cdpr_v3_axpy(v, -cdpr_v3_dot(v, u), u);
+            double D = sqrt(4.0 * m->cables[i].def.area / 3.14159265358979323846);
+            f = cdpr_v3_axpy(f, 0.5 * in->cable_drag * D * w->length[i] * cdpr_v3_norm(vn), vn);
+        }
         cdpr_vec3 arm = cdpr_m3_mul_v(b->R, m->cables[i].distal_c);
         F = cdpr_v3_add(F, f);
         M = cdpr_v3_add(M, cdpr_v3_cross(arm, f));
@@ -261,7 +268,7 @@ int cdpr_plant_forces(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_
     body_kin b = body_from_state(y);
     cable_geometry(m, w, in, &b);
     tensions(m, w, in);
-    wrench(m, w, &b);
+    wrench(m, w, in, &b);
     return all_finite(w->tension, m->n_cables) ? 0 : 1;
 }
 
@@ -273,7 +280,7 @@ int cdpr_plant_rhs(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
     body_kin b = body_from_state(y);
     cable_geometry(m, w, in, &b);
     tensions(m, w, in);
-    wrench(m, w, &b);
+    wrench(m, w, in, &b);
 
     /* translation: m a = sum f_i u_i + m g + F_ext - D_t v */
     cdpr_vec3 F = cdpr_v3_add(w->force, cdpr_v3_scale(m->gravity, m->mass));

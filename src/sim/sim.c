@@ -34,6 +34,8 @@ void cdpr_sim_inputs_at(cdpr_sim *s, double t, cdpr_plant_inputs *in)
     in->rest_length_rate = s->l0_rate_now;
     in->force = cdpr_v3(0, 0, 0);
     in->moment = cdpr_v3(0, 0, 0);
+    in->wind_velocity = cdpr_v3(0, 0, 0);
+    in->cable_drag = 0.0;
 }
 
 /* The wind's wrench at t, its moment moved from the platform origin to the centre of mass. */
@@ -46,6 +48,11 @@ static void wind_load(const cdpr_sim *s, double t, const double *y, cdpr_plant_i
     cdpr_vec3 origin_from_com = cdpr_v3_scale(cdpr_m3_mul_v(cdpr_q_to_m3(q), s->model->platform.com), -1.0);
     in->force = cdpr_v3_add(in->force, F);
     in->moment = cdpr_v3_add(in->moment, cdpr_v3_add(M, cdpr_v3_cross(origin_from_com, F)));
+    const cdpr_wind_def *wd = cdpr_wind_get_def(s->wind);
+    if (wd->cable_drag_coefficient > 0.0) {
+        in->wind_velocity = cdpr_wind_velocity(s->wind, t);
+        in->cable_drag = 0.5 * wd->air_density * wd->cable_drag_coefficient;
+    }
 }
 
 static int sim_rhs(double t, const double *y, double *ydot, void *user)
