@@ -907,7 +907,7 @@ static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
 {
     fprintf(f, "| run | %s e_x (mm) | e_y (mm) | e_z (mm) | e_roll (deg) | e_pitch (deg) | e_yaw (deg) | "
                "estimator ez_est − ez (mm) | %s |\n",
-            max ? "max |.|:" : "RMS:", max ? "tension min … max (N) | max tower deflection (mm)" : "real-time factor | status");
+            max ? "max abs:" : "RMS:", max ? "tension min … max (N) | max tower deflection (mm)" : "real-time factor | status");
     fputs(max ? "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n" : "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n", f);
     for (int k = 0; k < N_RUNS; ++k) {
         const run_state *r = &ctx->runs[k];
