@@ -628,13 +628,14 @@ static void test_validation(void **state)
     d = poly, d.n_waypoints = 1, expect_single(&d, "trajectory.waypoints");
     d = poly, d.n_waypoints = CDPR_TRAJ_MAX_WAYPOINTS + 1, expect_single(&d, "trajectory.waypoints");
     d = poly, d.waypoints = NULL, expect_single(&d, "trajectory.waypoints");
-    d = poly, d.n_waypoints = 5, expect_single(&d, "trajectory.waypoints[3]"); /* repeats [2] */
+    /* field paths are 1-based, as everywhere a user reads them: W[3] (0-based) repeats W[2] */
+    d = poly, d.n_waypoints = 5, expect_single(&d, "trajectory.waypoints[4]"); /* repeats [3] */
     d = poly, d.blend_radius = 0.0, expect_single(&d, "trajectory.blend_radius");
     d = poly, d.z_amplitude = 0.5, expect_single(&d, "trajectory.z_amplitude");
     cdpr_vec3 Wn[] = {{0, 0, 0}, {1, 0, NAN}, {2, 0, 0}};
-    d = poly, d.waypoints = Wn, expect_single(&d, "trajectory.waypoints[1]");
-    cdpr_vec3 Wr[] = {{0, 0, 0}, {1, 0, 0}, {0.5, 0, 0}}; /* turns back at [1] */
-    d = poly, d.waypoints = Wr, expect_single(&d, "trajectory.waypoints[1]");
+    d = poly, d.waypoints = Wn, expect_single(&d, "trajectory.waypoints[2]");
+    cdpr_vec3 Wr[] = {{0, 0, 0}, {1, 0, 0}, {0.5, 0, 0}}; /* turns back at the second waypoint */
+    d = poly, d.waypoints = Wr, expect_single(&d, "trajectory.waypoints[2]");
     /* holds need no speed, and an empty prefix leaves bare field names */
     d = cdpr_default_trajectory_def(), d.max_speed = 0.0;
     assert_int_equal(cdpr_trajectory_validate(&d, "trajectory", NULL, NULL), 0);

@@ -206,7 +206,7 @@ static void reference_rows(FILE *out, const char *prefix, const schema_table *t,
                 if (item) c->item_default(item);
             }
             char sub[IO_PATH_MAX];
-            snprintf(sub, sizeof sub, "%s%s", key, c->list ? "[]" : "");
+            snprintf(sub, sizeof sub, "%.*s%s", (int)(sizeof sub - 3), key, c->list ? "[]" : "");
             reference_rows(out, sub, c->item_table, item);
             free(item);
         }

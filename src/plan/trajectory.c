@@ -155,7 +155,7 @@ static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
     }
     const cdpr_vec3 *W = d->waypoints;
     for (int i = 0; i < d->n_waypoints; ++i) {
-        snprintf(f, sizeof f, "waypoints[%d]", i);
+        snprintf(f, sizeof f, "waypoints[%d]", i + 1); /* user-facing indices are 1-based */
         if (!finite3(W[i])) {
             report(s, f, "must be finite, in m");
             continue;
@@ -163,7 +163,7 @@ static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
         if (i == 0 || !finite3(W[i - 1])) continue;
         cdpr_vec3 a = cdpr_v3_sub(W[i], W[i - 1]);
         if (cdpr_v3_norm(a) <= 1e-9) {
-            report(s, f, "repeats waypoints[%d] (segments must be longer than 1e-9 m)", i - 1);
+            report(s, f, "repeats waypoints[%d] (segments must be longer than 1e-9 m)", i);
             continue;
         }
         if (i < 2 || !finite3(W[i - 2])) continue;
@@ -171,7 +171,7 @@ static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
         double nb = cdpr_v3_norm(b);
         if (nb > 1e-9 && cdpr_v3_dot(a, b) < 0.0 &&
             atan2(cdpr_v3_norm(cdpr_v3_cross(a, b)), cdpr_v3_dot(a, b)) > PI - 1e-6) {
-            snprintf(f, sizeof f, "waypoints[%d]", i - 1);
+            snprintf(f, sizeof f, "waypoints[%d]", i);
             report(s, f, "the path turns back on itself here (a 180-degree turn cannot be blended)");
         }
     }

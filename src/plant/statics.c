@@ -60,8 +60,11 @@ cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, con
     if (!(weight > 0.0)) weight = 1.0;
     cdpr_pose p = guess;
     double r[6];
+    *out = guess;
+    if (relative_residual) *relative_residual = NAN;
     if (cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, p, r) != 0) return CDPR_ERR_STATICS;
     double nr = res_norm(r, weight);
+    if (relative_residual) *relative_residual = nr;
     for (int it = 0; it < 100 && nr > 1e-12; ++it) {
         double J[36], dx[6];
         const double h[6] = {1e-7, 1e-7, 1e-7, 1e-8, 1e-8, 1e-8};
@@ -74,7 +77,21 @@ cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, con
             for (int i = 0; i < 6; ++i) J[6 * i + k] = (rp[i] - rm[i]) / (2.0 * h[k]);
         }
         for (int i = 0; i < 6; ++i) dx[i] = -r[i];
-        if (cdpr_dense_solve(6, J, dx) != 0) return CDPR_ERR_STATICS;
+        /* slack cables leave directions without stiffness (all tensions zero when the rest lengths equal
+         * the lengths): shift the diagonal a little (Levenberg-Marquardt) until the system is regular */
+        double Jc[36], diag = 1.0;
+        for (int i = 0; i < 6; ++i) diag = fmax(diag, fabs(J[7 * i]));
+        memcpy(Jc, J, sizeof J);
+        double mu = 1e-9 * diag;
+        while (cdpr_dense_solve(6, Jc, dx) != 0) {
+            if (mu > 1e3 * diag) return CDPR_ERR_STATICS;
+            memcpy(Jc, J, sizeof J);
+            for (int i = 0; i < 6; ++i) {
+                Jc[7 * i] += mu;
+                dx[i] = -r[i];
+            }
+            mu *= 10.0;
+        }
         /* limit the step to 0.5 m / 0.2 rad, then backtrack on the residual norm */
         double sn = sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
         double rn = sqrt(dx[3] * dx[3] + dx[4] * dx[4] + dx[5] * dx[5]);
@@ -194,7 +211,7 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
         double col[6] = {u.x, u.y, u.z, mo.x, mo.y, mo.z};
         for (int k = 0; k < 6; ++k) W[6 * i + k] = col[k];
         is_free[i] = 1;
-        lo[i] = fmax(m->cables[i].def.f_min, fmax(1.0, 0.1 * T_ref[i]));
+        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
         T[i] = T_ref[i];
     }
     /* Closest tensions to T_ref that hold the weight; a cable that would fall below its floor lo_i is
