@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installing puts the library, headers, a pkg-config file and a CMake package in place, and a program
+# outside the tree builds against each and computes a tension by eq. 3-4 (1470 N for 1 mm of stretch on
+# a 10 m cable with E S = 1.47e7 N: 1.47e7 * 1e-3 / 10, activation 1 to double precision).
+# Usage: cli_install.sh CDPR_BINARY SOURCE_DIR
+set -u
+bin=$1
+build=$(cd "$(dirname "$bin")" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if ! eval "$2"; then echo "FAIL: $1"; fail=1; fi; }
+cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1 || { echo "FAIL: cmake --install"; cat "$tmp/install.log"; exit 1; }
+p=$tmp/prefix
+check "library installed" "ls $p/lib*/libcdpr.* >/dev/null 2>&1"
+check "headers installed" "[ -f $p/include/cdpr/sim.h ] && [ -f $p/include/cdpr/estimator.h ]"
+check "pkg-config file" "ls $p/lib*/pkgconfig/cdpr.pc >/dev/null 2>&1"
+check "CMake package" "ls $p/lib*/cmake/cdpr/cdprConfig.cmake >/dev/null 2>&1"
+check "the command" "[ -x $p/bin/cdpr ] && $p/bin/cdpr --version | grep -q '^cdpr '"
+cat > "$tmp/use.c" <<'C'
+#include <stdio.h>
+#include "cdpr/cable.h"
+int main(void)
+{
+    cdpr_cable_law law = {1.47e7, 0.0, 5.0, 2e5};
+    printf("%.6f\n", cdpr_cable_force(&law, 10.0, 1e-3, 0.0));
+    return 0;
+}
+C
+pc=$(ls -d "$p"/lib*/pkgconfig | head -1)
+if cc "$tmp/use.c" $(PKG_CONFIG_PATH=$pc pkg-config --cflags --libs --static cdpr) -o "$tmp/use_pc" 2>"$tmp/pc.log"; then
+  check "pkg-config program computes eq. 3-4" "[ \"\$($tmp/use_pc)\" = 1470.000000 ]"
+else
+  echo "FAIL: building with pkg-config"; cat "$tmp/pc.log"; fail=1
+fi
+mkdir -p "$tmp/cm"
+cat > "$tmp/cm/CMakeLists.txt" <<C
+cmake_minimum_required(VERSION 3.20)
+project(use C)
+find_package(cdpr REQUIRED)
+add_executable(use_cm $tmp/use.c)
+target_link_libraries(use_cm PRIVATE cdpr::cdpr)
+C
+if cmake -S "$tmp/cm" -B "$tmp/cm/b" -DCMAKE_PREFIX_PATH="$p" >"$tmp/cm.log" 2>&1 && cmake --build "$tmp/cm/b" >>"$tmp/cm.log" 2>&1; then
+  check "CMake program computes eq. 3-4" "[ \"\$($tmp/cm/b/use_cm)\" = 1470.000000 ]"
+else
+  echo "FAIL: building with find_package(cdpr)"; tail -20 "$tmp/cm.log"; fail=1
+fi
+[ $fail = 0 ] && echo "cli_install: all checks passed"
+exit $fail
