@@ -45,7 +45,6 @@ int cmd_run(int argc, char **argv)
     if (rc != CLI_OK) return rc;
     rc = cli_prepare_output_dir(dir, force);
     if (rc != CLI_OK) { cdpr_scenario_free(&sc); return rc; }
-    cli_install_signal_handlers();
     cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty()};
     cli_run_result res;
     rc = cli_run_scenario(&sc, &opts, &res);

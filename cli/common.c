@@ -14,14 +14,23 @@ volatile sig_atomic_t cli_stop_signal = 0;
 
 static void on_signal(int sig) { cli_stop_signal = sig; }
 
+/* A signal ignored on entry stays ignored: a shell starts background jobs with SIGINT ignored so that
+ * Ctrl-C does not reach them, and nohup does the same with SIGHUP; catching it would undo that. */
+static void catch_unless_ignored(int sig, const struct sigaction *sa)
+{
+    struct sigaction old;
+    if (sigaction(sig, NULL, &old) == 0 && !(old.sa_flags & SA_SIGINFO) && old.sa_handler == SIG_IGN) return;
+    sigaction(sig, sa, NULL);
+}
+
 void cli_install_signal_handlers(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    catch_unless_ignored(SIGINT, &sa);
+    catch_unless_ignored(SIGTERM, &sa);
 }
 
 int cli_exit_for_signal(int sig) { return sig == SIGTERM ? CLI_SIGTERM : CLI_SIGINT; }
@@ -109,9 +118,11 @@ void cli_free_world(cli_world *w)
 
 #define CLI_MARKER ".cdpr-output"
 
-/* Files a run writes; only these are ever removed. */
+/* Files a run writes (with the temporaries of cli_write_file_atomic); only these are ever removed, and
+ * only from a directory that holds the marker, i.e. where cdpr wrote them. */
 static const char *const own_files[] = {"timeseries.csv", "summary.json", "resolved.yaml", "error.txt",
-                                        "timeseries.csv.partial", CLI_MARKER};
+                                        "timeseries.csv.partial", ".summary.json.tmp", ".resolved.yaml.tmp",
+                                        CLI_MARKER};
 
 static int mkdir_p(const char *dir)
 {
@@ -132,13 +143,14 @@ int cli_prepare_output_dir(const char *dir, int force)
 {
     struct stat st;
     char path[4096];
+    int ours = 0;
     if (stat(dir, &st) == 0) {
         if (!S_ISDIR(st.st_mode)) {
             fprintf(stderr, "%s: exists and is not a directory\n", dir);
             return CLI_BAD_INPUT;
         }
         snprintf(path, sizeof path, "%s/%s", dir, CLI_MARKER);
-        int ours = access(path, F_OK) == 0;
+        ours = access(path, F_OK) == 0;
         int empty = 1;
         DIR *d = opendir(dir);
         if (d) {
@@ -156,7 +168,10 @@ int cli_prepare_output_dir(const char *dir, int force)
         fprintf(stderr, "%s: cannot create the directory: %s\n", dir, strerror(errno));
         return CLI_BAD_INPUT;
     }
-    for (size_t k = 0; k < sizeof own_files / sizeof own_files[0]; ++k) {
+    /* a previous output: remove its results so that none of them can pass for this run's. A directory
+     * taken with --force keeps every file; those named like a result are replaced when the run writes
+     * them. */
+    for (size_t k = 0; ours && k < sizeof own_files / sizeof own_files[0]; ++k) {
         snprintf(path, sizeof path, "%s/%s", dir, own_files[k]);
         unlink(path);
     }

@@ -87,6 +87,12 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     }
     cdpr_summary_track_difference(res->summary, "ez_est_error", "ez_est", "ez");
     cdpr_csv_write_header(csv, nc, names);
+    /* From here on a signal only asks the loop below to stop, so that the rows computed so far are
+     * written and marked "interrupted". Before (loading, the rest-length table, the equilibrium: seconds
+     * for a long run) nothing has been computed that could be kept, and the library cannot be asked to
+     * stop, so `cdpr run` leaves SIGINT/SIGTERM their default action there: the process ends at once
+     * (cdpr paper installs the handlers before its first run, to finish results.md). */
+    cli_install_signal_handlers();
     double t0 = cli_now(), last_draw = -1.0, T = cdpr_sim_duration(sim);
     const char *status = "complete";
     res->exit_code = CLI_OK;
