@@ -290,11 +290,16 @@ void cdpr_sim_destroy(cdpr_sim *s)
 
 /* ---- the loop ---- */
 
-static int state_finite(const double *y)
+/* The first non-finite entry of the state, by name, or NULL when all are finite. */
+static const char *nonfinite_entry(const double *y)
 {
+    static const char *const names[CDPR_NY] = {
+        "centre-of-mass x", "centre-of-mass y", "centre-of-mass z", "attitude quaternion w", "attitude quaternion x",
+        "attitude quaternion y", "attitude quaternion z", "velocity x", "velocity y", "velocity z",
+        "angular velocity x", "angular velocity y", "angular velocity z", "damper angle", "damper rate"};
     for (int k = 0; k < CDPR_NY; ++k)
-        if (!isfinite(y[k])) return 0;
-    return 1;
+        if (!isfinite(y[k])) return names[k];
+    return NULL;
 }
 
 static cdpr_status fail(cdpr_sim *s, cdpr_status st, const char *what)
@@ -313,7 +318,12 @@ static cdpr_status integrate_to(cdpr_sim *s, double t, int exact)
         return fail(s, CDPR_ERR_SOLVER, msg);
     }
     s->t = t;
-    if (!state_finite(s->y)) return fail(s, CDPR_ERR_NONFINITE, "the platform state is not finite");
+    const char *bad = nonfinite_entry(s->y);
+    if (bad) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "the platform's %s is not finite", bad);
+        return fail(s, CDPR_ERR_NONFINITE, msg);
+    }
     return CDPR_OK;
 }
 
