@@ -163,6 +163,14 @@ void cdpr_sim_loop_sample(cdpr_sim *s, double t, int forces_fresh)
     predicted_shifts(s, target, rd.tension);
     cdpr_est_input ei = {rd.tension, in.rest_length, rd.rise, L->shift, {rd.rpy[0], rd.rpy[1], rd.rpy[2]}, ts.p};
     cdpr_estimator_step(&L->est, &ei, &L->out);
+    /* one refinement: the cable directions that set the towers' deflection are those of the estimated
+     * pose, not of the target (dh/dl* ~ L/h turns a 0.3 um shift error into 0.3 mm of height) */
+    if (L->out.valid) {
+        cdpr_pose est_pose = target;
+        est_pose.p.z += L->out.ez;
+        predicted_shifts(s, est_pose, rd.tension);
+        cdpr_estimator_step(&L->est, &ei, &L->out);
+    }
     if (!isfinite(L->sensitivity)) L->sensitivity = cdpr_estimator_sensitivity(&L->est, &ei, 1.0, NULL);
     if (!L->control) return;
     /* filter (III.E) and control (III.D), then the winches */
