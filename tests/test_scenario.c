@@ -325,7 +325,7 @@ static void test_bad_enum(void **state)
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n    - {tower: 1, height: 9, distal: [0, 0, 0], role: top}\n",
                 "t.yaml:6:54: robot.cables[1].role: ", "unknown value 'top' (allowed: upper, lower, other)");
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 "simulation: {method: ode45}\n",
-                "t.yaml:7:22: simulation.method: ", "(allowed: dp45, dirk, bdf)");
+                "t.yaml:7:22: simulation.method: ", "(allowed: dp45, dirk, bdf, arkode-dp45)");
 }
 
 static void test_document_errors(void **state)

@@ -1,6 +1,8 @@
 /* model.c — robot definitions, their validation, and the immutable model built from them. */
 #include "cdpr/model.h"
 
+#include "core/issues.h"
+
 #include <float.h>
 #include <stdarg.h>
 #include <math.h>
@@ -81,30 +83,6 @@ cdpr_mat3 cdpr_box_inertia(double mass, double sx, double sy, double sz)
 
 /* ---- validation ---- */
 
-typedef struct issue_sink {
-    cdpr_issue_fn fn;
-    void *user;
-    const char *prefix;
-    int count;
-} issue_sink;
-
-static void report(issue_sink *s, const char *path, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-
-
-static void report(issue_sink *s, const char *path, const char *fmt, ...)
-{
-    char full[256], msg[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    if (s->prefix && s->prefix[0])
-        snprintf(full, sizeof full, "%s.%s", s->prefix, path);
-    else
-        snprintf(full, sizeof full, "%s", path);
-    s->count++;
-    if (s->fn) s->fn(s->user, full, msg);
-}
 
 static int finite3(cdpr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 
@@ -117,69 +95,69 @@ static cdpr_vec3 proximal_of(const cdpr_robot_def *def, const cdpr_cable_def *c)
     return c->point;
 }
 
-static void validate_towers(const cdpr_robot_def *def, issue_sink *s)
+static void validate_towers(const cdpr_robot_def *def, cdpr_issue_sink *s)
 {
     char p[64];
     for (int j = 0; j < def->n_towers; ++j) {
         const cdpr_tower_def *t = &def->towers[j];
         snprintf(p, sizeof p, "towers[%d]", j + 1);
         char f[96];
-        if (!finite3(t->base)) { snprintf(f, sizeof f, "%s.base", p); report(s, f, "must be finite"); }
+        if (!finite3(t->base)) { snprintf(f, sizeof f, "%s.base", p); cdpr_issue_report(s, f, "must be finite"); }
         if (!(t->height > 0.0) || !isfinite(t->height)) {
             snprintf(f, sizeof f, "%s.height", p);
-            report(s, f, "must be a positive length in m (got %g)", t->height);
+            cdpr_issue_report(s, f, "must be a positive length in m (got %g)", t->height);
         }
         if (t->rigid) continue;
         if (!(t->E > 0.0) || !isfinite(t->E)) {
             snprintf(f, sizeof f, "%s.E", p);
-            report(s, f, "Young's modulus must be positive, in Pa (got %g)", t->E);
+            cdpr_issue_report(s, f, "Young's modulus must be positive, in Pa (got %g)", t->E);
         }
         if (t->I != 0.0) {
             if (!(t->I > 0.0) || !isfinite(t->I)) {
                 snprintf(f, sizeof f, "%s.I", p);
-                report(s, f, "second moment of area must be positive, in m^4 (got %g)", t->I);
+                cdpr_issue_report(s, f, "second moment of area must be positive, in m^4 (got %g)", t->I);
             }
         } else {
             if (!(t->outer_diameter > 0.0) || !isfinite(t->outer_diameter)) {
                 snprintf(f, sizeof f, "%s.outer_diameter", p);
-                report(s, f, "must be positive, in m (got %g)", t->outer_diameter);
+                cdpr_issue_report(s, f, "must be positive, in m (got %g)", t->outer_diameter);
             } else if (!(t->wall > 0.0) || !(2.0 * t->wall <= t->outer_diameter)) {
                 snprintf(f, sizeof f, "%s.wall", p);
-                report(s, f, "must be positive and at most half the outer diameter (got %g)", t->wall);
+                cdpr_issue_report(s, f, "must be positive and at most half the outer diameter (got %g)", t->wall);
             }
         }
     }
 }
 
-static void validate_cable(const cdpr_robot_def *def, int i, issue_sink *s)
+static void validate_cable(const cdpr_robot_def *def, int i, cdpr_issue_sink *s)
 {
     const cdpr_cable_def *c = &def->cables[i];
     char f[96];
 #define CF(name) (snprintf(f, sizeof f, "cables[%d].%s", i + 1, name), f)
     if (c->tower >= def->n_towers || c->tower < -1) {
-        report(s, CF("tower"), "no tower %d (the robot has %d)", c->tower + 1, def->n_towers);
+        cdpr_issue_report(s, CF("tower"), "no tower %d (the robot has %d)", c->tower + 1, def->n_towers);
     } else if (c->tower >= 0) {
         double H = def->towers[c->tower].height;
         if (!(c->height >= 0.0) || !(c->height <= H) || !isfinite(c->height))
-            report(s, CF("height"), "must lie on the tower, between 0 and %g m (got %g)", H, c->height);
+            cdpr_issue_report(s, CF("height"), "must lie on the tower, between 0 and %g m (got %g)", H, c->height);
     } else if (!finite3(c->point)) {
-        report(s, CF("point"), "must be finite");
+        cdpr_issue_report(s, CF("point"), "must be finite");
     }
-    if (!finite3(c->distal)) report(s, CF("distal"), "must be finite");
-    if (!(c->E > 0.0) || !isfinite(c->E)) report(s, CF("E"), "Young's modulus must be positive, in Pa (got %g)", c->E);
-    if (!(c->area > 0.0) || !isfinite(c->area)) report(s, CF("area"), "cross-section must be positive, in m^2 (got %g)", c->area);
-    if (!(c->eta >= 0.0) || !isfinite(c->eta)) report(s, CF("eta"), "viscosity must be zero or positive, in Pa*s (got %g)", c->eta);
-    if (!isfinite(c->act_a)) report(s, CF("activation_a"), "must be finite");
-    if (!(c->act_b > 0.0) || !isfinite(c->act_b)) report(s, CF("activation_b"), "must be positive, in 1/m (got %g)", c->act_b);
-    if (!(c->f_min >= 0.0) || !isfinite(c->f_min)) report(s, CF("force_min"), "must be zero or positive, in N (got %g)", c->f_min);
-    if (!(c->f_max >= 0.0) || !isfinite(c->f_max)) report(s, CF("force_max"), "must be zero (none) or positive, in N (got %g)", c->f_max);
-    else if (c->f_max > 0.0 && c->f_max <= c->f_min) report(s, CF("force_max"), "must exceed force_min (%g N)", c->f_min);
+    if (!finite3(c->distal)) cdpr_issue_report(s, CF("distal"), "must be finite");
+    if (!(c->E > 0.0) || !isfinite(c->E)) cdpr_issue_report(s, CF("E"), "Young's modulus must be positive, in Pa (got %g)", c->E);
+    if (!(c->area > 0.0) || !isfinite(c->area)) cdpr_issue_report(s, CF("area"), "cross-section must be positive, in m^2 (got %g)", c->area);
+    if (!(c->eta >= 0.0) || !isfinite(c->eta)) cdpr_issue_report(s, CF("eta"), "viscosity must be zero or positive, in Pa*s (got %g)", c->eta);
+    if (!isfinite(c->act_a)) cdpr_issue_report(s, CF("activation_a"), "must be finite");
+    if (!(c->act_b > 0.0) || !isfinite(c->act_b)) cdpr_issue_report(s, CF("activation_b"), "must be positive, in 1/m (got %g)", c->act_b);
+    if (!(c->f_min >= 0.0) || !isfinite(c->f_min)) cdpr_issue_report(s, CF("force_min"), "must be zero or positive, in N (got %g)", c->f_min);
+    if (!(c->f_max >= 0.0) || !isfinite(c->f_max)) cdpr_issue_report(s, CF("force_max"), "must be zero (none) or positive, in N (got %g)", c->f_max);
+    else if (c->f_max > 0.0 && c->f_max <= c->f_min) cdpr_issue_report(s, CF("force_max"), "must exceed force_min (%g N)", c->f_min);
     for (int k = 0; k < i; ++k) {
         const cdpr_cable_def *o = &def->cables[k];
         cdpr_vec3 d1 = cdpr_v3_sub(proximal_of(def, c), proximal_of(def, o));
         cdpr_vec3 d2 = cdpr_v3_sub(c->distal, o->distal);
         if (cdpr_v3_norm(d1) < 1e-9 && cdpr_v3_norm(d2) < 1e-9) {
-            report(s, CF("distal"), "coincides with cable %d at both ends", k + 1);
+            cdpr_issue_report(s, CF("distal"), "coincides with cable %d at both ends", k + 1);
             break;
         }
     }
@@ -188,9 +166,9 @@ static void validate_cable(const cdpr_robot_def *def, int i, issue_sink *s)
 
 int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issue_fn fn, void *user)
 {
-    issue_sink s = {fn, user, prefix, 0};
-    if (def->n_cables < 1) report(&s, "cables", "a robot needs at least one cable");
-    if (def->n_towers < 0) report(&s, "towers", "negative count");
+    cdpr_issue_sink s = {fn, user, prefix, 0};
+    if (def->n_cables < 1) cdpr_issue_report(&s, "cables", "a robot needs at least one cable");
+    if (def->n_towers < 0) cdpr_issue_report(&s, "towers", "negative count");
     validate_towers(def, &s);
     int per_tower[4096] = {0};
     for (int i = 0; i < def->n_cables; ++i) {
@@ -199,12 +177,12 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
         if (t >= 0 && t < def->n_towers && t < 4096 && ++per_tower[t] == CDPR_MAX_CABLES_PER_TOWER + 1) {
             char f[64];
             snprintf(f, sizeof f, "cables[%d].tower", i + 1);
-            report(&s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
+            cdpr_issue_report(&s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
         }
     }
     const cdpr_platform_def *p = &def->platform;
-    if (!(p->mass > 0.0) || !isfinite(p->mass)) report(&s, "platform.mass", "must be positive, in kg (got %g)", p->mass);
-    if (!finite3(p->com)) report(&s, "platform.com", "must be finite");
+    if (!(p->mass > 0.0) || !isfinite(p->mass)) cdpr_issue_report(&s, "platform.mass", "must be positive, in kg (got %g)", p->mass);
+    if (!finite3(p->com)) cdpr_issue_report(&s, "platform.com", "must be finite");
     {
         const double *J = p->inertia.m;
         int ok = 1;
@@ -214,22 +192,22 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
         /* positive definite: leading principal minors (Sylvester) */
         double m1 = J[0], m2 = J[0] * J[4] - J[1] * J[3], m3 = cdpr_m3_det(p->inertia);
         if (!ok || !(m1 > 0.0 && m2 > 0.0 && m3 > 0.0))
-            report(&s, "platform.inertia", "must be a symmetric positive-definite tensor in kg*m^2");
+            cdpr_issue_report(&s, "platform.inertia", "must be a symmetric positive-definite tensor in kg*m^2");
         else if (J[0] + J[4] < J[8] * (1 - 1e-9) || J[4] + J[8] < J[0] * (1 - 1e-9) || J[0] + J[8] < J[4] * (1 - 1e-9))
-            report(&s, "platform.inertia", "violates the triangle inequality of a rigid body's principal moments");
+            cdpr_issue_report(&s, "platform.inertia", "violates the triangle inequality of a rigid body's principal moments");
     }
     const cdpr_damper_def *d = &def->damper;
     if (d->enabled) {
-        if (!(d->inertia > 0.0) || !isfinite(d->inertia)) report(&s, "damper.inertia", "must be positive, in kg*m^2 (got %g)", d->inertia);
-        if (!(d->mass >= 0.0) || !isfinite(d->mass)) report(&s, "damper.mass", "must be zero or positive, in kg (got %g)", d->mass);
-        if (!(d->stiffness >= 0.0) || !isfinite(d->stiffness)) report(&s, "damper.stiffness", "must be zero or positive, in N*m/rad");
-        if (!(d->damping >= 0.0) || !isfinite(d->damping)) report(&s, "damper.damping", "must be zero or positive, in N*m*s/rad");
+        if (!(d->inertia > 0.0) || !isfinite(d->inertia)) cdpr_issue_report(&s, "damper.inertia", "must be positive, in kg*m^2 (got %g)", d->inertia);
+        if (!(d->mass >= 0.0) || !isfinite(d->mass)) cdpr_issue_report(&s, "damper.mass", "must be zero or positive, in kg (got %g)", d->mass);
+        if (!(d->stiffness >= 0.0) || !isfinite(d->stiffness)) cdpr_issue_report(&s, "damper.stiffness", "must be zero or positive, in N*m/rad");
+        if (!(d->damping >= 0.0) || !isfinite(d->damping)) cdpr_issue_report(&s, "damper.damping", "must be zero or positive, in N*m*s/rad");
         if (!(d->transverse_inertia >= 0.0) || !isfinite(d->transverse_inertia))
-            report(&s, "damper.transverse_inertia", "must be zero or positive, in kg*m^2");
+            cdpr_issue_report(&s, "damper.transverse_inertia", "must be zero or positive, in kg*m^2");
     }
-    if (!finite3(def->gravity)) report(&s, "gravity", "must be finite");
-    if (!(def->damping_linear >= 0.0) || !isfinite(def->damping_linear)) report(&s, "damping.linear", "must be zero or positive, in N*s/m");
-    if (!(def->damping_angular >= 0.0) || !isfinite(def->damping_angular)) report(&s, "damping.angular", "must be zero or positive, in N*m*s/rad");
+    if (!finite3(def->gravity)) cdpr_issue_report(&s, "gravity", "must be finite");
+    if (!(def->damping_linear >= 0.0) || !isfinite(def->damping_linear)) cdpr_issue_report(&s, "damping.linear", "must be zero or positive, in N*s/m");
+    if (!(def->damping_angular >= 0.0) || !isfinite(def->damping_angular)) cdpr_issue_report(&s, "damping.angular", "must be zero or positive, in N*m*s/rad");
     return s.count;
 }
 

@@ -15,6 +15,8 @@
  */
 #include "cdpr/trajectory.h"
 
+#include "core/issues.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -75,95 +77,72 @@ int cdpr_traj_kind_from_name(const char *name, cdpr_traj_kind *out)
 
 /* ---- validation ---- */
 
-typedef struct issue_sink {
-    void (*fn)(void *user, const char *path, const char *message);
-    void *user;
-    const char *prefix;
-    int count;
-} issue_sink;
-
-static void report(issue_sink *s, const char *field, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-
-static void report(issue_sink *s, const char *field, const char *fmt, ...)
-{
-    char path[256], msg[256];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
-    va_end(ap);
-    if (s->prefix && s->prefix[0])
-        snprintf(path, sizeof path, "%s.%s", s->prefix, field);
-    else
-        snprintf(path, sizeof path, "%s", field);
-    s->count++;
-    if (s->fn) s->fn(s->user, path, msg);
-}
 
 static int finite3(cdpr_vec3 v) { return isfinite(v.x) && isfinite(v.y) && isfinite(v.z); }
 static int positive(double x) { return x > 0.0 && isfinite(x); }
 
-static void check_positive(issue_sink *s, const char *field, double x, const char *unit)
+static void check_positive(cdpr_issue_sink *s, const char *field, double x, const char *unit)
 {
-    if (!positive(x)) report(s, field, "must be positive and finite, in %s (got %g)", unit, x);
+    if (!positive(x)) cdpr_issue_report(s, field, "must be positive and finite, in %s (got %g)", unit, x);
 }
 
-static void validate_common(const cdpr_trajectory_def *d, issue_sink *s)
+static void validate_common(const cdpr_trajectory_def *d, cdpr_issue_sink *s)
 {
-    if (!finite3(d->center)) report(s, "center", "must be finite, in m");
-    if (!isfinite(d->rpy[0]) || !isfinite(d->rpy[1]) || !isfinite(d->rpy[2])) report(s, "rpy", "must be finite, in rad");
+    if (!finite3(d->center)) cdpr_issue_report(s, "center", "must be finite, in m");
+    if (!isfinite(d->rpy[0]) || !isfinite(d->rpy[1]) || !isfinite(d->rpy[2])) cdpr_issue_report(s, "rpy", "must be finite, in rad");
     if (!(d->hold_start >= 0.0) || !isfinite(d->hold_start))
-        report(s, "hold_start", "must be zero or positive, in s (got %g)", d->hold_start);
+        cdpr_issue_report(s, "hold_start", "must be zero or positive, in s (got %g)", d->hold_start);
     if (!(d->hold_end >= 0.0) || !isfinite(d->hold_end))
-        report(s, "hold_end", "must be zero or positive, in s (got %g)", d->hold_end);
+        cdpr_issue_report(s, "hold_end", "must be zero or positive, in s (got %g)", d->hold_end);
     if (d->kind == CDPR_TRAJ_HOLD) return;
     check_positive(s, "max_speed", d->max_speed, "m/s");
     check_positive(s, "max_accel", d->max_accel, "m/s^2");
 }
 
-static void validate_closed(const cdpr_trajectory_def *d, issue_sink *s)
+static void validate_closed(const cdpr_trajectory_def *d, cdpr_issue_sink *s)
 {
     check_positive(s, "radius_x", d->radius_x, "m");
     check_positive(s, "radius_y", d->radius_y, "m");
-    if (!isfinite(d->phase)) report(s, "phase", "must be finite, in rad");
-    if (d->laps < 1 || d->laps > 1000000) report(s, "laps", "must be between 1 and 1000000 (got %d)", d->laps);
+    if (!isfinite(d->phase)) cdpr_issue_report(s, "phase", "must be finite, in rad");
+    if (d->laps < 1 || d->laps > 1000000) cdpr_issue_report(s, "laps", "must be between 1 and 1000000 (got %d)", d->laps);
     if (!isfinite(d->z_amplitude)) {
-        report(s, "z_amplitude", "must be finite, in m");
+        cdpr_issue_report(s, "z_amplitude", "must be finite, in m");
     } else if (d->z_amplitude != 0.0 && positive(d->radius_x) && positive(d->radius_y) && d->laps >= 1 &&
                d->laps <= 1000000 && isfinite(d->phase)) {
         double planar = traj_closed_lap_length(d) * d->laps, lim = traj_z_amplitude_limit(planar);
         if (fabs(d->z_amplitude) > lim)
-            report(s, "z_amplitude",
+            cdpr_issue_report(s, "z_amplitude",
                    "%g m is too large for a path of horizontal length %g m: at most %g m "
                    "(the path would climb steeper than 64 degrees)",
                    d->z_amplitude, planar, lim);
     }
 }
 
-static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
+static void validate_polyline(const cdpr_trajectory_def *d, cdpr_issue_sink *s)
 {
     char f[64];
     check_positive(s, "blend_radius", d->blend_radius, "m");
     if (d->z_amplitude != 0.0)
-        report(s, "z_amplitude", "applies to ellipse and lemniscate only (polyline waypoints are 3D)");
+        cdpr_issue_report(s, "z_amplitude", "applies to ellipse and lemniscate only (polyline waypoints are 3D)");
     if (d->n_waypoints < 2 || d->n_waypoints > CDPR_TRAJ_MAX_WAYPOINTS) {
-        report(s, "waypoints", "a polyline needs 2 to %d waypoints (got %d)", CDPR_TRAJ_MAX_WAYPOINTS, d->n_waypoints);
+        cdpr_issue_report(s, "waypoints", "a polyline needs 2 to %d waypoints (got %d)", CDPR_TRAJ_MAX_WAYPOINTS, d->n_waypoints);
         return;
     }
     if (!d->waypoints) {
-        report(s, "waypoints", "missing (NULL) although n_waypoints is %d", d->n_waypoints);
+        cdpr_issue_report(s, "waypoints", "missing (NULL) although n_waypoints is %d", d->n_waypoints);
         return;
     }
     const cdpr_vec3 *W = d->waypoints;
     for (int i = 0; i < d->n_waypoints; ++i) {
         snprintf(f, sizeof f, "waypoints[%d]", i + 1); /* user-facing indices are 1-based */
         if (!finite3(W[i])) {
-            report(s, f, "must be finite, in m");
+            cdpr_issue_report(s, f, "must be finite, in m");
             continue;
         }
         if (i == 0 || !finite3(W[i - 1])) continue;
         cdpr_vec3 a = cdpr_v3_sub(W[i], W[i - 1]);
         if (cdpr_v3_norm(a) <= 1e-9) {
-            report(s, f, "repeats waypoints[%d] (segments must be longer than 1e-9 m)", i);
+            cdpr_issue_report(s, f, "repeats waypoints[%d] (segments must be longer than 1e-9 m)", i);
             continue;
         }
         if (i < 2 || !finite3(W[i - 2])) continue;
@@ -172,7 +151,7 @@ static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
         if (nb > 1e-9 && cdpr_v3_dot(a, b) < 0.0 &&
             atan2(cdpr_v3_norm(cdpr_v3_cross(a, b)), cdpr_v3_dot(a, b)) > PI - 1e-6) {
             snprintf(f, sizeof f, "waypoints[%d]", i);
-            report(s, f, "the path turns back on itself here (a 180-degree turn cannot be blended)");
+            cdpr_issue_report(s, f, "the path turns back on itself here (a 180-degree turn cannot be blended)");
         }
     }
 }
@@ -180,7 +159,7 @@ static void validate_polyline(const cdpr_trajectory_def *d, issue_sink *s)
 int cdpr_trajectory_validate(const cdpr_trajectory_def *def, const char *prefix,
                              void (*fn)(void *user, const char *path, const char *message), void *user)
 {
-    issue_sink s = {fn, user, prefix, 0};
+    cdpr_issue_sink s = {fn, user, prefix, 0};
     validate_common(def, &s);
     switch (def->kind) {
     case CDPR_TRAJ_HOLD:
@@ -193,7 +172,7 @@ int cdpr_trajectory_validate(const cdpr_trajectory_def *def, const char *prefix,
         validate_closed(def, &s);
         break;
     default:
-        report(&s, "kind", "unknown path kind %d (hold, polyline, ellipse or lemniscate)", (int)def->kind);
+        cdpr_issue_report(&s, "kind", "unknown path kind %d (hold, polyline, ellipse or lemniscate)", (int)def->kind);
     }
     return s.count;
 }

@@ -1,0 +1,18 @@
+/* issues.h — collecting validation problems as (dotted field path, message) (private).
+ * The validators of the model, the trajectory and the simulation settings share it. */
+#ifndef CDPR_ISSUES_H
+#define CDPR_ISSUES_H
+
+#include "cdpr/model.h"
+
+typedef struct cdpr_issue_sink {
+    cdpr_issue_fn fn;   /* receives each problem (may be NULL: only count) */
+    void *user;
+    const char *prefix; /* path prefix ("robot", "trajectory"), may be empty */
+    int count;          /* problems reported */
+} cdpr_issue_sink;
+
+/* Reports one problem at prefix.field with a printf-style message. */
+void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+#endif
