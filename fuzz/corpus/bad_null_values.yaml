@@ -1,0 +1,7 @@
+robot:
+  platform: {mass: ~, inertia: null}
+  towers: [~, {base: ~}]
+  cables:
+  trajectory:
+simulation: ~
+output: {rate: }

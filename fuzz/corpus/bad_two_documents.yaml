@@ -1,0 +1,5 @@
+robot: {platform: {mass: 1}}
+---
+robot: {platform: {mass: 2}}
+...
+--- 

@@ -1,0 +1,3 @@
+ï»¿robot:
+  platform: {mass: Ã(, inertia: [1, 1, 1]}
+  cables: [{name: â‚, tower: 1}]

@@ -1,0 +1,2 @@
+robot:
+  platform: {mass: 1}
