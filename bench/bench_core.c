@@ -131,8 +131,42 @@ static double loop_step_cost(int repeats)
     return best;
 }
 
+/* `bench_core rhs N`: only N right-hand-side evaluations at the start of the paper run, for
+ * `valgrind --tool=callgrind bench_core rhs 100000` (instructions per evaluation = total / N). */
+static int rhs_only(long N)
+{
+    const char *text = cdpr_paper_scenario_yaml();
+    cdpr_scenario sc;
+    if (cdpr_scenario_load_string("paper", text, strlen(text), NULL, 0, &sc, diag, NULL) != CDPR_OK) return 1;
+    cdpr_model *m = NULL;
+    cdpr_trajectory *tr = NULL;
+    char err[256];
+    cdpr_sim *s = NULL;
+    cdpr_model_create(&sc.robot, &m, err, sizeof err);
+    cdpr_trajectory_create(&sc.trajectory, &tr, err, sizeof err);
+    if (cdpr_sim_create(m, tr, &sc.simulation, &sc.output, &s, issue, NULL) != CDPR_OK) return 1;
+    double y[CDPR_NY], yd[CDPR_NY], acc = 0.0;
+    memcpy(y, cdpr_sim_state(s), sizeof y);
+    y[7] = 0.1; /* moving, so the viscous terms are exercised */
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_plant_inputs in = {cdpr_sim_rest_lengths(s), NULL, {0, 0, 0}, {0, 0, 0}};
+    double t0 = now();
+    for (long k = 0; k < N; ++k) {
+        cdpr_plant_rhs(m, w, &in, y, yd);
+        acc += yd[9];
+    }
+    printf("rhs_eval_us %.3f over %ld evaluations (checksum %.6g)\n", 1e6 * (now() - t0) / (double)N, N, acc);
+    cdpr_plant_work_destroy(w);
+    cdpr_sim_destroy(s);
+    cdpr_trajectory_destroy(tr);
+    cdpr_model_destroy(m);
+    cdpr_scenario_free(&sc);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc > 2 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]));
     int repeats = argc > 1 ? atoi(argv[1]) : 3;
     if (repeats < 1) repeats = 1;
     const char *open_loop[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",

@@ -54,6 +54,7 @@ typedef struct cdpr_plant_work {
     double *elongation;    /**< m, e_i: tower deflection seen as cable elongation (eq. 7) */
     cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i) */
     cdpr_vec3 *anchor_disp; /**< m, horizontal displacement of each cable's proximal anchor (tower bending) */
+    cdpr_vec3 *arm;        /**< m, R d_i: each distal anchor from the centre of mass, world frame */
     cdpr_vec3 *tower_tip;  /**< m, horizontal displacement of each tower's free end */
     cdpr_vec3 force;       /**< N, resultant force of the cables on the platform, world */
     cdpr_vec3 moment;      /**< N*m, resultant moment of the cables about the CoM, world */

@@ -8,7 +8,7 @@
 cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 {
     size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
-    size_t bytes = sizeof(cdpr_plant_work) + 5 * n * sizeof(double) + 2 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
+    size_t bytes = sizeof(cdpr_plant_work) + 5 * n * sizeof(double) + 3 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
     cdpr_plant_work *w = calloc(1, bytes);
     if (!w) return NULL;
     double *d = (double *)(w + 1);
@@ -20,6 +20,7 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
     cdpr_vec3 *v = (cdpr_vec3 *)d;
     w->unit = v; v += n;
     w->anchor_disp = v; v += n;
+    w->arm = v; v += n;
     w->tower_tip = v;
     return w;
 }
@@ -57,6 +58,7 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
     for (int i = 0; i < m->n_cables; ++i) {
         const cdpr_cable *c = &m->cables[i];
         cdpr_vec3 arm = cdpr_m3_mul_v(b->R, c->distal_c);
+        w->arm[i] = arm;
         cdpr_vec3 p = cdpr_v3_add(b->rc, arm);
         cdpr_vec3 vp = cdpr_v3_add(b->vc, cdpr_v3_cross(b->w_world, arm));
         cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
@@ -76,7 +78,7 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
 static double rest_rate(const cdpr_plant_inputs *in, int i) { return in->rest_length_rate ? in->rest_length_rate[i] : 0.0; }
 
 /* Solves A x = b in place for k <= CDPR_MAX_CABLES_PER_TOWER by Gaussian elimination with partial pivoting. */
-static int solve_small(int k, double A[][CDPR_MAX_CABLES_PER_TOWER], double *b)
+static inline int solve_small(int k, double A[][CDPR_MAX_CABLES_PER_TOWER], double *b)
 {
     if (k == 1) {
         if (!(fabs(A[0][0]) > 0.0)) return -1;
@@ -128,16 +130,12 @@ static void free_cable_tension(const cdpr_model *m, cdpr_plant_work *w, const cd
  * d_m = sum_j C(z_m, z_j) T_j h_j (h_j: horizontal part of the pull of cable j on the tower), and
  * cable m sees the elongation e_m = d_m . q_m (q_m: unit horizontal direction for the paper's
  * rule, the full direction for the projected rule). Newton on T_m - f_m(g_m - e_m(T)) = 0. */
-static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+/* The solve for a tower of k cables; inlined with a constant k for the common k = 2 (an upper and a
+ * lower cable) so that the compiler unrolls its small loops. */
+static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model *m, cdpr_plant_work *w,
+                                                                const cdpr_plant_inputs *in, int t, int k)
 {
     const cdpr_tower *tw = &m->towers[t];
-    int k = tw->n_cables;
-    if (k == 0) return;
-    if (!isfinite(tw->EI)) {
-        for (int a = 0; a < k; ++a) free_cable_tension(m, w, in, tw->cables[a]);
-        w->tower_tip[t] = cdpr_v3(0, 0, 0);
-        return;
-    }
     enum { K = CDPR_MAX_CABLES_PER_TOWER };
     double G[K][K], hx[K], hy[K], g[K], grate[K], T[K], kel[K];
     const double *C = tw->influence;
@@ -151,9 +149,9 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
     for (int a = 0; a < k; ++a) {
         double qx = hx[a], qy = hy[a];
         if (m->tower_coupling == CDPR_TOWER_PAPER) {
-            double hn = sqrt(qx * qx + qy * qy);
-            qx = hn > 0.0 ? qx / hn : 0.0;
-            qy = hn > 0.0 ? qy / hn : 0.0;
+            double hn2 = qx * qx + qy * qy, inv = hn2 > 0.0 ? 1.0 / sqrt(hn2) : 0.0;
+            qx *= inv;
+            qy *= inv;
         }
         for (int b = 0; b < k; ++b) G[a][b] = C[a * K + b] * (hx[b] * qx + hy[b] * qy);
     }
@@ -164,10 +162,10 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
         double A[K][K];
         for (int a = 0; a < k; ++a) {
             const cdpr_cable *c = &m->cables[tw->cables[a]];
-            double l0 = in->rest_length[tw->cables[a]];
-            kel[a] = c->law.ES / l0;
+            double inv_l0 = 1.0 / in->rest_length[tw->cables[a]];
+            kel[a] = c->law.ES * inv_l0;
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + kel[a] * G[a][b];
-            T[a] = kel[a] * g[a] + c->law.etaS / l0 * grate[a];
+            T[a] = kel[a] * g[a] + c->law.etaS * inv_l0 * grate[a];
         }
         if (solve_small(k, A, T) != 0)
             for (int a = 0; a < k; ++a) T[a] = 0.0;
@@ -225,6 +223,20 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
     w->tower_tip[t] = tip;
 }
 
+static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+{
+    const cdpr_tower *tw = &m->towers[t];
+    int k = tw->n_cables;
+    if (k == 0) return;
+    if (!isfinite(tw->EI)) {
+        for (int a = 0; a < k; ++a) free_cable_tension(m, w, in, tw->cables[a]);
+        w->tower_tip[t] = cdpr_v3(0, 0, 0);
+        return;
+    }
+    if (k == 2) tower_solve_k(m, w, in, t, 2);
+    else tower_solve_k(m, w, in, t, k);
+}
+
 static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
 {
     w->tower_iterations = 0;
@@ -236,7 +248,7 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
 
 /* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ---- */
 
-static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const body_kin *b)
+static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
 {
     cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
     for (int i = 0; i < m->n_cables; ++i) {
@@ -248,9 +260,8 @@ static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
             double D = sqrt(4.0 * m->cables[i].def.area / 3.14159265358979323846);
             f = cdpr_v3_axpy(f, 0.5 * in->cable_drag * D * w->length[i] * cdpr_v3_norm(vn), vn);
         }
-        cdpr_vec3 arm = cdpr_m3_mul_v(b->R, m->cables[i].distal_c);
         F = cdpr_v3_add(F, f);
-        M = cdpr_v3_add(M, cdpr_v3_cross(arm, f));
+        M = cdpr_v3_add(M, cdpr_v3_cross(w->arm[i], f));
     }
     w->force = F;
     w->moment = M;
@@ -268,7 +279,7 @@ int cdpr_plant_forces(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_
     body_kin b = body_from_state(y);
     cable_geometry(m, w, in, &b);
     tensions(m, w, in);
-    wrench(m, w, in, &b);
+    wrench(m, w, in);
     return all_finite(w->tension, m->n_cables) ? 0 : 1;
 }
 
@@ -280,7 +291,7 @@ int cdpr_plant_rhs(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
     body_kin b = body_from_state(y);
     cable_geometry(m, w, in, &b);
     tensions(m, w, in);
-    wrench(m, w, in, &b);
+    wrench(m, w, in);
 
     /* translation: m a = sum f_i u_i + m g + F_ext - D_t v */
     cdpr_vec3 F = cdpr_v3_add(w->force, cdpr_v3_scale(m->gravity, m->mass));
