@@ -28,7 +28,10 @@ int main(void)
 }
 C
 pc=$(ls -d "$p"/lib*/pkgconfig | head -1)
-if cc "$tmp/use.c" $(PKG_CONFIG_PATH=$pc pkg-config --cflags --libs --static cdpr) -o "$tmp/use_pc" 2>"$tmp/pc.log"; then
+# a sanitizer build installs an instrumented static library: its users link the runtime too
+san=
+grep -q '^CDPR_SANITIZE:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null && san="-fsanitize=address,undefined"
+if cc $san "$tmp/use.c" $(PKG_CONFIG_PATH=$pc pkg-config --cflags --libs --static cdpr) -o "$tmp/use_pc" 2>"$tmp/pc.log"; then
   check "pkg-config program computes eq. 3-4" "[ \"\$($tmp/use_pc)\" = 1470.000000 ]"
 else
   echo "FAIL: building with pkg-config"; cat "$tmp/pc.log"; fail=1
@@ -41,7 +44,7 @@ find_package(cdpr REQUIRED)
 add_executable(use_cm $tmp/use.c)
 target_link_libraries(use_cm PRIVATE cdpr::cdpr)
 C
-if cmake -S "$tmp/cm" -B "$tmp/cm/b" -DCMAKE_PREFIX_PATH="$p" >"$tmp/cm.log" 2>&1 && cmake --build "$tmp/cm/b" >>"$tmp/cm.log" 2>&1; then
+if cmake -S "$tmp/cm" -B "$tmp/cm/b" -DCMAKE_PREFIX_PATH="$p" -DCMAKE_C_FLAGS="$san" -DCMAKE_EXE_LINKER_FLAGS="$san" >"$tmp/cm.log" 2>&1 && cmake --build "$tmp/cm/b" >>"$tmp/cm.log" 2>&1; then
   check "CMake program computes eq. 3-4" "[ \"\$($tmp/cm/b/use_cm)\" = 1470.000000 ]"
 else
   echo "FAIL: building with find_package(cdpr)"; tail -20 "$tmp/cm.log"; fail=1
