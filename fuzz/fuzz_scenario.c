@@ -9,7 +9,9 @@
  *   2. it returns CDPR_OK, CDPR_ERR_INPUT or CDPR_ERR_NOMEM, and CDPR_ERR_INPUT comes with at least
  *      one diagnostic (a failed load is never silent);
  *   3. a scenario that loads is written by cdpr_scenario_write_yaml, the text loads again, and
- *      writing that gives the same bytes (docs/scenario.md, "The resolved file").
+ *      writing that gives the same bytes (docs/scenario.md, "The resolved file");
+ *   4. the model and the trajectory of a scenario that loads are built and freed without fault
+ *      (their status is not checked: the simulation's set-up reports what they refuse).
  *
  * Build: cmake -DCDPR_FUZZ=ON with CC=clang (fuzz/CMakeLists.txt); run:
  *   build-fuzz/fuzz/fuzz_scenario -max_total_time=60 fuzz/corpus
@@ -21,7 +23,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cdpr/model.h"
 #include "cdpr/scenario.h"
+#include "cdpr/trajectory.h"
 
 #define FUZZ_MAX_OVERRIDES 8
 
@@ -79,6 +83,18 @@ static void find_overrides(char *copy, size_t size, const char **ovs, int *n_ovs
     }
 }
 
+/* Property 4: what a simulation would build first from the loaded definitions. */
+static void build_model_and_trajectory(const cdpr_scenario *sc)
+{
+    cdpr_model *m = NULL;
+    cdpr_trajectory *tr = NULL;
+    char err[512];
+    if (cdpr_model_create(&sc->robot, &m, err, sizeof err) == CDPR_OK)
+        (void)cdpr_trajectory_create(&sc->trajectory, &tr, err, sizeof err);
+    cdpr_trajectory_destroy(tr);
+    cdpr_model_destroy(m);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     /* a zero-terminated copy: the loader takes a length, the override split needs a C string */
@@ -101,6 +117,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     }
 
+    build_model_and_trajectory(&sc);
     size_t len1 = 0, len2 = 0;
     char *text1 = write_to_string(&sc, &len1);
     cdpr_scenario back;
