@@ -171,13 +171,15 @@ int main(int argc, char **argv)
     if (repeats < 1) repeats = 1;
     const char *open_loop[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",
                                "filter.enabled=false", "simulation.sampled_inputs=false"};
+    const char *physics[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",
+                             "filter.enabled=false", "control.observe=false"};
     const char *sampled[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",
                              "filter.enabled=false", "simulation.sampled_inputs=true"};
     const char *closed_bare[] = {"control.enabled=true", "wind.enabled=false", "damper.enabled=false", "filter.enabled=true"};
     const char *closed_full[] = {"control.enabled=true", "wind.enabled=true", "damper.enabled=true", "filter.enabled=true"};
     double y[CDPR_NY], l0[64];
-    run_fig a, b, c, d;
-    if (run(open_loop, 5, &a, y, l0) != 0 || run(sampled, 5, &b, NULL, NULL) != 0 || run(closed_bare, 4, &c, NULL, NULL) != 0 ||
+    run_fig a, b, c, d, e;
+    if (run(physics, 5, &e, NULL, NULL) != 0 || run(open_loop, 5, &a, y, l0) != 0 || run(sampled, 5, &b, NULL, NULL) != 0 || run(closed_bare, 4, &c, NULL, NULL) != 0 ||
         run(closed_full, 4, &d, NULL, NULL) != 0)
         return 1;
     /* interleaved repeats, best of each: the machine is shared and noisy */
@@ -185,6 +187,8 @@ int main(int argc, char **argv)
         run_fig t;
         run(open_loop, 5, &t, NULL, NULL);
         if (t.wall < a.wall) a.wall = t.wall;
+        run(physics, 5, &t, NULL, NULL);
+        if (t.wall < e.wall) e.wall = t.wall;
         run(sampled, 5, &t, NULL, NULL);
         if (t.wall < b.wall) b.wall = t.wall;
         run(closed_bare, 4, &t, NULL, NULL);
@@ -219,6 +223,8 @@ int main(int argc, char **argv)
            w->tower_iterations);
     printf("open_loop_rtf          %.0f   (%.1f s simulated in %.3f s, %ld steps, %ld rhs; target >= 5000)\n",
            a.sim_t / a.wall, a.sim_t, a.wall, a.steps, a.rhs);
+ printf("open_loop_physics_rtf  %.0f   (the same without the estimator observing at 100 Hz: control.observe=false)\n",
+           e.sim_t / e.wall);
     printf("sampled_1khz_rtf       %.0f   (%.1f s simulated in %.3f s, %ld steps, %ld rhs; target >= 300)\n",
            b.sim_t / b.wall, b.sim_t, b.wall, b.steps, b.rhs);
     printf("rhs_share_open_loop    %.2f   (fraction of the open-loop wall time spent in the right-hand side)\n",

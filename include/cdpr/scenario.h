@@ -38,6 +38,7 @@ typedef struct cdpr_sensors_section {
 /** The `control` section: estimator, the two PID processes of III.D and the winches. */
 typedef struct cdpr_control_section {
     int enabled;                    /**< 1 = closed loop; 0 = the estimator only observes */
+    int observe;                    /**< open loop: 1 = run the estimator at the output rate (ez_est); 0 = not at all */
     cdpr_estimator_def estimator;   /**< eq. 8-17 settings (model and compliance set by the simulation) */
     cdpr_controller_def controller; /**< the processes' gains and limits (model and dt set by the simulation) */
     cdpr_winch_def winch;           /**< winch model of each upper cable */

@@ -114,6 +114,7 @@ typedef struct cdpr_sim_modules {
     const cdpr_estimator_def *estimator;   /**< eq. 8-17 settings; NULL = defaults; model and compliance set by the sim */
     const cdpr_controller_def *controller; /**< the two PID processes (III.D); NULL = defaults; model and dt set by the sim */
     int control_enabled;                   /**< 1 = closed loop at the sample rate; 0 = the estimator only observes, at the output rate */
+    int no_observer;                       /**< 1 = in open loop, do not run the estimator at all (ez_est, dzb<i> stay 0) */
     const cdpr_winch_def *winch;           /**< winch model of each upper cable; NULL = defaults */
     const cdpr_filter_def *filter_vertical; /**< two-channel block on ez before process (a) (III.E); NULL = pass-through */
     const cdpr_filter_def *filter_attitude; /**< two-channel block on each dz_b before process (b); NULL = pass-through */

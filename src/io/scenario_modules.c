@@ -13,6 +13,7 @@ cdpr_sim_modules cdpr_scenario_modules(const cdpr_scenario *sc)
     m.estimator = &sc->control.estimator;
     m.controller = &sc->control.controller;
     m.control_enabled = sc->control.enabled;
+    m.no_observer = !sc->control.observe;
     m.winch = &sc->control.winch;
     m.filter_vertical = &sc->filter.vertical;
     m.filter_attitude = &sc->filter.attitude;

@@ -53,6 +53,8 @@ static const schema_table winch_table = {winch_fields, 2, NULL, NULL};
 static const schema_field control_fields[] = {
     {.key = "enabled", .type = ST_BOOL, .offset = CS(enabled), .unit = "",
      .doc = "true: closed loop; false: the estimator only observes (default true when the section is present)"},
+    {.key = "observe", .type = ST_BOOL, .offset = CS(observe), .unit = "",
+     .doc = "in open loop, run the estimator at the output rate so that ez_est is recorded (false: faster runs)"},
     {.key = "synchronized", .type = ST_BOOL, .offset = CS(controller.sync_enabled), .unit = "",
      .doc = "run process (a): synchronized lifting of all upper cables on the estimated vertical error"},
     {.key = "separate", .type = ST_BOOL, .offset = CS(controller.separate_enabled), .unit = "",
@@ -66,12 +68,13 @@ static const schema_field control_fields[] = {
     {.key = "estimator", .type = ST_MAP, .offset = CS(estimator), .unit = "", .doc = "the error estimator (eq. 8-17)", .aux = &est_table},
     {.key = "winch", .type = ST_MAP, .offset = CS(winch), .unit = "", .doc = "winch model of each upper cable", .aux = &winch_table},
 };
-static const schema_table control_table = {control_fields, 9, NULL, NULL};
+static const schema_table control_table = {control_fields, 10, NULL, NULL};
 
 static void control_defaults(cdpr_scenario *sc)
 {
     memset(&sc->control, 0, sizeof sc->control);
     sc->control.enabled = 0;
+    sc->control.observe = 1;
     sc->control.estimator = cdpr_default_estimator_def();
     sc->control.controller = cdpr_default_controller_def();
     sc->control.winch = cdpr_default_winch_def();

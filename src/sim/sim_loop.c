@@ -41,6 +41,7 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
 {
     const cdpr_model *m = s->model;
     int control = mods && mods->control_enabled;
+    if (!control && mods && mods->no_observer) return 0; /* nothing to observe: the loop's columns stay zero */
     if (m->n_cables > CDPR_SENSORS_MAX_CABLES || cdpr_model_count_role(m, CDPR_ROLE_LOWER) < 3) {
         if (control)
             return fail_issue(fn, user, "control.enabled",
