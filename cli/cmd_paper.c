@@ -541,7 +541,7 @@ static int build_frustum(const paper_ctx *ctx, frustum *fr, char *why, size_t wh
     }
     unsigned flags = 0;
     fr->h = cdpr_frustum_height(fr->l, fr->d, fr->a, fr->c, fr->b, 1e-3, &fr->h1, &fr->h2, &flags);
-    fr->real_drop = NAN;
+    fr->real_drop = (double)NAN;
     int k = find_run("open_loop");
     if (k >= 0 && ctx->runs[k].have_csv) {
         int col = plot_csv_find(&ctx->runs[k].csv, "ez");
@@ -893,7 +893,7 @@ static void md_num(FILE *f, double v)
 
 static double stat_of(const run_state *r, const char *name, int max)
 {
-    if (!r->ran || !r->res.summary || r->status != RUN_COMPLETE) return NAN;
+    if (!r->ran || !r->res.summary || r->status != RUN_COMPLETE) return (double)NAN;
     return max ? cdpr_summary_max_abs(r->res.summary, name) : cdpr_summary_rms(r->res.summary, name);
 }
 
@@ -924,7 +924,7 @@ static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
             fprintf(f, " %s |\n", status_word(r->status));
             continue;
         }
-        double tmin = INFINITY, tmax = -INFINITY, dmax = -INFINITY;
+        double tmin = HUGE_VAL, tmax = -HUGE_VAL, dmax = -HUGE_VAL;
         for (int i = 0; done && i < r->res.n_cols; ++i) {
             const char *nm = r->res.names[i];
             double lo, hi;

@@ -31,7 +31,7 @@ int cmd_tune_damper(int argc, char **argv)
     const char *file = NULL, *pose_s = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     int n_sets = 0, json = 0;
-    double Jd = NAN;
+    double Jd = (double)NAN;
     if (!sets) return CLI_FAILED;
     for (int i = 1; i < argc; ++i) {
         if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) { usage(stdout); free(sets); return CLI_OK; }

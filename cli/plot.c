@@ -42,7 +42,7 @@ static int scan_header(char *line, plot_csv *csv)
     for (int k = 0; k < n; ++k) {
         size_t w = strcspn(p, ",");
         if (!(csv->names[k] = dup_range(p, w))) return -1;
-        csv->first[k] = NAN;
+        csv->first[k] = (double)NAN;
         p += w + (p[w] == ',');
     }
     return 0;
@@ -56,7 +56,7 @@ static int scan_row(const char *line, plot_csv *csv)
     for (; k < csv->n_cols && *p && *p != '\n' && *p != '\r'; ++k) {
         char *end;
         double v = strtod(p, &end);
-        if (end == p) v = NAN;
+        if (end == p) v = (double)NAN;
         if (csv->rows == 0) csv->first[k] = v;
         if (v != 0.0) csv->nonzero[k] = 1;
         if (k == 0) {

@@ -288,7 +288,7 @@ static void test_controller_signs(void **state)
     cdpr_controller_step(&c, &in, &held);
     assert_true(held.held);
     assert_memory_equal(held.correction, o.correction, sizeof o.correction);
-    in.ez = NAN;
+    in.ez = (double)NAN;
     in.valid = 1;
     cdpr_controller_step(&c, &in, &held);
     assert_true(held.held);
@@ -314,7 +314,7 @@ static void test_controller_init_errors(void **state)
     d.upper[1] = 0;
     assert_int_equal(cdpr_controller_init(&c, &d, err, sizeof err), CDPR_ERR_INPUT);
     d = eight_cables();
-    d.sync.kp = NAN;
+    d.sync.kp = (double)NAN;
     assert_int_equal(cdpr_controller_init(&c, &d, err, sizeof err), CDPR_ERR_INPUT);
 }
 

@@ -454,7 +454,7 @@ static void test_validity_flags(void **state)
     assert_false(o.valid);
     /* NaN */
     make_exact(m, cdpr_v3(0, 0, 4.0), cdpr_v3(0, 0, -0.01), 1500.0, &c);
-    c.rise[6] = NAN;
+    c.rise[6] = (double)NAN;
     cdpr_estimator_step(&e, &c.in, &o);
     assert_int_equal(o.flags, CDPR_EST_FLAG_NONFINITE);
     assert_false(o.valid);

@@ -201,7 +201,7 @@ static void test_disabled_and_validation(void **state)
     assert_int_equal(cdpr_filter_validate(&d, 50.0, err, sizeof err), CDPR_ERR_INPUT);
     assert_non_null(strstr(err, "ch[0].order"));
     d = block_def();
-    d.weight[1] = NAN;
+    d.weight[1] = (double)NAN;
     assert_int_equal(cdpr_filter_validate(&d, 50.0, err, sizeof err), CDPR_ERR_INPUT);
     assert_non_null(strstr(err, "weight[1]"));
     assert_int_equal(cdpr_filter_validate(&d, 0.0, err, sizeof err), CDPR_ERR_INPUT);

@@ -601,16 +601,16 @@ static void test_validation(void **state)
     cdpr_trajectory_def base = closed_def(CDPR_TRAJ_ELLIPSE, 4.0, 3.0), d;
     assert_int_equal(cdpr_trajectory_validate(&base, "trajectory", NULL, NULL), 0);
     d = base, d.max_speed = 0.0, expect_single(&d, "trajectory.max_speed");
-    d = base, d.max_speed = NAN, expect_single(&d, "trajectory.max_speed");
+    d = base, d.max_speed = (double)NAN, expect_single(&d, "trajectory.max_speed");
     d = base, d.max_accel = -1.0, expect_single(&d, "trajectory.max_accel");
-    d = base, d.max_accel = INFINITY, expect_single(&d, "trajectory.max_accel");
+    d = base, d.max_accel = (double)INFINITY, expect_single(&d, "trajectory.max_accel");
     d = base, d.radius_x = 0.0, expect_single(&d, "trajectory.radius_x");
     d = base, d.radius_y = -2.0, expect_single(&d, "trajectory.radius_y");
     d = base, d.laps = 0, expect_single(&d, "trajectory.laps");
     d = base, d.hold_start = -1.0, expect_single(&d, "trajectory.hold_start");
-    d = base, d.hold_end = NAN, expect_single(&d, "trajectory.hold_end");
-    d = base, d.center.y = INFINITY, expect_single(&d, "trajectory.center");
-    d = base, d.phase = NAN, expect_single(&d, "trajectory.phase");
+    d = base, d.hold_end = (double)NAN, expect_single(&d, "trajectory.hold_end");
+    d = base, d.center.y = (double)INFINITY, expect_single(&d, "trajectory.center");
+    d = base, d.phase = (double)NAN, expect_single(&d, "trajectory.phase");
     d = base, d.kind = (cdpr_traj_kind)7, expect_single(&d, "trajectory.kind");
     /* horizontal length 22.1 m (4:3 ellipse): 10 m of vertical amplitude is far too steep */
     d = base, d.z_amplitude = 10.0, expect_single(&d, "trajectory.z_amplitude");
@@ -632,7 +632,7 @@ static void test_validation(void **state)
     d = poly, d.n_waypoints = 5, expect_single(&d, "trajectory.waypoints[4]"); /* repeats [3] */
     d = poly, d.blend_radius = 0.0, expect_single(&d, "trajectory.blend_radius");
     d = poly, d.z_amplitude = 0.5, expect_single(&d, "trajectory.z_amplitude");
-    cdpr_vec3 Wn[] = {{0, 0, 0}, {1, 0, NAN}, {2, 0, 0}};
+    cdpr_vec3 Wn[] = {{0, 0, 0}, {1, 0, (double)NAN}, {2, 0, 0}};
     d = poly, d.waypoints = Wn, expect_single(&d, "trajectory.waypoints[2]");
     cdpr_vec3 Wr[] = {{0, 0, 0}, {1, 0, 0}, {0.5, 0, 0}}; /* turns back at the second waypoint */
     d = poly, d.waypoints = Wr, expect_single(&d, "trajectory.waypoints[2]");
@@ -641,7 +641,7 @@ static void test_validation(void **state)
     assert_int_equal(cdpr_trajectory_validate(&d, "trajectory", NULL, NULL), 0);
     issues is;
     memset(&is, 0, sizeof is);
-    d = base, d.max_speed = -1.0, d.radius_x = NAN, d.laps = -3;
+    d = base, d.max_speed = -1.0, d.radius_x = (double)NAN, d.laps = -3;
     assert_int_equal(cdpr_trajectory_validate(&d, "", collect, &is), 3);
     assert_string_equal(is.path[0], "max_speed");
     assert_string_equal(is.path[1], "radius_x");

@@ -413,7 +413,7 @@ static void test_validation(void **state)
     e.duration = 1e9;
     expect_invalid(e, "duration");
     e = d;
-    e.air_density = NAN;
+    e.air_density = (double)NAN;
     expect_invalid(e, "air_density");
     e = d;
     e.spectrum = CDPR_WIND_DAVENPORT;

@@ -122,7 +122,7 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
     if (est->n_lower < 3) return fail(err, err_size, "estimator.lower: need 3 to 16 distinct lower cables");
     est->n_upper = cable_list(m, CDPR_ROLE_UPPER, def->n_upper, def->upper, CDPR_EST_MAX_UPPER, est->upper);
     if (est->n_upper < 0) return fail(err, err_size, "estimator.upper: at most 16 distinct valid cable indices");
-    double wmin = INFINITY, wmax = -INFINITY;
+    double wmin = HUGE_VAL, wmax = -HUGE_VAL;
     for (int k = 0; k < est->n_lower; ++k) {
         const cdpr_cable *c = &m->cables[est->lower[k]];
         est->a[k] = c->proximal;

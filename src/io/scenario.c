@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "io/override.h"
 #include "io/schema.h"
@@ -220,6 +221,10 @@ cdpr_status cdpr_scenario_load_string(const char *name, const char *text, size_t
                                       int n_overrides, cdpr_scenario *out, cdpr_diag_fn diag, void *user)
 {
     memset(out, 0, sizeof *out);
+    if (length > ((size_t)16 << 20)) {
+        if (diag) diag(user, name ? name : "<string>", 0, 0, "", "the text is too large: scenarios are at most 16 MiB");
+        return CDPR_ERR_INPUT;
+    }
     io_diags d;
     memset(&d, 0, sizeof d);
     out->source = dup_string(name ? name : "<string>");
@@ -265,6 +270,11 @@ cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrid
                                     cdpr_diag_fn diag, void *user)
 {
     memset(out, 0, sizeof *out);
+    struct stat info;
+    if (stat(path, &info) == 0 && S_ISDIR(info.st_mode)) {
+        if (diag) diag(user, path, 0, 0, "", "cannot read the file: it is a directory");
+        return CDPR_ERR_IO;
+    }
     FILE *f = fopen(path, "rb");
     if (!f) {
         char msg[256];

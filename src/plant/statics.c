@@ -61,7 +61,7 @@ cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, con
     cdpr_pose p = guess;
     double r[6];
     *out = guess;
-    if (relative_residual) *relative_residual = NAN;
+    if (relative_residual) *relative_residual = (double)NAN;
     if (cdpr_static_residual(m, w, rest_length, ext_force, ext_moment, p, r) != 0) return CDPR_ERR_STATICS;
     double nr = res_norm(r, weight);
     if (relative_residual) *relative_residual = nr;
@@ -96,7 +96,7 @@ cdpr_status cdpr_static_equilibrium(const cdpr_model *m, cdpr_plant_work *w, con
         double sn = sqrt(dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]);
         double rn = sqrt(dx[3] * dx[3] + dx[4] * dx[4] + dx[5] * dx[5]);
         double lim = fmin(1.0, fmin(0.5 / fmax(sn, 1e-300), 0.2 / fmax(rn, 1e-300)));
-        double lam = lim, best = INFINITY;
+        double lam = lim, best = HUGE_VAL;
         cdpr_pose pbest = p;
         for (int ls = 0; ls < 30; ++ls) {
             double x[6], rt[6];

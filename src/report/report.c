@@ -73,8 +73,8 @@ cdpr_summary *cdpr_summary_create(int n, const char *const *names)
         return NULL;
     }
     for (int i = 0; i < n; ++i) {
-        s->min[i] = INFINITY;
-        s->max[i] = -INFINITY;
+        s->min[i] = HUGE_VAL;
+        s->max[i] = -HUGE_VAL;
     }
     static const char *const err[] = {"ex", "ey", "ez", "eroll", "epitch", "eyaw"};
     for (int k = 0; k < 6; ++k) {

@@ -72,7 +72,7 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, con
             char msg[256];
             snprintf(msg, sizeof msg,
                      "the cables cannot hold the platform at the target (%.3f, %.3f, %.3f) m at t = %.3f s: the tension "
-                     "distribution needs a slack or pushing cable", ts.p.x, ts.p.y, ts.p.z, t);
+                     "distribution needs a slack or pushing cable, or one above its force_max", ts.p.x, ts.p.y, ts.p.z, t);
             if (fn) fn(user, "trajectory", msg);
             free(lp); free(lm);
             return CDPR_ERR_INPUT;

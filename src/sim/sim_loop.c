@@ -101,7 +101,7 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
     /* M_f of Fig. 9: M seen through a 2nd-order 0.5 Hz Butterworth at the output rate (display only) */
     double fc = fmin(0.5, 0.2 * s->out.rate);
     cdpr_lowpass_init(&L->m_filter, 2, fc, s->out.rate);
-    L->sensitivity = NAN;
+    L->sensitivity = (double)NAN;
     return 0;
 }
 
