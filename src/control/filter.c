@@ -1,6 +1,7 @@
 /* filter.c — Butterworth low-pass filters by the pre-warped bilinear transform, as cascaded
  * sections, and the two-channel weighted filter block of paper section III.E. */
 #include "cdpr/filter.h"
+#include "core/issues.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -149,33 +150,23 @@ cdpr_filter_def cdpr_filter_default_def(void)
     return d;
 }
 
-static cdpr_status fail(char *err, size_t err_size, const char *fmt, ...)
-{
-    if (err && err_size > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, err_size, fmt, ap);
-        va_end(ap);
-    }
-    return CDPR_ERR_INPUT;
-}
 
 cdpr_status cdpr_filter_validate(const cdpr_filter_def *def, double sample_rate, char *err, size_t err_size)
 {
     if (err && err_size > 0) err[0] = '\0';
     if (!isfinite(sample_rate) || !(sample_rate > 0.0))
-        return fail(err, err_size, "sample_rate: must be a finite number > 0 Hz (got %g)", sample_rate);
+        return cdpr_input_error(err, err_size, "sample_rate: must be a finite number > 0 Hz (got %g)", sample_rate);
     if (!def->enabled) return CDPR_OK; /* a disabled block uses none of its fields */
     for (int i = 0; i < 2; ++i) {
         const cdpr_filter_channel_def *c = &def->ch[i];
         if (c->order < 1 || c->order > CDPR_LOWPASS_MAX_ORDER)
-            return fail(err, err_size, "ch[%d].order: must be 1..%d (got %d)", i, CDPR_LOWPASS_MAX_ORDER, c->order);
+            return cdpr_input_error(err, err_size, "ch[%d].order: must be 1..%d (got %d)", i, CDPR_LOWPASS_MAX_ORDER, c->order);
         if (!isfinite(c->cutoff_hz) || !(c->cutoff_hz > 0.0))
-            return fail(err, err_size, "ch[%d].cutoff_hz: must be a finite number > 0 (got %g)", i, c->cutoff_hz);
+            return cdpr_input_error(err, err_size, "ch[%d].cutoff_hz: must be a finite number > 0 (got %g)", i, c->cutoff_hz);
         if (!(c->cutoff_hz < 0.5 * sample_rate))
-            return fail(err, err_size, "ch[%d].cutoff_hz: %g Hz is not below the Nyquist frequency %g Hz", i,
+            return cdpr_input_error(err, err_size, "ch[%d].cutoff_hz: %g Hz is not below the Nyquist frequency %g Hz", i,
                         c->cutoff_hz, 0.5 * sample_rate);
-        if (!isfinite(def->weight[i])) return fail(err, err_size, "weight[%d]: must be a finite number", i);
+        if (!isfinite(def->weight[i])) return cdpr_input_error(err, err_size, "weight[%d]: must be a finite number", i);
     }
     return CDPR_OK;
 }

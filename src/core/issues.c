@@ -18,3 +18,20 @@ void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, .
     s->count++;
     if (s->fn) s->fn(s->user, path, msg);
 }
+
+void cdpr_issue_keep_first(void *user, const char *path, const char *message)
+{
+    cdpr_issue_first *f = user;
+    if (f->seen++ == 0 && f->buf && f->size) snprintf(f->buf, f->size, "%s: %s", path, message);
+}
+
+cdpr_status cdpr_input_error(char *err, size_t err_size, const char *fmt, ...)
+{
+    if (err && err_size > 0) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err, err_size, fmt, ap);
+        va_end(ap);
+    }
+    return CDPR_ERR_INPUT;
+}

@@ -3,7 +3,10 @@
 #ifndef CDPR_ISSUES_H
 #define CDPR_ISSUES_H
 
+#include <stddef.h>
+
 #include "cdpr/model.h"
+#include "cdpr/status.h"
 
 typedef struct cdpr_issue_sink {
     cdpr_issue_fn fn;   /* receives each problem (may be NULL: only count) */
@@ -14,5 +17,16 @@ typedef struct cdpr_issue_sink {
 
 /* Reports one problem at prefix.field with a printf-style message. */
 void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+
+/* Keeps the first problem reported as "path: message" in buf (an cdpr_issue_fn's user data). */
+typedef struct cdpr_issue_first {
+    char *buf;
+    size_t size;
+    int seen; /* problems reported */
+} cdpr_issue_first;
+void cdpr_issue_keep_first(void *user, const char *path, const char *message);
+
+/* Formats a message into err (if given) and returns CDPR_ERR_INPUT: the modules' create/validate errors. */
+cdpr_status cdpr_input_error(char *err, size_t err_size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 #endif

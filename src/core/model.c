@@ -220,23 +220,12 @@ static double cantilever(double EI, double z, double a)
     return a * a * (3.0 * z - a) / (6.0 * EI);
 }
 
-typedef struct first_issue {
-    char *buf;
-    size_t size;
-    int seen;
-} first_issue;
-
-static void keep_first(void *user, const char *path, const char *message)
-{
-    first_issue *f = user;
-    if (f->seen++ == 0 && f->buf && f->size) snprintf(f->buf, f->size, "%s: %s", path, message);
-}
 
 cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char *err, size_t err_size)
 {
     *out = NULL;
-    first_issue fi = {err, err_size, 0};
-    if (cdpr_robot_validate(def, "robot", keep_first, &fi) > 0) return CDPR_ERR_INPUT;
+    cdpr_issue_first fi = {err, err_size, 0};
+    if (cdpr_robot_validate(def, "robot", cdpr_issue_keep_first, &fi) > 0) return CDPR_ERR_INPUT;
     cdpr_model *m = calloc(1, sizeof *m);
     if (!m) return CDPR_ERR_NOMEM;
     m->n_towers = def->n_towers;

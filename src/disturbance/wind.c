@@ -2,6 +2,7 @@
  * method, tabulated once and evaluated by cubic Hermite interpolation; drag on cables.
  * See cdpr/wind.h for the model and docs/wind-and-damping.md for the formulas. */
 #include "cdpr/wind.h"
+#include "core/issues.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -121,16 +122,6 @@ double cdpr_wind_force_psd(const cdpr_wind_def *d, double f)
 
 /* ---- validation ---- */
 
-static cdpr_status fail(char *err, size_t err_size, const char *fmt, ...)
-{
-    if (err && err_size > 0) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, err_size, fmt, ap);
-        va_end(ap);
-    }
-    return CDPR_ERR_INPUT;
-}
 
 static long grid_points(const cdpr_wind_def *d)
 {
@@ -159,18 +150,18 @@ cdpr_status cdpr_wind_validate(const cdpr_wind_def *d, char *err, size_t err_siz
         {"pressure_height", d->pressure_height, -HUGE_VAL, 0},
     };
     for (size_t i = 0; i < sizeof f / sizeof f[0]; ++i) {
-        if (!isfinite(f[i].v)) return fail(err, err_size, "%s: must be a finite number", f[i].name);
+        if (!isfinite(f[i].v)) return cdpr_input_error(err, err_size, "%s: must be a finite number", f[i].name);
         if (f[i].strict ? !(f[i].v > f[i].lo) : !(f[i].v >= f[i].lo))
-            return fail(err, err_size, "%s: must be %s 0 (got %g)", f[i].name, f[i].strict ? ">" : ">=", f[i].v);
+            return cdpr_input_error(err, err_size, "%s: must be %s 0 (got %g)", f[i].name, f[i].strict ? ">" : ">=", f[i].v);
     }
     if (d->spectrum != CDPR_WIND_WHITE && d->spectrum != CDPR_WIND_DAVENPORT && d->spectrum != CDPR_WIND_KAIMAL)
-        return fail(err, err_size, "spectrum: unknown spectrum %d (white, davenport or kaimal)", (int)d->spectrum);
+        return cdpr_input_error(err, err_size, "spectrum: unknown spectrum %d (white, davenport or kaimal)", (int)d->spectrum);
     if (force_mode(d) && d->spectrum != CDPR_WIND_WHITE)
-        return fail(err, err_size, "force_psd: a direct force PSD is white; use the physical model for this spectrum");
+        return cdpr_input_error(err, err_size, "force_psd: a direct force PSD is white; use the physical model for this spectrum");
     if (!force_mode(d) && d->spectrum != CDPR_WIND_WHITE && !(d->mean_speed > 0.0))
-        return fail(err, err_size, "mean_speed: the Davenport and Kaimal spectra need a mean speed > 0");
+        return cdpr_input_error(err, err_size, "mean_speed: the Davenport and Kaimal spectra need a mean speed > 0");
     if (grid_points(d) < 0)
-        return fail(err, err_size, "duration: %g s at cutoff_hz %g needs more than %ld table points", d->duration,
+        return cdpr_input_error(err, err_size, "duration: %g s at cutoff_hz %g needs more than %ld table points", d->duration,
                     d->cutoff_hz, (long)CDPR_WIND_MAX_GRID);
     return CDPR_OK;
 }
@@ -273,7 +264,7 @@ cdpr_status cdpr_wind_create(const cdpr_wind_def *def, cdpr_wind **out, char *er
         if (st != CDPR_OK) {
             long n = w->n;
             cdpr_wind_destroy(w);
-            fail(err, err_size, "duration: out of memory for %ld wind table points", n);
+            cdpr_input_error(err, err_size, "duration: out of memory for %ld wind table points", n);
             return st;
         }
     }

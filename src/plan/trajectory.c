@@ -179,17 +179,6 @@ int cdpr_trajectory_validate(const cdpr_trajectory_def *def, const char *prefix,
 
 /* ---- building ---- */
 
-typedef struct first_issue {
-    char *buf;
-    size_t size;
-    int seen;
-} first_issue;
-
-static void keep_first(void *user, const char *path, const char *message)
-{
-    first_issue *f = user;
-    if (f->seen++ == 0 && f->buf && f->size) snprintf(f->buf, f->size, "%s: %s", path, message);
-}
 
 /* Rest-to-rest profile over the length L (see the file comment). */
 static void plan_profile(cdpr_trajectory *tr)
@@ -209,8 +198,8 @@ cdpr_status cdpr_trajectory_create(const cdpr_trajectory_def *def, cdpr_trajecto
 {
     *out = NULL;
     if (err && err_size) err[0] = '\0';
-    first_issue fi = {err, err_size, 0};
-    if (cdpr_trajectory_validate(def, "trajectory", keep_first, &fi) > 0) return CDPR_ERR_INPUT;
+    cdpr_issue_first fi = {err, err_size, 0};
+    if (cdpr_trajectory_validate(def, "trajectory", cdpr_issue_keep_first, &fi) > 0) return CDPR_ERR_INPUT;
     cdpr_trajectory *tr = calloc(1, sizeof *tr);
     if (!tr) return CDPR_ERR_NOMEM;
     tr->def = *def;
