@@ -171,6 +171,30 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && strcmp(s + n - m, suffix) == 0;
 }
 
+/* One JSON member per column named <name><suffix>: {"min": .., "max": ..}, or the largest |value|. */
+static void write_columns(FILE *f, const cdpr_summary *s, const char *suffix, int max_abs_only)
+{
+    int first = 1;
+    for (int i = 0; i < s->n; ++i) {
+        if (!ends_with(s->names[i], suffix)) continue;
+        fprintf(f, "%s\n    ", first ? "" : ",");
+        first = 0;
+        char name[64];
+        snprintf(name, sizeof name, "%.*s", (int)(strlen(s->names[i]) - strlen(suffix)), s->names[i]);
+        json_string(f, name);
+        if (max_abs_only) {
+            fputs(": ", f);
+            json_number(f, fmax(fabs(s->min[i]), fabs(s->max[i])));
+        } else {
+            fputs(": {\"min\": ", f);
+            json_number(f, s->min[i]);
+            fputs(", \"max\": ", f);
+            json_number(f, s->max[i]);
+            fputc('}', f);
+        }
+    }
+}
+
 int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FILE *f)
 {
     fputs("{\n  \"scenario\": ", f);
@@ -194,34 +218,9 @@ int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FI
         fputc('}', f);
     }
     fputs("\n  },\n  \"tensions\": {", f);
-    int first = 1;
-    for (int i = 0; i < s->n; ++i) {
-        if (!ends_with(s->names[i], "_tension")) continue;
-        fprintf(f, "%s\n    ", first ? "" : ",");
-        first = 0;
-        size_t len = strlen(s->names[i]) - strlen("_tension");
-        char name[64];
-        snprintf(name, sizeof name, "%.*s", (int)len, s->names[i]);
-        json_string(f, name);
-        fputs(": {\"min\": ", f);
-        json_number(f, s->min[i]);
-        fputs(", \"max\": ", f);
-        json_number(f, s->max[i]);
-        fputc('}', f);
-    }
+    write_columns(f, s, "_tension", 0);
     fputs("\n  },\n  \"tower_deflection_max\": {", f);
-    first = 1;
-    for (int i = 0; i < s->n; ++i) {
-        if (!ends_with(s->names[i], "_deflection")) continue;
-        fprintf(f, "%s\n    ", first ? "" : ",");
-        first = 0;
-        size_t len = strlen(s->names[i]) - strlen("_deflection");
-        char name[64];
-        snprintf(name, sizeof name, "%.*s", (int)len, s->names[i]);
-        json_string(f, name);
-        fputs(": ", f);
-        json_number(f, fmax(fabs(s->min[i]), fabs(s->max[i])));
-    }
+    write_columns(f, s, "_deflection", 1);
     fputs("\n  },\n  \"solver\": {\"method\": ", f);
     json_string(f, info->method);
     fprintf(f, ", \"steps\": %ld, \"rhs_evals\": %ld, \"rejected_steps\": %ld, \"restarts\": %ld, \"samples\": %ld, "

@@ -207,13 +207,7 @@ static int create_wind(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_fn 
     cdpr_wind_def wd = *mods->wind;
     if (wd.duration < s->duration + 1.0) wd.duration = s->duration + 1.0; /* no repetition within the run */
     char err[256] = "";
-    if (cdpr_wind_create(&wd, &s->wind, err, sizeof err) != CDPR_OK) {
-        const char *colon = strstr(err, ": ");
-        char path[128] = "wind";
-        if (colon && strncmp(err, "wind.", 5) == 0) snprintf(path, sizeof path, "%.*s", (int)(colon - err), err);
-        issue(fn, user, path, "%s", colon && strncmp(err, "wind.", 5) == 0 ? colon + 2 : err);
-        return 1;
-    }
+    if (cdpr_wind_create(&wd, &s->wind, err, sizeof err) != CDPR_OK) return cdpr_sim_module_error(fn, user, "wind", err);
     return 0;
 }
 

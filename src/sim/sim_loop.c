@@ -25,8 +25,7 @@ static int fail_issue(cdpr_issue_fn fn, void *user, const char *path, const char
     return 1;
 }
 
-/* Splits "path: message" as the modules write their errors; reports under the section. */
-static int module_error(cdpr_issue_fn fn, void *user, const char *section, const char *err)
+int cdpr_sim_module_error(cdpr_issue_fn fn, void *user, const char *section, const char *err)
 {
     char path[96];
     const char *colon = strstr(err, ": ");
@@ -69,7 +68,7 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
     cdpr_estimator_def ed = (mods && mods->estimator) ? *mods->estimator : cdpr_default_estimator_def();
     ed.model = m;
     if (cdpr_estimator_init(&L->est, &ed, err, sizeof err) != CDPR_OK) {
-        if (control) return module_error(fn, user, "control.estimator", err);
+        if (control) return cdpr_sim_module_error(fn, user, "control.estimator", err);
         free(L);
         s->loop = NULL;
         return 0;
@@ -80,7 +79,7 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
     cd.n_cables = 0;
     cd.dt = 1.0 / s->def.sample_rate;
     cd.sync.dt = cd.separate.dt = cd.dt;
-    if (cdpr_controller_init(&L->ctrl, &cd, err, sizeof err) != CDPR_OK) return module_error(fn, user, "control", err);
+    if (cdpr_controller_init(&L->ctrl, &cd, err, sizeof err) != CDPR_OK) return cdpr_sim_module_error(fn, user, "control", err);
     L->n_upper = L->ctrl.n_upper;
     memcpy(L->upper, L->ctrl.upper, sizeof L->upper);
 
@@ -94,10 +93,10 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
     const cdpr_filter_def *fz = (mods && mods->filter_vertical) ? mods->filter_vertical : &pass;
     const cdpr_filter_def *fa = (mods && mods->filter_attitude) ? mods->filter_attitude : &pass;
     if (cdpr_filter_init(&L->fz, fz, s->def.sample_rate, err, sizeof err) != CDPR_OK)
-        return module_error(fn, user, "filter.vertical", err);
+        return cdpr_sim_module_error(fn, user, "filter.vertical", err);
     for (int k = 0; k < L->n_upper; ++k)
         if (cdpr_filter_init(&L->fb[k], fa, s->def.sample_rate, err, sizeof err) != CDPR_OK)
-            return module_error(fn, user, "filter.attitude", err);
+            return cdpr_sim_module_error(fn, user, "filter.attitude", err);
     /* M_f of Fig. 9: M seen through a 2nd-order 0.5 Hz Butterworth at the output rate (display only) */
     double fc = fmin(0.5, 0.2 * s->out.rate);
     cdpr_lowpass_init(&L->m_filter, 2, fc, s->out.rate);

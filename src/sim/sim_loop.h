@@ -36,6 +36,8 @@ int cdpr_sim_loop_create(struct cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_
 /* One sample at time t (forces_fresh: the plant was just evaluated at this state and inputs): sense the true state, estimate, and (closed loop) filter, control and move the
  * winches, writing s->correction. Allocates nothing. */
 void cdpr_sim_loop_sample(struct cdpr_sim *s, double t, int forces_fresh);
+/* Reports a module's "field: message" error as section.field (the whole text under section otherwise); returns 1. */
+int cdpr_sim_module_error(cdpr_issue_fn fn, void *user, const char *section, const char *err);
 /* Extra output columns: their number, and names written to names (n entries, 32 chars each). */
 int cdpr_sim_loop_columns(const struct cdpr_sim *s, char *names, int first);
 /* Fills the loop's columns of a row. */
