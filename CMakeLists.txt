@@ -42,6 +42,15 @@ target_compile_options(cdpr PRIVATE ${CDPR_WARNINGS})
 target_compile_definitions(cdpr PRIVATE CDPR_BUILDING CDPR_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(cdpr PROPERTIES C_VISIBILITY_PRESET hidden VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR} POSITION_INDEPENDENT_CODE ON)
+# the commit the library is built from (cdpr_build_commit(), `cdpr --version`): captured from git at
+# every build into generated/cdpr_commit.h, "unknown" outside a git checkout
+set(CDPR_COMMIT_HEADER ${PROJECT_BINARY_DIR}/generated/cdpr_commit.h)
+set(CDPR_COMMIT_CMD ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CDPR_COMMIT_HEADER}
+  -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake)
+execute_process(COMMAND ${CDPR_COMMIT_CMD})
+add_custom_target(cdpr_commit COMMAND ${CDPR_COMMIT_CMD} BYPRODUCTS ${CDPR_COMMIT_HEADER} VERBATIM)
+add_dependencies(cdpr cdpr_commit)
+target_include_directories(cdpr PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(cdpr PRIVATE SUNDIALS::arkode SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense
   SUNDIALS::sunmatrixdense PkgConfig::YAML PUBLIC m)
 

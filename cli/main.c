@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cdpr/version.h"
 #include "cli.h"
 
 typedef struct command {
@@ -20,18 +21,31 @@ static const command commands[] = {
     {"plot", cmd_plot, "draw the standard figures of a finished run with gnuplot"},
 };
 
+/* The command's version, and what it is built from and runs with (each library reports its own). */
+static void print_version(void)
+{
+    char sundials[128], yaml[64];
+    cdpr_sundials_version(sundials, sizeof sundials);
+    cdpr_yaml_version(yaml, sizeof yaml);
+    printf("cdpr %s\n"
+           "library:  libcdpr %s, commit %s\n"
+           "SUNDIALS: %s\n"
+           "libyaml:  %s\n",
+           CDPR_VERSION_STRING, cdpr_version(), cdpr_build_commit(), sundials, yaml);
+}
+
 static void usage(FILE *f)
 {
     fprintf(f, "cdpr %s — simulation, estimation and control of large cable-driven parallel robots\n\n"
                "usage: cdpr COMMAND [ARGS]   (cdpr COMMAND --help for each)\n\ncommands:\n", CDPR_VERSION_STRING);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i) fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].help);
-    fputs("\noptions:\n  --help       this text\n  --version    the version\n", f);
+    fputs("\noptions:\n  --help       this text\n  --version    the version, the commit it was built from, the SUNDIALS and libyaml versions\n", f);
 }
 
 int main(int argc, char **argv)
 {
     if (argc < 2) { usage(stderr); return CLI_BAD_INPUT; }
-    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) { printf("cdpr %s\n", CDPR_VERSION_STRING); return CLI_OK; }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) { print_version(); return CLI_OK; }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) { usage(stdout); return CLI_OK; }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; ++i)
         if (!strcmp(argv[1], commands[i].name)) return commands[i].fn(argc - 1, argv + 1);

@@ -11,7 +11,9 @@ endif()
 set(CDPR_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 
 add_executable(fuzz_scenario fuzz_scenario.c ${CDPR_SOURCES} ${PROJECT_BINARY_DIR}/generated/embedded_paper.c)
-target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(fuzz_scenario PRIVATE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src
+  ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(fuzz_scenario cdpr_commit)
 target_compile_definitions(fuzz_scenario PRIVATE CDPR_BUILDING CDPR_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(fuzz_scenario PRIVATE ${CDPR_WARNINGS} ${CDPR_FUZZ_FLAGS})
 target_link_options(fuzz_scenario PRIVATE ${CDPR_FUZZ_FLAGS})

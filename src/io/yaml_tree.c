@@ -6,6 +6,8 @@
  */
 #include "io/yaml_tree.h"
 
+#include "cdpr/version.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -323,4 +325,9 @@ int ytree_parse(const char *text, size_t length, const ytree_place *place, io_di
     }
     *root = c.root;
     return 0;
+}
+
+int cdpr_yaml_version(char *buf, size_t n)
+{
+    return snprintf(buf, n, "%s", yaml_get_version_string()); /* <yaml.h> has no version macro */
 }

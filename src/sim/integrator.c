@@ -4,6 +4,8 @@
 
 #include "sim/dopri.h"
 
+#include "cdpr/version.h"
+
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -12,7 +14,9 @@
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
+#include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_version.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -225,4 +229,11 @@ const char *cdpr_integrator_flag_name(const cdpr_integrator *it, int flag)
     snprintf(mut->flag_name, sizeof mut->flag_name, "%s", name ? name : "unknown flag");
     free(name);
     return mut->flag_name;
+}
+
+int cdpr_sundials_version(char *buf, size_t n)
+{
+    char run[64];
+    if (SUNDIALSGetVersion(run, (int)sizeof run) != 0) snprintf(run, sizeof run, "unknown");
+    return snprintf(buf, n, "%s (headers %s)", run, SUNDIALS_VERSION);
 }
