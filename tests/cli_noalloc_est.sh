@@ -8,9 +8,9 @@ set -u
 bin="$1"
 src="${2:-}"
 build="$(cd "$(dirname "$bin")" && pwd)"
-objdir="$(find "$build" -type d -path '*CMakeFiles/cdpr.dir/src' 2>/dev/null | head -n 1)"
+objdir="$(find "$build" -type d -path '*CMakeFiles/cdpr_core_obj.dir/src' 2>/dev/null | head -n 1)"
 if [ -z "$objdir" ]; then
-    echo "FAIL: no CMakeFiles/cdpr.dir/src under $build"
+    echo "FAIL: no CMakeFiles/cdpr_core_obj.dir/src under $build"
     exit 1
 fi
 if ! command -v nm > /dev/null; then
