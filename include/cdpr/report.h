@@ -12,9 +12,21 @@
 extern "C" {
 #endif
 
+/** Size of the buffer cdpr_format_double needs (the text has at most 24 characters; the rest is room
+ *  for the fixed-size copies that make it fast). */
+#define CDPR_FORMAT_MAX 40
+
+/** Writes v into buf exactly as printf("%.*g", precision, v) does in the C locale, byte for byte
+ *  ("-0", "inf", "-nan" included), whatever the process's locale, for precision 1..17; correctly
+ *  rounded (ties to even), about ten times faster than printf. buf must hold CDPR_FORMAT_MAX bytes
+ *  (bytes after the text may be overwritten). Returns the length, or -1 (buf = "") for a precision
+ *  outside 1..17. Thread-safe; allocates nothing. */
+CDPR_API int cdpr_format_double(char *buf, double v, int precision);
+
 /** Writes the CSV header line (comma-separated names). */
 CDPR_API int cdpr_csv_write_header(FILE *f, int n, const char *const *names);
-/** Writes one CSV row with `precision` significant digits ("%.*g"); returns 0 or -1 on an I/O error. */
+/** Writes one CSV row with `precision` significant digits (1..17), each number as "%.*g" writes it and
+ *  -0 as 0 (cdpr_format_double); returns 0, or -1 on an I/O error or a precision outside 1..17. */
 CDPR_API int cdpr_csv_write_row(FILE *f, int n, const double *row, int precision);
 
 /** Running statistics over the rows of a run (opaque). */

@@ -5,6 +5,19 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "report/fmt.h"
+
+_Static_assert(CDPR_FORMAT_MAX >= FMT_MAX, "CDPR_FORMAT_MAX is the formatter's buffer size");
+
+int cdpr_format_double(char *buf, double v, int precision)
+{
+    if (precision < 1 || precision > 17) {
+        buf[0] = 0;
+        return -1;
+    }
+    return cdpr_fmt_g(buf, v, precision, NULL);
+}
+
 int cdpr_csv_write_header(FILE *f, int n, const char *const *names)
 {
     for (int i = 0; i < n; ++i) fprintf(f, "%s%s", i ? "," : "", names[i]);
@@ -13,11 +26,20 @@ int cdpr_csv_write_header(FILE *f, int n, const char *const *names)
 
 int cdpr_csv_write_row(FILE *f, int n, const double *row, int precision)
 {
+    if (precision < 1 || precision > 17) return -1;
+    char buf[4096];
+    size_t len = 0;
     for (int i = 0; i < n; ++i) {
+        if (len + FMT_MAX + 2 > sizeof buf) {
+            if (fwrite(buf, 1, len, f) != len) return -1;
+            len = 0;
+        }
         double v = row[i] == 0.0 ? 0.0 : row[i]; /* no "-0" */
-        fprintf(f, "%s%.*g", i ? "," : "", precision, v);
+        if (i) buf[len++] = ',';
+        len += (size_t)cdpr_fmt_g(buf + len, v, precision, NULL);
     }
-    return fputc('\n', f) == EOF ? -1 : 0;
+    buf[len++] = '\n';
+    return fwrite(buf, 1, len, f) == len ? 0 : -1;
 }
 
 typedef struct tracked {
