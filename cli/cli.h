@@ -63,9 +63,10 @@ typedef struct cli_run_result {
     const char *const *names; /* column names (valid until summary is destroyed) */
     int n_cols;
     char message[300];
+    char series[64];       /* the time series' file name in the directory ("timeseries.csv"; "" for format none) */
 } cli_run_result;
 
-/* Runs a scenario into opts->dir: timeseries.csv, summary.json, resolved.yaml. */
+/* Runs a scenario into opts->dir: timeseries.csv (or .npy, or none: output.format), summary.json, resolved.yaml. */
 int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res);
 void cli_run_result_free(cli_run_result *res);
 

@@ -49,8 +49,9 @@ int cmd_run(int argc, char **argv)
     cli_run_result res;
     rc = cli_run_scenario(&sc, &opts, &res);
     if (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM) {
-        printf("%s: %s/timeseries.csv, %s/summary.json, %s/resolved.yaml\n",
-               rc == CLI_OK ? "results" : "interrupted; partial results", dir, dir, dir);
+        printf("%s: ", rc == CLI_OK ? "results" : "interrupted; partial results");
+        if (res.series[0]) printf("%s/%s, ", dir, res.series);
+        printf("%s/summary.json, %s/resolved.yaml\n", dir, dir);
         if (rc == CLI_OK)
             printf("simulated %.1f s in %.2f s (%.0fx real time); RMS error x %.3g mm, y %.3g mm, z %.3g mm\n",
                    res.stats.t, res.wall_time, res.wall_time > 0 ? res.stats.t / res.wall_time : 0.0,

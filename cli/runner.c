@@ -1,5 +1,7 @@
-/* runner.c — runs one scenario into a directory: timeseries.csv, summary.json, resolved.yaml. */
+/* runner.c — runs one scenario into a directory: timeseries.csv (or .npy, or none), summary.json,
+ * resolved.yaml. */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -73,20 +75,28 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     res->n_cols = nc;
     res->summary = cdpr_summary_create(nc, res->names);
     double *row = malloc(sizeof(double) * (size_t)nc);
-    char csv_tmp[4096], csv_fin[4096];
-    snprintf(csv_tmp, sizeof csv_tmp, "%s/timeseries.csv.partial", opts->dir);
-    snprintf(csv_fin, sizeof csv_fin, "%s/timeseries.csv", opts->dir);
-    FILE *csv = fopen(csv_tmp, "w");
-    if (!row || !res->summary || !csv || !res->names) {
-        fprintf(stderr, "%s: cannot write the results: out of memory or disk\n", opts->dir);
-        if (csv) fclose(csv);
+    /* the time series goes to timeseries.<ext>.partial, renamed when the run ends well */
+    const char *ext = cdpr_series_format_extension((cdpr_series_format)sc->output.format);
+    char ts_tmp[4096] = "", ts_fin[4096] = "";
+    cdpr_series *ts = NULL;
+    cdpr_status ts_st = CDPR_OK;
+    if (ext) {
+        snprintf(ts_tmp, sizeof ts_tmp, "%s/timeseries.%s.partial", opts->dir, ext);
+        snprintf(ts_fin, sizeof ts_fin, "%s/timeseries.%s", opts->dir, ext);
+        snprintf(res->series, sizeof res->series, "timeseries.%s", ext);
+        if (res->names) ts_st = cdpr_series_open(ts_tmp, &sc->output, nc, res->names, &ts);
+    }
+    if (!row || !res->summary || !res->names || ts_st != CDPR_OK) {
+        fprintf(stderr, "%s: cannot write the results: %s\n", opts->dir,
+                ts_st == CDPR_ERR_IO ? strerror(errno) : "out of memory");
+        cdpr_series_close(ts);
+        if (ts_tmp[0]) remove(ts_tmp);
         free(row);
         cdpr_sim_destroy(sim);
         cli_free_world(&w);
         return res->exit_code = CLI_FAILED;
     }
     cdpr_summary_track_difference(res->summary, "ez_est_error", "ez_est", "ez");
-    cdpr_csv_write_header(csv, nc, names);
     /* From here on a signal only asks the loop below to stop, so that the rows computed so far are
      * written and marked "interrupted". Before (loading, the rest-length table, the equilibrium: seconds
      * for a long run) nothing has been computed that could be kept, and the library cannot be asked to
@@ -112,8 +122,8 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             snprintf(res->message, sizeof res->message, "%s", cdpr_sim_error(sim));
             break;
         }
-        cdpr_summary_add(res->summary, row);
-        if (cdpr_csv_write_row(csv, nc, row, sc->output.precision) != 0) {
+        cdpr_summary_add(res->summary, row); /* every row, whatever is written */
+        if (ts && cdpr_series_write(ts, row) != 0) {
             status = "failed";
             res->exit_code = CLI_FAILED;
             snprintf(res->message, sizeof res->message, "writing the time series failed");
@@ -130,7 +140,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     res->wall_time = cli_now() - t0;
     res->stats = cdpr_sim_get_stats(sim);
     if (opts->progress) progress(opts->label, res->stats.t, T, 1);
-    int io_fail = fclose(csv) != 0;
+    int io_fail = cdpr_series_close(ts) != 0;
     if (res->exit_code == CLI_FAILED) {
         /* keep the rows for debugging under a name that does not look finished, and say why */
         fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
@@ -142,7 +152,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             fclose(e);
         }
     } else {
-        if (io_fail || rename(csv_tmp, csv_fin) != 0) {
+        if (io_fail || (ts_tmp[0] && rename(ts_tmp, ts_fin) != 0)) {
             fprintf(stderr, "%s: cannot finish writing the results\n", opts->dir);
             res->exit_code = CLI_FAILED;
         }

@@ -6,7 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config libsundials-dev libyaml-dev libcmocka-dev gnuplot-nox fonts-dejavu-core)
+packages=(build-essential cmake pkg-config libsundials-dev libyaml-dev libcmocka-dev gnuplot-nox fonts-dejavu-core
+          python3-numpy) # numpy: tests/cli_output.sh loads a timeseries.npy
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -29,6 +29,65 @@ CDPR_API int cdpr_csv_write_header(FILE *f, int n, const char *const *names);
  *  -0 as 0 (cdpr_format_double); returns 0, or -1 on an I/O error or a precision outside 1..17. */
 CDPR_API int cdpr_csv_write_row(FILE *f, int n, const double *row, int precision);
 
+/* ---- the time series: column groups, file formats, the writer ---- */
+
+/** Column groups of output.columns (a bit mask; the column t is always written). */
+enum {
+    CDPR_COLUMNS_ALL = 0u,            /**< every column (also those of no group) */
+    CDPR_COLUMNS_POSE = 1u << 0,      /**< x y z roll pitch yaw and their targets *_ref */
+    CDPR_COLUMNS_ERRORS = 1u << 1,    /**< ex ey ez eroll epitch eyaw */
+    CDPR_COLUMNS_CABLES = 1u << 2,    /**< cable<i>_rest_length, _length, _tension, _correction */
+    CDPR_COLUMNS_TOWERS = 1u << 3,    /**< tower<i>_deflection */
+    CDPR_COLUMNS_ESTIMATOR = 1u << 4, /**< ez_est, dzb<i> */
+    CDPR_COLUMNS_WIND = 1u << 5,      /**< wind_fx wind_fy wind_fz wind_mz */
+    CDPR_COLUMNS_DAMPER = 1u << 6,    /**< damper_angle damper_rate damper_torque yaw_torque yaw_torque_filtered */
+    CDPR_COLUMNS_N_GROUPS = 7         /**< number of groups */
+};
+
+/** The group bit of an output column by its name; 0 for t and for a column of no group. */
+CDPR_API unsigned cdpr_column_group(const char *name);
+/** The name of group k (0 .. CDPR_COLUMNS_N_GROUPS-1, the bit 1u << k): "pose", "errors", ...; NULL if none. */
+CDPR_API const char *cdpr_column_group_name(int k);
+/** Parses a group name into its bit; "all" gives CDPR_COLUMNS_ALL. Returns 0, or -1 if unknown. */
+CDPR_API int cdpr_column_group_from_name(const char *name, unsigned *bit);
+/** Chooses the columns a group mask writes: t, then every column whose group is in mask (all columns
+ *  when mask is CDPR_COLUMNS_ALL), in row order. Writes their indices to index (n entries at most)
+ *  and returns their number. */
+CDPR_API int cdpr_columns_select(int n, const char *const *names, unsigned mask, int *index);
+
+/** File formats of the time series (output.format). */
+typedef enum cdpr_series_format {
+    CDPR_SERIES_CSV = 0,  /**< timeseries.csv: a header line of names, rows of "%.{precision}g" numbers */
+    CDPR_SERIES_NPY = 1,  /**< timeseries.npy: NumPy's format, a 1-D array of records of float64 fields named
+                               by the columns (numpy.load(f)["ez"]), exact values */
+    CDPR_SERIES_NONE = 2  /**< no time series (the summary only) */
+} cdpr_series_format;
+
+/** Name of a format ("csv", "npy", "none"). */
+CDPR_API const char *cdpr_series_format_name(cdpr_series_format f);
+/** Parses a format name; 0 on success, -1 if unknown. */
+CDPR_API int cdpr_series_format_from_name(const char *name, cdpr_series_format *out);
+/** The file name extension of a format ("csv", "npy"; NULL for none). */
+CDPR_API const char *cdpr_series_format_extension(cdpr_series_format f);
+
+/** A time-series file being written (opaque). */
+typedef struct cdpr_series cdpr_series;
+
+/** Creates (or truncates) path and writes the head of a time series of rows of n named columns, of which
+ *  the columns, format, precision and decimation of out are written (format none is refused with
+ *  CDPR_ERR_INPUT, as are a precision outside 1..17 and every < 1). Returns CDPR_OK, CDPR_ERR_IO when the
+ *  file cannot be created (errno tells why) or CDPR_ERR_NOMEM. names must outlive the writer. */
+CDPR_API cdpr_status cdpr_series_open(const char *path, const cdpr_output_def *out, int n, const char *const *names,
+                                      cdpr_series **w);
+/** Gives the writer the next row (n values); rows 0, every, 2 every, ... are written. Returns 0, or -1 on an
+ *  I/O error (the writer then ignores further rows). Allocates nothing. */
+CDPR_API int cdpr_series_write(cdpr_series *w, const double *row);
+/** Rows written to the file so far. */
+CDPR_API long cdpr_series_rows(const cdpr_series *w);
+/** Finishes the file (an .npy header gets its row count) and closes it; frees the writer (NULL is fine).
+ *  Returns 0, or -1 if any write or the close failed. */
+CDPR_API int cdpr_series_close(cdpr_series *w);
+
 /** Running statistics over the rows of a run (opaque). */
 typedef struct cdpr_summary cdpr_summary;
 

@@ -65,10 +65,13 @@ typedef struct cdpr_sim_def {
     double rest_table_rate;   /**< Hz, sampling of the precomputed rest-length table; default 50 */
 } cdpr_sim_def;
 
-/** Output settings. */
+/** Output settings: the engine uses the rate; the time-series writer (cdpr/report.h) the rest. */
 typedef struct cdpr_output_def {
     double rate;      /**< Hz, rows per second of simulated time; default 100 */
     int precision;    /**< significant digits in the CSV; default 10 */
+    unsigned columns; /**< column groups written (CDPR_COLUMNS_* of cdpr/report.h); 0 = all (default) */
+    int format;       /**< file format of the time series (cdpr_series_format of cdpr/report.h); default 0 = CSV */
+    int every;        /**< write one row in `every` (summaries still use every row); default 1 */
 } cdpr_output_def;
 
 /** Defaults of cdpr_sim_def. */

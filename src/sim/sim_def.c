@@ -23,7 +23,7 @@ cdpr_sim_def cdpr_default_sim_def(void)
 
 cdpr_output_def cdpr_default_output_def(void)
 {
-    cdpr_output_def o = {100.0, 10};
+    cdpr_output_def o = {.rate = 100.0, .precision = 10, .every = 1};
     return o;
 }
 
