@@ -99,6 +99,7 @@ typedef struct run_state {
     cli_run_result res; /* statistics (res.summary) when it ran */
     int ran;
     double plot_time;   /* s, drawing its plots/ */
+    int plot_failures;  /* figures of its plots/ that failed */
     plot_csv csv;       /* the scanned time series, for the figures */
     int have_csv;
     char data[160];     /* its CSV relative to DIR */
@@ -117,6 +118,7 @@ typedef struct paper_ctx {
     const char **user_sets;
     int n_user_sets;
     int force, quiet, tty, formats;
+    int no_run_plots;              /* 1: no DIR/runs/<name>/plots (the paper's figures only) */
     run_state runs[N_RUNS];
     fig_state figs[N_FIGS];
     int n_selected;
@@ -206,14 +208,17 @@ static void scan_run_csv(paper_ctx *ctx, int k)
 static void plot_run(paper_ctx *ctx, int k)
 {
     run_state *r = &ctx->runs[k];
-    if (ctx->gnuplot_missing || !r->have_csv || cli_stop_signal) return;
+    if (ctx->no_run_plots || ctx->gnuplot_missing || !r->have_csv || cli_stop_signal) return;
     char dir[4096];
     run_dir(ctx, k, dir, sizeof dir);
     double t = cli_now();
     plot_run_report rep;
     if (plot_run_figures_scanned(dir, &r->csv, strrchr(r->data, '/') + 1, PLOT_PNG, &rep) != 0) {
         if (rep.status == PLOT_RUN_NO_GNUPLOT) ctx->gnuplot_missing = 1;
-        else if (!cli_stop_signal) fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, rep.message);
+        else if (!cli_stop_signal && rep.failed == 0) fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, rep.message);
+        for (int j = 0; !cli_stop_signal && rep.status != PLOT_RUN_NO_GNUPLOT && j < rep.failed && j < PLOT_STD_MAX; ++j)
+            fprintf(stderr, "cdpr paper: %s: plot %s\n", paper_runs[k].name, rep.fail_notes[j]);
+        r->plot_failures = rep.failed;
     }
     r->plot_time = cli_now() - t;
 }
@@ -224,8 +229,12 @@ static void report_run(const paper_ctx *ctx, int k, int index)
     if (ctx->quiet) return;
     fprintf(stderr, "cdpr paper: [%d/%d] %s: ", index, ctx->n_selected, paper_runs[k].name);
     if (r->status == RUN_COMPLETE)
-        fprintf(stderr, "%.1f s simulated in %.2f s (%.0fx real time), plots %.1f s\n", r->res.stats.t, r->res.wall_time,
-                r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : 0.0, r->plot_time);
+    {
+        char plots[48] = "";
+        if (!ctx->no_run_plots) snprintf(plots, sizeof plots, ", plots %.1f s", r->plot_time);
+        fprintf(stderr, "%.1f s simulated in %.2f s (%.0fx real time)%s\n", r->res.stats.t, r->res.wall_time,
+                r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : 0.0, plots);
+    }
     else if (r->status == RUN_SKIPPED)
         fprintf(stderr, "skipped: %s\n", r->reason);
     else if (r->status == RUN_FAILED)
@@ -379,6 +388,10 @@ out:
 
 typedef struct robot_blocks {
     int towers, ground, upper, lower, other, platform, path;
+    int stub_upper, stub_lower, stub_other, anchors; /* the inset: the platform and where its cables leave */
+    cdpr_vec3 lo, hi;      /* m, bounding box of towers, anchors and trajectory */
+    cdpr_vec3 centre;      /* m, the platform's origin at the start */
+    double radius;         /* m, farthest distal anchor from the platform's origin */
 } robot_blocks;
 
 typedef struct robot_ctx {
@@ -386,47 +399,81 @@ typedef struct robot_ctx {
     robot_blocks *b;
 } robot_ctx;
 
+static void grow_box(robot_blocks *b, cdpr_vec3 p)
+{
+    b->lo = cdpr_v3(fmin(b->lo.x, p.x), fmin(b->lo.y, p.y), fmin(b->lo.z, p.z));
+    b->hi = cdpr_v3(fmax(b->hi.x, p.x), fmax(b->hi.y, p.y), fmax(b->hi.z, p.z));
+}
+
 static int write_robot_dat(FILE *f, const void *vctx)
 {
     const robot_ctx *rc = vctx;
     const cdpr_model *m = rc->w->model;
+    robot_blocks *b = rc->b;
     dat_writer w = {f, 0, 0};
     cdpr_pose pose = start_pose(rc->w);
     int n = m->n_cables;
-    cdpr_vec3 *l = malloc(sizeof *l * (size_t)n), *feet = malloc(sizeof *feet * (size_t)(m->n_towers + 1));
+    cdpr_vec3 *l = malloc(sizeof *l * (size_t)(n + 1)), *feet = malloc(sizeof *feet * (size_t)(m->n_towers + 1));
     if (!l || !feet) {
         free(l);
         free(feet);
         return -1;
     }
-    fputs("# x y z (m), world frame; blocks: towers, ground, upper/lower/other cables, platform, trajectory\n", f);
+    b->lo = b->hi = pose.p;
+    b->centre = pose.p;
+    b->radius = 0;
+    fputs("# x y z (m), world frame; blocks: towers, ground, upper/lower/other cables, platform, trajectory,\n"
+          "# then for the inset: upper/lower/other cable stubs, distal anchors\n",
+          f);
     for (int j = 0; j < m->n_towers; ++j) {
-        cdpr_vec3 base = m->towers[j].def.base;
-        dat_segment(&w, base, cdpr_v3_add(base, cdpr_v3(0, 0, m->towers[j].def.height)));
+        cdpr_vec3 base = m->towers[j].def.base, top = cdpr_v3_add(base, cdpr_v3(0, 0, m->towers[j].def.height));
+        dat_segment(&w, base, top);
+        grow_box(b, base);
+        grow_box(b, top);
         feet[j] = base;
     }
-    rc->b->towers = dat_end_block(&w);
+    b->towers = dat_end_block(&w);
     sort_around(feet, m->n_towers);
     dat_polygon(&w, feet, m->n_towers);
-    rc->b->ground = dat_end_block(&w);
+    b->ground = dat_end_block(&w);
     cdpr_cable_vectors(m, pose, l, NULL);
     static const cdpr_cable_role roles[3] = {CDPR_ROLE_UPPER, CDPR_ROLE_LOWER, CDPR_ROLE_OTHER};
-    int *slot[3] = {&rc->b->upper, &rc->b->lower, &rc->b->other};
+    int *slot[3] = {&b->upper, &b->lower, &b->other}, *stub[3] = {&b->stub_upper, &b->stub_lower, &b->stub_other};
     for (int r = 0; r < 3; ++r) {
         for (int i = 0; i < n; ++i)
-            if (m->cables[i].def.role == roles[r])
+            if (m->cables[i].def.role == roles[r]) {
                 dat_segment(&w, m->cables[i].proximal, cdpr_v3_sub(m->cables[i].proximal, l[i]));
+                grow_box(b, m->cables[i].proximal);
+            }
         *slot[r] = dat_end_block(&w);
     }
     dat_platform(&w, m, pose);
-    rc->b->platform = dat_end_block(&w);
+    b->platform = dat_end_block(&w);
     double T = cdpr_trajectory_duration(rc->w->traj);
     for (int k = 0; k <= 600; ++k) {
         cdpr_traj_sample s;
         cdpr_trajectory_eval(rc->w->traj, T * k / 600.0, &s);
         dat_point(&w, s.p);
+        grow_box(b, s.p);
     }
-    rc->b->path = dat_end_block(&w);
+    b->path = dat_end_block(&w);
+    /* the inset: each cable from its distal anchor toward its proximal one, as long as the platform is wide */
+    for (int i = 0; i < n; ++i) {
+        cdpr_vec3 d = cdpr_v3_sub(cdpr_v3_sub(m->cables[i].proximal, l[i]), pose.p);
+        b->radius = fmax(b->radius, cdpr_v3_norm(d));
+    }
+    if (!(b->radius > 0)) b->radius = 0.5;
+    for (int r = 0; r < 3; ++r) {
+        for (int i = 0; i < n; ++i) {
+            if (m->cables[i].def.role != roles[r]) continue;
+            cdpr_vec3 a = cdpr_v3_sub(m->cables[i].proximal, l[i]);
+            double len = cdpr_v3_norm(l[i]);
+            if (len > 0) dat_segment(&w, a, cdpr_v3_add(a, cdpr_v3_scale(l[i], 1.2 * b->radius / len)));
+        }
+        *stub[r] = dat_end_block(&w);
+    }
+    for (int i = 0; i < n; ++i) dat_point(&w, cdpr_v3_sub(m->cables[i].proximal, l[i]));
+    b->anchors = dat_end_block(&w);
     free(l);
     free(feet);
     return ferror(f) ? -1 : 0;
@@ -441,8 +488,13 @@ static void splot_clause(FILE *f, int *first, const char *dat, int index, const 
     fputs(*first ? "  splot " : ", \\\n        ", f);
     *first = 0;
     plot_quote(f, dat);
-    fprintf(f, " index %d %s title ", index, style);
-    plot_quote(f, title);
+    fprintf(f, " index %d %s ", index, style);
+    if (title) {
+        fputs("title ", f);
+        plot_quote(f, title);
+    } else {
+        fputs("notitle", f);
+    }
 }
 
 typedef struct robot_script_ctx {
@@ -452,42 +504,227 @@ typedef struct robot_script_ctx {
     int formats;
 } robot_script_ctx;
 
+/* The smallest of 1, 2, 5 x 10^k at least x. */
+static double nice_step(double x)
+{
+    double p = pow(10.0, floor(log10(x)));
+    return x <= p ? p : x <= 2 * p ? 2 * p : x <= 5 * p ? 5 * p : 10 * p;
+}
+
+/* `set Xrange` and explicit tics for an axis of the 3-D view, the range padded by 10 %; the tic
+ * label at the end `corner` (-1 low, +1 high, 0 none) is left out when it would sit on the corner
+ * that the x and y axes share (their labels collided there). */
+static void axis_3d(FILE *f, char axis, double lo, double hi, int corner)
+{
+    double span = hi - lo > 1e-9 ? hi - lo : 1.0, pad = 0.1 * span;
+    double a = lo - pad, b = hi + pad, step = nice_step((b - a) / 7);
+    fprintf(f, "  set %crange [%.6g:%.6g]\n  set %ctics (", axis, a, b, axis);
+    int first = 1;
+    for (double v = ceil(a / step) * step; v <= b + 1e-9 * step; v += step) {
+        if ((corner > 0 && b - v < 0.5 * step) || (corner < 0 && v - a < 0.5 * step)) continue;
+        fprintf(f, "%s%.6g", first ? "" : ", ", fabs(v) < 1e-9 * step ? 0.0 : v);
+        first = 0;
+    }
+    fputs(")\n", f);
+}
+
 static int write_robot_script(FILE *f, const void *vctx)
 {
     const robot_script_ctx *c = vctx;
     const cdpr_model *m = c->w->model;
+    const robot_blocks *b = c->b;
     char dat[64], title[300];
     snprintf(dat, sizeof dat, "%s.dat", c->def->name);
     fprintf(f, "# %s (%s): %s\n", c->def->name, c->def->paper, c->def->title);
     plot_script_begin(f, c->def->name, "cdpr paper", c->formats, PLOT_WIDTH, PLOT_HEIGHT_1 + 60);
     snprintf(title, sizeof title, "%s — %s\\n{/*0.85 %d towers, %d cables; platform at the start of the trajectory}",
              c->def->paper, c->def->title, m->n_towers, m->n_cables);
-    fputs("  set title \"", f);
+    fputs("  set multiplot\n  set title \"", f);
     fputs(title, f);
     fputs("\" font ',12'\n"
-          "  set datafile separator whitespace\n"
+          "  set origin 0,0\n  set size 0.8,1\n"
           "  set view 60, 30, 1.1\n"
           "  set view equal xyz\n"
           "  set xyplane at 0\n"
           "  set xlabel 'x (m)'\n  set ylabel 'y (m)'\n  set zlabel 'z (m)' rotate parallel\n"
           "  set grid\n"
-          "  set key outside right top\n",
+          "  set key at screen 0.99,0.9 right top\n",
           f);
-    for (int j = 0; j < m->n_towers; ++j) {
+    /* x runs to the front corner, y from it: their labels would meet there */
+    axis_3d(f, 'x', b->lo.x, b->hi.x, +1);
+    axis_3d(f, 'y', b->lo.y, b->hi.y, -1);
+    fprintf(f, "  set zrange [0:%.6g]\n  set ztics auto\n", fmax(b->hi.z, 1e-3) * 1.08);
+    int labels = m->n_towers <= 16;
+    for (int j = 0; labels && j < m->n_towers; ++j) {
         cdpr_vec3 top = cdpr_v3_add(m->towers[j].def.base, cdpr_v3(0, 0, m->towers[j].def.height));
         fprintf(f, "  set label %d 'tower%d' at %.6g,%.6g,%.6g offset 0.5,0.8 font ',9'\n", j + 1, j + 1, top.x, top.y,
                 top.z);
     }
     int first = 1;
-    splot_clause(f, &first, dat, c->b->towers, SEGMENTS " lw 6 lc rgb '#606060'", "towers");
-    splot_clause(f, &first, dat, c->b->ground, SEGMENTS " lw 1 dt 3 lc rgb '#A0A0A0'", "footprint");
-    splot_clause(f, &first, dat, c->b->upper, SEGMENTS " lw 1.5 lc rgb '#0072B2'", "upper cables");
-    splot_clause(f, &first, dat, c->b->lower, SEGMENTS " lw 1.5 lc rgb '#D55E00'", "lower cables");
-    splot_clause(f, &first, dat, c->b->other, SEGMENTS " lw 1.5 lc rgb '#009E73'", "other cables");
-    splot_clause(f, &first, dat, c->b->platform, SEGMENTS " lw 2 lc rgb '#000000'", "platform");
-    splot_clause(f, &first, dat, c->b->path, "using 1:2:3 with lines lw 2 lc rgb '#CC79A7'", "trajectory");
+    splot_clause(f, &first, dat, b->towers, SEGMENTS " lw 6 lc rgb '#606060'", "towers");
+    splot_clause(f, &first, dat, b->ground, SEGMENTS " lw 1 dt 3 lc rgb '#A0A0A0'", "footprint");
+    splot_clause(f, &first, dat, b->upper, SEGMENTS " lw 1.5 lc rgb '#0072B2'", "upper cables");
+    splot_clause(f, &first, dat, b->lower, SEGMENTS " lw 1.5 lc rgb '#D55E00'", "lower cables");
+    splot_clause(f, &first, dat, b->other, SEGMENTS " lw 1.5 lc rgb '#009E73'", "other cables");
+    splot_clause(f, &first, dat, b->platform, SEGMENTS " lw 3 lc rgb '#000000'", "platform (enlarged below)");
+    splot_clause(f, &first, dat, b->path, "using 1:2:3 with lines lw 2 lc rgb '#CC79A7'", "trajectory");
     fputc('\n', f);
-    for (int j = 0; j < m->n_towers; ++j) fprintf(f, "  unset label %d\n", j + 1);
+    for (int j = 0; labels && j < m->n_towers; ++j) fprintf(f, "  unset label %d\n", j + 1);
+    /* the inset: the platform at its own scale, with the first stretch of every cable */
+    double R = 1.3 * b->radius;
+    fputs("  unset title\n  unset key\n  unset grid\n  set origin 0.69,0.02\n  set size 0.31,0.5\n"
+          "  set border 0\n  unset xtics\n  unset ytics\n  unset ztics\n  unset xlabel\n  unset ylabel\n  unset zlabel\n",
+          f);
+    fprintf(f, "  set xrange [%.6g:%.6g]\n  set yrange [%.6g:%.6g]\n  set zrange [%.6g:%.6g]\n", b->centre.x - R,
+            b->centre.x + R, b->centre.y - R, b->centre.y + R, b->centre.z - R, b->centre.z + R);
+    fputs("  set label 1 'the platform (outline of its anchors)' at screen 0.845,0.5 center font ',9'\n", f);
+    first = 1;
+    splot_clause(f, &first, dat, b->stub_upper, SEGMENTS " lw 1.5 lc rgb '#0072B2'", NULL);
+    splot_clause(f, &first, dat, b->stub_lower, SEGMENTS " lw 1.5 lc rgb '#D55E00'", NULL);
+    splot_clause(f, &first, dat, b->stub_other, SEGMENTS " lw 1.5 lc rgb '#009E73'", NULL);
+    splot_clause(f, &first, dat, b->platform, SEGMENTS " lw 2.5 lc rgb '#000000'", NULL);
+    splot_clause(f, &first, dat, b->anchors, "using 1:2:3 with points pt 7 ps 0.6 lc rgb '#000000'", NULL);
+    fputs("\n  unset label 1\n  unset multiplot\n", f);
+    plot_script_end(f);
+    return ferror(f) ? -1 : 0;
+}
+
+/* --- figure 2 for n != 4 lower cables: no frustum; the estimator fits the drop by least squares --- */
+
+typedef struct lower_fan {
+    int n;
+    cdpr_vec3 *prox, *dist; /* proximal anchors (sorted around); distal anchors at the target, lowered */
+    double drop, real_drop; /* m, drawn; |ez| at the start of open_loop (NAN if unknown) */
+} lower_fan;
+
+static void free_fan(lower_fan *fan)
+{
+    free(fan->prox);
+    free(fan->dist);
+    memset(fan, 0, sizeof *fan);
+}
+
+static double open_loop_drop(const paper_ctx *ctx)
+{
+    int k = find_run("open_loop");
+    if (k < 0 || !ctx->runs[k].have_csv) return (double)NAN;
+    int col = plot_csv_find(&ctx->runs[k].csv, "ez");
+    return col >= 0 ? fabs(ctx->runs[k].csv.first[col]) : (double)NAN;
+}
+
+static int build_fan(const paper_ctx *ctx, lower_fan *fan, char *why, size_t why_size)
+{
+    const cdpr_model *m = ctx->world.model;
+    memset(fan, 0, sizeof *fan);
+    for (int i = 0; i < m->n_cables; ++i) fan->n += m->cables[i].def.role == CDPR_ROLE_LOWER;
+    if (fan->n < 3) {
+        snprintf(why, why_size, "the estimator needs three or more lower cables; the model has %d", fan->n);
+        return -1;
+    }
+    cdpr_vec3 *l = malloc(sizeof *l * (size_t)m->n_cables);
+    fan->prox = malloc(sizeof *fan->prox * (size_t)fan->n);
+    fan->dist = malloc(sizeof *fan->dist * (size_t)fan->n);
+    if (!l || !fan->prox || !fan->dist) {
+        free(l);
+        free_fan(fan);
+        snprintf(why, why_size, "out of memory");
+        return -1;
+    }
+    cdpr_cable_vectors(m, start_pose(&ctx->world), l, NULL);
+    /* pairs (proximal, distal) sorted around by the proximal anchor's azimuth, distal carried along */
+    cdpr_vec3 c = cdpr_v3(0, 0, 0);
+    int k = 0;
+    for (int i = 0; i < m->n_cables; ++i)
+        if (m->cables[i].def.role == CDPR_ROLE_LOWER) {
+            fan->prox[k] = m->cables[i].proximal;
+            fan->dist[k++] = cdpr_v3_sub(m->cables[i].proximal, l[i]);
+            c = cdpr_v3_add(c, cdpr_v3_scale(m->cables[i].proximal, 1.0 / fan->n));
+        }
+    free(l);
+    double r = 0;
+    for (int i = 1; i < fan->n; ++i)
+        for (int j = i; j > 0 && atan2(fan->prox[j].y - c.y, fan->prox[j].x - c.x) <
+                                     atan2(fan->prox[j - 1].y - c.y, fan->prox[j - 1].x - c.x);
+             --j) {
+            cdpr_vec3 t = fan->prox[j], u = fan->dist[j];
+            fan->prox[j] = fan->prox[j - 1], fan->dist[j] = fan->dist[j - 1];
+            fan->prox[j - 1] = t, fan->dist[j - 1] = u;
+        }
+    for (int i = 0; i < fan->n; ++i) r += hypot(fan->prox[i].x - c.x, fan->prox[i].y - c.y) / fan->n;
+    /* exaggerated so that the drop can be seen, as in the four-cable figure */
+    fan->drop = 0.15 * (r > 0 ? r : 1.0);
+    for (int i = 0; i < fan->n; ++i) fan->dist[i].z -= fan->drop;
+    fan->real_drop = open_loop_drop(ctx);
+    return 0;
+}
+
+static int write_fan_dat(FILE *f, const void *vctx)
+{
+    const lower_fan *fan = vctx;
+    dat_writer w = {f, 0, 0};
+    fputs("# x y z (m); blocks: proximal polygon, distal polygon (lowered), lower cables, h\n", f);
+    dat_polygon(&w, fan->prox, fan->n);
+    dat_end_block(&w);
+    cdpr_vec3 *d = malloc(sizeof *d * (size_t)fan->n);
+    if (!d) return -1;
+    memcpy(d, fan->dist, sizeof *d * (size_t)fan->n);
+    sort_around(d, fan->n);
+    dat_polygon(&w, d, fan->n);
+    free(d);
+    dat_end_block(&w);
+    for (int i = 0; i < fan->n; ++i) dat_segment(&w, fan->prox[i], fan->dist[i]);
+    dat_end_block(&w);
+    cdpr_vec3 top = cdpr_v3(0, 0, 0), bottom = cdpr_v3(0, 0, 0);
+    for (int i = 0; i < fan->n; ++i) {
+        top = cdpr_v3_add(top, cdpr_v3_scale(fan->prox[i], 1.0 / fan->n));
+        bottom = cdpr_v3_add(bottom, cdpr_v3_scale(fan->dist[i], 1.0 / fan->n));
+    }
+    dat_segment(&w, top, cdpr_v3(top.x, top.y, top.z - fan->drop));
+    dat_end_block(&w);
+    return ferror(f) ? -1 : 0;
+}
+
+typedef struct fan_script_ctx {
+    const paper_fig_def *def;
+    const lower_fan *fan;
+    int formats;
+} fan_script_ctx;
+
+static int write_fan_script(FILE *f, const void *vctx)
+{
+    const fan_script_ctx *c = vctx;
+    const lower_fan *fan = c->fan;
+    char real[120];
+    fprintf(f, "# %s (%s): %s\n", c->def->name, c->def->paper, c->def->title);
+    plot_script_begin(f, c->def->name, "cdpr paper", c->formats, PLOT_WIDTH, PLOT_HEIGHT_1 + 60);
+    if (isfinite(fan->real_drop) && fan->real_drop > 0)
+        snprintf(real, sizeof real, "%.0f× the real %.3g mm of run open\\\\_loop", fan->drop / fan->real_drop,
+                 1e3 * fan->real_drop);
+    else
+        snprintf(real, sizeof real, "the real drop: see run open\\\\_loop");
+    fprintf(f,
+            "  set title \"%s — %s\\n{/*0.85 %d lower cables: no frustum (eq. 8–10 are for four); the estimator fits h by "
+            "least squares}\\n{/*0.85 at the target pose; drop drawn %.2f m, %s}\" font ',12'\n",
+            c->def->paper, c->def->title, fan->n, fan->drop, real);
+    fputs("  set datafile separator whitespace\n"
+          "  set view 56, 22, 1.1\n"
+          "  set view equal xy\n"
+          "  unset xtics\n  unset ytics\n  unset ztics\n  unset border\n"
+          "  set key outside right top samplen 2\n",
+          f);
+    double ztop = fan->prox[0].z, zbot = fan->dist[0].z;
+    for (int i = 0; i < fan->n; ++i) ztop = fmax(ztop, fan->prox[i].z), zbot = fmin(zbot, fan->dist[i].z);
+    fprintf(f, "  set zrange [%.6g:%.6g]\n", zbot - 0.2 * fan->drop, ztop + 0.2 * fan->drop);
+    for (int i = 0; fan->n <= 12 && i < fan->n; ++i)
+        fprintf(f, "  set label %d \"l^*_{%d}\" at %.6g,%.6g,%.6g center offset 0,0.8 font ',10' textcolor rgb '#0072B2'\n",
+                10 + i, i + 1, 0.5 * (fan->prox[i].x + fan->dist[i].x), 0.5 * (fan->prox[i].y + fan->dist[i].y),
+                0.5 * (fan->prox[i].z + fan->dist[i].z));
+    fprintf(f, "  splot '%s.dat' index 0 " SEGMENTS " lw 2 lc rgb '#606060' title 'proximal anchors (towers)', \\\n"
+               "        '' index 1 " SEGMENTS " lw 2 lc rgb '#D55E00' title 'distal anchors (platform), lowered', \\\n"
+               "        '' index 2 " SEGMENTS " lw 1.5 lc rgb '#0072B2' title 'lower cables l^*_i', \\\n"
+               "        '' index 3 " SEGMENTS " lw 2.5 lc rgb '#000000' title 'drop h'\n",
+            c->def->name);
+    fputs("  unset label\n", f);
     plot_script_end(f);
     return ferror(f) ? -1 : 0;
 }
@@ -518,9 +755,9 @@ static int build_frustum(const paper_ctx *ctx, frustum *fr, char *why, size_t wh
         return -1;
     }
     cdpr_pose pose = start_pose(&ctx->world);
-    cdpr_vec3 l[64];
-    if (m->n_cables > 64) {
-        snprintf(why, why_size, "more than 64 cables");
+    cdpr_vec3 *l = malloc(sizeof *l * (size_t)m->n_cables);
+    if (!l) {
+        snprintf(why, why_size, "out of memory");
         return -1;
     }
     cdpr_cable_vectors(m, pose, l, NULL);
@@ -529,6 +766,7 @@ static int build_frustum(const paper_ctx *ctx, frustum *fr, char *why, size_t wh
         fr->prox[k] = m->cables[i].proximal;
         fr->dist[k] = cdpr_v3_sub(m->cables[i].proximal, l[i]);
     }
+    free(l);
     fr->d = cdpr_v3_norm(cdpr_v3_sub(fr->prox[0], fr->prox[3]));
     fr->a = cdpr_v3_norm(cdpr_v3_sub(fr->dist[0], fr->dist[3]));
     fr->c = cdpr_v3_norm(cdpr_v3_sub(fr->prox[0], fr->prox[1]));
@@ -541,12 +779,7 @@ static int build_frustum(const paper_ctx *ctx, frustum *fr, char *why, size_t wh
     }
     unsigned flags = 0;
     fr->h = cdpr_frustum_height(fr->l, fr->d, fr->a, fr->c, fr->b, 1e-3, &fr->h1, &fr->h2, &flags);
-    fr->real_drop = (double)NAN;
-    int k = find_run("open_loop");
-    if (k >= 0 && ctx->runs[k].have_csv) {
-        int col = plot_csv_find(&ctx->runs[k].csv, "ez");
-        if (col >= 0) fr->real_drop = fabs(ctx->runs[k].csv.first[col]);
-    }
+    fr->real_drop = open_loop_drop(ctx);
     return 0;
 }
 
@@ -683,36 +916,38 @@ static void run_legend(const paper_ctx *ctx, int k, char *buf, size_t n)
         snprintf(buf, n, "%s", paper_runs[k].label);
 }
 
-/* name with gnuplot's enhanced-text characters escaped (open_loop would show a subscript l). */
-static const char *enhanced_literal(const char *name, char *buf, size_t n)
-{
-    size_t k = 0;
-    for (; *name && k + 2 < n; ++name) {
-        if (strchr("_^{}@&~", *name)) buf[k++] = '\\';
-        buf[k++] = *name;
-    }
-    buf[k] = 0;
-    return buf;
-}
+static double stat_of(const run_state *r, const char *name, int max);
 
-/* Figures with a panel per component and a curve per run (4-7). */
+/* Figures with a panel per component and a curve per run: two smooth runs overplotted (4-5), or
+ * three noisy runs side by side, a column each, with one y range per component and each panel's
+ * RMS value (6-7): overplotted, the last run would hide the others. */
 static void build_components(const paper_ctx *ctx, plot_figure *fig, const int *idx, int n, int first)
 {
-    fig->key_first_only = 1;
+    int grid = n > 2;
+    if (grid) fig->width = 1100;
     for (int c = 0; c < 3; ++c) {
         const plot_component *pc = plot_error_component(first + c);
         char ylabel[64];
         snprintf(ylabel, sizeof ylabel, "%s (%s)", pc->label, pc->unit);
-        plot_panel *p = plot_add_panel(fig, "", ylabel);
+        plot_panel *p = grid ? NULL : plot_add_panel(fig, "", ylabel);
+        if (p) p->key = c == 0;
         for (int i = 0; i < n; ++i) {
             const run_state *r = &ctx->runs[idx[i]];
             char legend[128];
             run_legend(ctx, idx[i], legend, sizeof legend);
-            if (plot_csv_find(&r->csv, pc->column) < 0) continue;
-            plot_curve *cv = plot_add_curve(p, r->data, "t", pc->column, pc->scale, legend, paper_runs[idx[i]].color,
-                                            plot_every(&r->csv));
+            if (grid) {
+                p = plot_add_panel_at(fig, c, (double)i / n, (double)(i + 1) / n, c == 0 ? legend : "", i == 0 ? ylabel : "");
+                if (!p) continue;
+                p->key = 0;
+                double rms = pc->scale * stat_of(r, pc->column, 0);
+                if (isfinite(rms)) snprintf(p->note, sizeof p->note, "RMS %.3g %s", rms, pc->unit);
+            }
+            plot_curve *cv =
+                plot_add_curve(fig, p, &r->csv, r->data, "t", pc->column, pc->scale, legend, paper_runs[idx[i]].color);
             if (cv) cv->literal = 1;
+            if (cv && grid) cv->width = 1.0;
         }
+        if (grid) plot_share_y(fig, c);
     }
 }
 
@@ -725,75 +960,67 @@ static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def
     plot_figure_init(fig, def->name, title);
     const run_state *r0 = &ctx->runs[idx[0]];
     const char *d0 = r0->data;
-    char sub[160], esc[96];
+    char sub[160];
+    int split = 1;
     switch (def->kind) {
     case FK_ESTIMATE: {
         int drawn = 0;
         for (int i = 0; i < n; ++i) {
             const run_state *r = &ctx->runs[idx[i]];
             if (!plot_csv_has(&r->csv, "ez_est")) continue;
-            snprintf(sub, sizeof sub, "run %s", enhanced_literal(paper_runs[idx[i]].name, esc, sizeof esc));
-            plot_add_estimate_curves(plot_add_panel(fig, sub, "vertical error (mm)"), &r->csv, r->data);
+            snprintf(sub, sizeof sub, "run %s", paper_runs[idx[i]].name);
+            plot_add_estimate_curves(fig, plot_add_panel(fig, sub, "vertical error (mm)"), &r->csv, r->data);
             ++drawn;
         }
         if (!drawn) return "its runs have no estimate (column ez_est missing or all zero)";
         break;
     }
-    case FK_POSITION: build_components(ctx, fig, idx, n, 0); break;
-    case FK_ORIENTATION: build_components(ctx, fig, idx, n, 3); break;
+    case FK_POSITION: build_components(ctx, fig, idx, n, 0); split = n <= 2; break;
+    case FK_ORIENTATION: build_components(ctx, fig, idx, n, 3); split = n <= 2; break;
     case FK_ERRORS:
-        plot_add_error_curves(plot_add_panel(fig, "position errors", "error (mm)"), &r0->csv, d0, 0);
-        plot_add_error_curves(plot_add_panel(fig, "orientation errors", "error (°)"), &r0->csv, d0, 3);
+        plot_add_error_curves(fig, plot_add_panel(fig, "position errors", "error (mm)"), &r0->csv, d0, 0, 3);
+        plot_add_error_curves(fig, plot_add_panel(fig, "roll and pitch errors", "error (°)"), &r0->csv, d0, 3, 2);
+        plot_add_error_curves(fig, plot_add_panel(fig, "yaw error (about the vertical axis)", "error (°)"), &r0->csv, d0, 5,
+                              1);
         break;
     case FK_YAW:
-        if (!plot_csv_has(&r0->csv, "damper_angle") && !plot_csv_has(&r0->csv, "damper_torque"))
+        if (!plot_has_damper(&r0->csv))
             return "the run has no damper data (columns damper_angle, damper_torque missing or all zero)";
-        plot_add_yaw_angle_curves(plot_add_panel(fig, "angles of rotation about the vertical axis", "angle (°)"), &r0->csv, d0);
-        plot_add_yaw_moment_curves(plot_add_panel(fig, "moments about the vertical axis", "moment (N·m)"), &r0->csv, d0);
+        plot_add_yaw_angle_curves(fig, plot_add_panel(fig, "angles of rotation about the vertical axis", "angle (°)"), &r0->csv,
+                                  d0);
+        plot_add_yaw_moment_curves(fig, plot_add_panel(fig, "moments about the vertical axis", "moment (N·m)"), &r0->csv, d0);
+        /* 5 s around the platform's largest swing: the damper's phase against the platform's */
+        if (fig->n_panels > 0 && fig->panels[0].n_curves > 0)
+            plot_add_detail(fig, &fig->panels[0].curves[fig->panels[0].n_curves - 1], 5.0);
+        split = 0;
         break;
     case FK_LOADS: {
         plot_cables cables;
         char dir[4096];
         run_dir(ctx, idx[0], dir, sizeof dir);
-        plot_read_cables(dir, &r0->csv, &cables);
-        plot_add_tension_curves(plot_add_panel(fig, "cable tensions (upper solid, lower dashed)", "tension (N)"), &r0->csv, d0,
-                                &cables);
-        plot_add_deflection_curves(plot_add_panel(fig, "tower deflections (free end)", "deflection (mm)"), &r0->csv, d0);
+        if (plot_read_cables(dir, &r0->csv, &cables) != 0) return "out of memory";
+        int single = cables.n <= PLOT_MAX_SINGLE && cables.n_towers <= PLOT_MAX_SINGLE_TOWERS;
+        plot_add_tension_curves(fig,
+                                plot_add_panel(fig,
+                                               single ? "cable tensions (colour: tower; upper cables solid, lower dashed)"
+                                                      : "cable tensions: the range of each role and its two extreme cables",
+                                               "tension (N)"),
+                                &r0->csv, d0, &cables);
+        plot_cables_free(&cables);
+        plot_add_deflection_curves(fig, plot_add_panel(fig, "tower deflections (free end)", "deflection (mm)"), &r0->csv, d0);
         break;
     }
     default: return "not a time-series figure";
     }
     if (plot_drop_empty_panels(fig) == 0) return "none of its columns are in the run's time series";
-    if (n == 1 && (def->kind == FK_ERRORS || def->kind == FK_LOADS))
-        snprintf(fig->title, sizeof fig->title, "%s — %s (run %s)", def->paper, def->title,
-                 enhanced_literal(paper_runs[idx[0]].name, esc, sizeof esc));
-    plot_note_thinning(fig, &r0->csv);
+    if (fig->overflow) return NULL; /* reported as a failure by the caller */
+    if (n == 1 && (def->kind == FK_ERRORS || def->kind == FK_LOADS || def->kind == FK_YAW))
+        snprintf(fig->title, sizeof fig->title, "%s — %s (run %s)", def->paper, def->title, paper_runs[idx[0]].name);
+    if (split) plot_split_transient(fig);
     return NULL;
 }
 
 /* ==== Drawing ==== */
-
-static void draw_script(paper_ctx *ctx, int f)
-{
-    fig_state *fs = &ctx->figs[f];
-    if (ctx->gnuplot_missing) {
-        fs->status = FIG_SCRIPT_ONLY;
-        snprintf(fs->note, sizeof fs->note, "script written; gnuplot is not installed");
-        return;
-    }
-    char msg[400];
-    plot_run_status st = plot_run_gnuplot(ctx->dir, paper_figs[f].name, ctx->formats, msg, sizeof msg);
-    if (st == PLOT_RUN_OK) {
-        fs->status = FIG_DRAWN;
-    } else if (st == PLOT_RUN_NO_GNUPLOT) {
-        ctx->gnuplot_missing = 1;
-        fs->status = FIG_SCRIPT_ONLY;
-        snprintf(fs->note, sizeof fs->note, "script written; gnuplot is not installed");
-    } else {
-        fs->status = FIG_FAILED;
-        snprintf(fs->note, sizeof fs->note, "%.295s", msg);
-    }
-}
 
 static void write_failed(fig_state *fs, const char *name)
 {
@@ -801,7 +1028,8 @@ static void write_failed(fig_state *fs, const char *name)
     snprintf(fs->note, sizeof fs->note, "cannot write %s", name);
 }
 
-static void draw_model_figure(paper_ctx *ctx, int f)
+/* Writes the .dat and .gp of figure 1 or 2; returns 0 when the script is ready to draw. */
+static int write_model_figure(paper_ctx *ctx, int f)
 {
     const paper_fig_def *def = &paper_figs[f];
     fig_state *fs = &ctx->figs[f];
@@ -814,35 +1042,56 @@ static void draw_model_figure(paper_ctx *ctx, int f)
         robot_script_ctx sc = {def, &ctx->world, &b, ctx->formats};
         if (cli_write_file_atomic(ctx->dir, dat, write_robot_dat, &rc) != 0) {
             write_failed(fs, dat);
-            return;
+            return -1;
         }
         if (cli_write_file_atomic(ctx->dir, gp, write_robot_script, &sc) != 0) {
             write_failed(fs, gp);
-            return;
+            return -1;
         }
-    } else {
-        frustum fr;
-        char why[200];
-        if (build_frustum(ctx, &fr, why, sizeof why) != 0) {
+        return 0;
+    }
+    frustum fr;
+    char why[200];
+    int n_lower = 0;
+    for (int i = 0; i < ctx->world.model->n_cables; ++i) n_lower += ctx->world.model->cables[i].def.role == CDPR_ROLE_LOWER;
+    if (n_lower != 4) {
+        lower_fan fan;
+        if (build_fan(ctx, &fan, why, sizeof why) != 0) {
             fs->status = FIG_SKIPPED;
             snprintf(fs->note, sizeof fs->note, "%s", why);
-            return;
+            return -1;
         }
-        frustum_script_ctx sc = {def, &fr, ctx->formats};
-        if (cli_write_file_atomic(ctx->dir, dat, write_frustum_dat, &fr) != 0) {
-            write_failed(fs, dat);
-            return;
-        }
-        if (cli_write_file_atomic(ctx->dir, gp, write_frustum_script, &sc) != 0) {
-            write_failed(fs, gp);
-            return;
-        }
-        snprintf(fs->note, sizeof fs->note, "drop drawn %.2f m; eq. 10 on the drawn lengths gives h = %.4f m", fr.drop, fr.h);
+        fan_script_ctx fc = {def, &fan, ctx->formats};
+        int rc = -1;
+        if (cli_write_file_atomic(ctx->dir, dat, write_fan_dat, &fan) != 0) write_failed(fs, dat);
+        else if (cli_write_file_atomic(ctx->dir, gp, write_fan_script, &fc) != 0) write_failed(fs, gp);
+        else rc = 0;
+        if (rc == 0)
+            snprintf(fs->note, sizeof fs->note, "%d lower cables (no frustum: least squares); drop drawn %.2f m", fan.n,
+                     fan.drop);
+        free_fan(&fan);
+        return rc;
     }
-    draw_script(ctx, f);
+    if (build_frustum(ctx, &fr, why, sizeof why) != 0) {
+        fs->status = FIG_SKIPPED;
+        snprintf(fs->note, sizeof fs->note, "%s", why);
+        return -1;
+    }
+    frustum_script_ctx sc = {def, &fr, ctx->formats};
+    if (cli_write_file_atomic(ctx->dir, dat, write_frustum_dat, &fr) != 0) {
+        write_failed(fs, dat);
+        return -1;
+    }
+    if (cli_write_file_atomic(ctx->dir, gp, write_frustum_script, &sc) != 0) {
+        write_failed(fs, gp);
+        return -1;
+    }
+    snprintf(fs->note, sizeof fs->note, "drop drawn %.2f m; eq. 10 on the drawn lengths gives h = %.4f m", fr.drop, fr.h);
+    return 0;
 }
 
-static void draw_series_figure(paper_ctx *ctx, int f)
+/* Writes the .gp of a time-series figure; returns 0 when it is ready to draw. */
+static int write_series_figure(paper_ctx *ctx, int f)
 {
     const paper_fig_def *def = &paper_figs[f];
     fig_state *fs = &ctx->figs[f];
@@ -852,33 +1101,72 @@ static void draw_series_figure(paper_ctx *ctx, int f)
     if (n == 0) {
         fs->status = FIG_SKIPPED;
         snprintf(fs->note, sizeof fs->note, "no data: run %s not made (see the runs table)", missing);
-        return;
+        return -1;
     }
     plot_figure *fig = malloc(sizeof *fig);
     if (!fig) {
         write_failed(fs, "the figure (out of memory)");
-        return;
+        return -1;
     }
+    int rc = -1;
     const char *why = build_series_figure(ctx, def, fig, idx, n);
     if (why) {
         fs->status = FIG_SKIPPED;
         snprintf(fs->note, sizeof fs->note, "%s", why);
+    } else if (fig->overflow) {
+        fs->status = FIG_FAILED;
+        snprintf(fs->note, sizeof fs->note, "more panels or curves than a figure holds");
     } else if (plot_write_figure_script(ctx->dir, fig, ctx->formats, "cdpr paper") != 0) {
         write_failed(fs, "the script");
     } else {
-        draw_script(ctx, f);
-        if (missing[0] && fs->status == FIG_DRAWN) snprintf(fs->note, sizeof fs->note, "drawn without %s (not made)", missing);
+        rc = 0;
+        if (missing[0]) snprintf(fs->note, sizeof fs->note, "drawn without %s (not made)", missing);
     }
+    plot_figure_free(fig);
     free(fig);
+    return rc;
 }
 
+/* Writes every figure's script, then draws them, two gnuplot processes at a time. A figure that
+ * cannot be drawn does not stop the others. */
 static void draw_figures(paper_ctx *ctx)
 {
     double t = cli_now();
-    for (int f = 0; f < N_FIGS && !cli_stop_signal; ++f) {
-        if (paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM) draw_model_figure(ctx, f);
-        else draw_series_figure(ctx, f);
+    plot_batch *batch = malloc(sizeof *batch);
+    int which[PLOT_BATCH_MAX];
+    if (!batch) {
+        for (int f = 0; f < N_FIGS; ++f) write_failed(&ctx->figs[f], "the figure (out of memory)");
+        return;
     }
+    batch->n = 0;
+    for (int f = 0; f < N_FIGS && !cli_stop_signal; ++f) {
+        int ready = paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM ? write_model_figure(ctx, f) == 0
+                                                                                      : write_series_figure(ctx, f) == 0;
+        if (!ready) continue;
+        if (ctx->gnuplot_missing) {
+            ctx->figs[f].status = FIG_SCRIPT_ONLY;
+            snprintf(ctx->figs[f].note, sizeof ctx->figs[f].note, "script written; gnuplot is not installed");
+            continue;
+        }
+        which[batch->n] = f;
+        plot_batch_add(batch, ctx->dir, paper_figs[f].name, ctx->formats);
+    }
+    if (!cli_stop_signal) plot_batch_run(batch, 2);
+    for (int j = 0; j < batch->n; ++j) {
+        fig_state *fs = &ctx->figs[which[j]];
+        if (cli_stop_signal) break;
+        if (batch->job[j].status == PLOT_RUN_OK) {
+            fs->status = FIG_DRAWN;
+        } else if (batch->job[j].status == PLOT_RUN_NO_GNUPLOT) {
+            ctx->gnuplot_missing = 1;
+            fs->status = FIG_SCRIPT_ONLY;
+            snprintf(fs->note, sizeof fs->note, "script written; gnuplot is not installed");
+        } else {
+            fs->status = FIG_FAILED;
+            snprintf(fs->note, sizeof fs->note, "%.295s", batch->job[j].msg);
+        }
+    }
+    free(batch);
     if (cli_stop_signal) ctx->stop_sig = (int)cli_stop_signal;
     ctx->t_figs = cli_now() - t;
 }
@@ -984,7 +1272,8 @@ static void md_runs(FILE *f, const paper_ctx *ctx)
         if (r->ran) {
             md_num(f, r->res.stats.t);
             md_num(f, r->res.wall_time);
-            md_num(f, r->plot_time);
+            if (ctx->no_run_plots) fputs(" – |", f);
+            else md_num(f, r->plot_time);
         } else {
             fputs(" – | – | – |", f);
         }
@@ -1037,7 +1326,8 @@ static int write_results(FILE *f, const void *vctx)
 
 static void usage(FILE *f)
 {
-    fputs("usage: cdpr paper [SCENARIO.yaml] [-o DIR] [--only RUN ...] [--set KEY=VALUE ...] [--force] [--quiet]\n"
+    fputs("usage: cdpr paper [SCENARIO.yaml] [-o DIR] [--only RUN ...] [--set KEY=VALUE ...] [--no-run-plots] [--force]\n"
+          "                  [--quiet]\n"
           "\n"
           "Reproduces the paper's figures 1-11: runs the scenarios behind them on the paper scenario\n"
           "(embedded; or SCENARIO.yaml), each into DIR/runs/RUN/, draws DIR/fig01.png ... fig11.png (and .svg,\n"
@@ -1047,6 +1337,8 @@ static void usage(FILE *f)
           "  --only RUN        make only this run (repeatable, or comma-separated); figures 1-2 are always drawn\n"
           "  --set KEY=VALUE   override applied to every run, after the run's own, e.g. --set simulation.duration=20\n"
           "  --force           write into a non-empty directory that holds no previous cdpr output\n"
+          "  --no-run-plots    skip each run's own plots (DIR/runs/RUN/plots; `cdpr plot DIR/runs/RUN` draws them\n"
+          "                    later): the paper's figures and results.md only, in about half the time\n"
           "  --quiet           no progress\n"
           "runs:",
           f);
@@ -1085,6 +1377,7 @@ static int parse_args(paper_ctx *ctx, int argc, char **argv, int *only)
         }
         else if (!strcmp(a, "--force")) ctx->force = 1;
         else if (!strcmp(a, "--quiet")) ctx->quiet = 1;
+        else if (!strcmp(a, "--no-run-plots")) ctx->no_run_plots = 1;
         else if (a[0] == '-') { fprintf(stderr, "cdpr paper: unknown or incomplete option '%s'\n", a); usage(stderr); return -1; }
         else if (!ctx->scenario) ctx->scenario = a;
         else { fprintf(stderr, "cdpr paper: more than one scenario file given ('%s')\n", a); return -1; }
@@ -1126,7 +1419,23 @@ static int finish(paper_ctx *ctx)
         int needed = paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM;
         for (int i = 0; i < 3 && paper_figs[f].runs[i] && !needed; ++i)
             needed = ctx->runs[find_run(paper_figs[f].runs[i])].status != RUN_NOT_SELECTED;
-        if (needed && ctx->figs[f].status != FIG_DRAWN) ok = 0;
+        if (needed && ctx->figs[f].status != FIG_DRAWN) {
+            ok = 0;
+            if (ctx->figs[f].status == FIG_FAILED || ctx->figs[f].status == FIG_SKIPPED)
+                fprintf(stderr, "cdpr paper: %s %s: %s\n", paper_figs[f].name,
+                        ctx->figs[f].status == FIG_FAILED ? "failed" : "not drawn", ctx->figs[f].note);
+        }
+    }
+    int n_failed = 0, n_plot_failed = 0;
+    for (int f = 0; f < N_FIGS; ++f) n_failed += ctx->figs[f].status == FIG_FAILED;
+    for (int k = 0; k < N_RUNS; ++k) n_plot_failed += ctx->runs[k].plot_failures;
+    if (n_failed || n_plot_failed) {
+        ok = 0;
+        fprintf(stderr, "cdpr paper: %d figure(s) failed", n_failed);
+        for (int f = 0, i = 0; f < N_FIGS; ++f)
+            if (ctx->figs[f].status == FIG_FAILED) fprintf(stderr, "%s%s", i++ ? ", " : ": ", paper_figs[f].name);
+        if (n_plot_failed) fprintf(stderr, "; %d per-run plot(s) failed (named above)", n_plot_failed);
+        fputs("; the others were drawn (results.md lists each)\n", stderr);
     }
     return ok ? CLI_OK : CLI_FAILED;
 }

@@ -17,7 +17,9 @@ static void usage(FILE *f)
           "\n"
           "  --format F   png (default), svg or both\n"
           "  --quiet      print nothing but errors\n"
-          "Exit status: 0 done, 1 gnuplot missing or failed, 2 bad input.\n",
+          "Any number of cables and towers: beyond 12 cables (8 towers) a figure draws the range of each role\n"
+          "and the two extreme cables. A figure that fails does not stop the others; each failure is named.\n"
+          "Exit status: 0 done, 1 gnuplot missing or a figure failed (named on stderr), 2 bad input.\n",
           f);
 }
 
@@ -33,12 +35,15 @@ static int parse_format(const char *s)
 static void print_made(const char *dir, const plot_run_report *rep, int formats)
 {
     printf("figures in %s/plots:", dir);
-    for (int k = 0; k < rep->made && k < 8; ++k) {
+    for (int k = 0; k < rep->made && k < PLOT_STD_MAX; ++k) {
         printf(" %s%s%s", rep->made_names[k], formats & PLOT_PNG ? ".png" : "",
                formats == (PLOT_PNG | PLOT_SVG) ? "/.svg" : formats == PLOT_SVG ? ".svg" : "");
     }
     printf("\n");
-    for (int k = 0; k < rep->skipped && k < 8; ++k) printf("  not drawn: %s\n", rep->skip_notes[k]);
+    for (int k = 0; k < rep->skipped && k < PLOT_STD_MAX; ++k) printf("  not drawn: %s\n", rep->skip_notes[k]);
+    if (rep->every > 1)
+        printf("curves drawn from 1 row in %ld of the %ld rows (the 'every %ld' of each script)\n", rep->every, rep->rows,
+               rep->every);
     printf("scripts: %s/plots/*.gp (edit and re-run with gnuplot)\n", dir);
 }
 
@@ -63,19 +68,28 @@ int cmd_plot(int argc, char **argv)
     }
     if (!dir) { fprintf(stderr, "cdpr plot: which run? give its output directory\n"); usage(stderr); return CLI_BAD_INPUT; }
     plot_run_report rep;
-    if (plot_run_figures(dir, formats, &rep) != 0) {
-        if (rep.status == PLOT_RUN_NO_GNUPLOT) {
-            char where[4200];
-            snprintf(where, sizeof where, "%s/plots", dir);
-            plot_report_no_gnuplot("cdpr plot", where);
-            return CLI_FAILED;
-        }
+    int rc = plot_run_figures(dir, formats, &rep);
+    if (rc != 0 && rep.status == PLOT_RUN_NO_GNUPLOT) {
+        char where[4200];
+        snprintf(where, sizeof where, "%s/plots", dir);
+        plot_report_no_gnuplot("cdpr plot", where);
+        return CLI_FAILED;
+    }
+    if (rc != 0 && (rep.bad_input || rep.failed == 0)) {
         fprintf(stderr, "cdpr plot: %s\n", rep.message);
         return rep.bad_input ? CLI_BAD_INPUT : CLI_FAILED;
     }
     if (rep.partial)
         fprintf(stderr, "cdpr plot: %s holds the partial time series of a failed run (timeseries.csv.partial; why: "
                         "error.txt): drawn as far as it goes\n", dir);
-    if (!quiet) print_made(dir, &rep, formats);
+    if (!quiet && rep.made > 0) print_made(dir, &rep, formats);
+    if (rep.failed) {
+        for (int k = 0; k < rep.failed && k < PLOT_STD_MAX; ++k) fprintf(stderr, "cdpr plot: failed: %s\n", rep.fail_notes[k]);
+        fprintf(stderr, "cdpr plot: %d of %d figures failed (", rep.failed, rep.failed + rep.made);
+        for (int k = 0; k < rep.failed && k < PLOT_STD_MAX; ++k)
+            fprintf(stderr, "%s%.*s", k ? ", " : "", (int)strcspn(rep.fail_notes[k], ":"), rep.fail_notes[k]);
+        fprintf(stderr, rep.made ? "); the others were drawn\n" : "); none was drawn\n");
+        return CLI_FAILED;
+    }
     return CLI_OK;
 }

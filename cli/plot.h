@@ -4,6 +4,13 @@
  * the run's CSV by column name, or a small .dat file for geometry), runs `gnuplot NAME.gp` without a
  * shell, checks its exit status and that the images exist. The script locates its own directory, so
  * a user can edit it and re-run it from anywhere: `gnuplot DIR/plots/position_errors.gp`.
+ *
+ * A figure is a set of panels on rows that share the time axis; a row may hold several panels side
+ * by side (a short transient beside the settled part, or one run per column). Figures work for any
+ * number of cables and towers: up to PLOT_MAX_SINGLE cables (or towers) are drawn one curve each;
+ * more are drawn as the band between the lowest and the highest value at each time, with the two
+ * extreme ones as curves of their own. gnuplot reads at most 13 value columns at once, so the data
+ * are read into as many datablocks as needed.
  */
 #ifndef CDPR_CLI_PLOT_H
 #define CDPR_CLI_PLOT_H
@@ -14,19 +21,26 @@
 /* Image formats (bit mask). */
 enum { PLOT_PNG = 1, PLOT_SVG = 2 };
 
-/* Image size: the width of every figure, and the height by number of stacked panels. */
-enum { PLOT_WIDTH = 900, PLOT_HEIGHT_1 = 540, PLOT_HEIGHT_2 = 640, PLOT_HEIGHT_3 = 760 };
+/* Image size: the default width, and the height of the single-row figures of fig01-fig02. */
+enum { PLOT_WIDTH = 900, PLOT_HEIGHT_1 = 540 };
 
 /* Curves are drawn from about this many rows at most (every n-th row of a longer run). */
 enum { PLOT_TARGET_POINTS = 3000 };
 
-/* What a scan of a time-series CSV found: the header, the row count, the first row, and which
- * columns are not zero everywhere. */
+/* Most cables (or towers) of a panel drawn one curve each; more are drawn as a band. */
+enum { PLOT_MAX_SINGLE = 12, PLOT_MAX_SINGLE_TOWERS = 8 };
+
+/* A time-series CSV read into memory: the header, the row count, every column's first value and
+ * range over all rows, and the rows a figure draws (1 in `every`). */
 typedef struct plot_csv {
     int n_cols;
     char **names;           /* n_cols column names (owned) */
-    long rows;              /* data rows */
+    long rows;              /* data rows in the file */
+    long every;             /* 1 row in `every` is kept and drawn: rows 0, every, 2 every, ... */
+    long n_kept;
+    double *kept;           /* n_kept x n_cols, row by row */
     double *first;          /* values of the first data row (NAN if none) */
+    double *min, *max;      /* range of each column over all rows (NAN when no finite value) */
     unsigned char *nonzero; /* 1 when the column holds a value other than 0 somewhere */
     double t_first, t_last; /* s, first and last value of the first column */
 } plot_csv;
@@ -42,50 +56,85 @@ void plot_csv_free(plot_csv *csv);
 /* Plot every n-th row so that at most PLOT_TARGET_POINTS rows are drawn. */
 long plot_every(const plot_csv *csv);
 
-/* One curve: column y (times scale) against column x of a CSV read by column name. */
+/* A curve is a line (column y, or y minus another column, times scale) or a band between the
+ * lowest and highest of several columns at each time (filled). */
+typedef enum plot_curve_kind { PLOT_LINE = 0, PLOT_BAND = 1 } plot_curve_kind;
+
 typedef struct plot_curve {
-    char data[512];   /* data file, relative to the script's directory */
-    char x[48], y[48]; /* column names */
-    char minus[48];   /* when set, the curve is column y minus this column */
-    double scale;     /* multiplies y (unit conversion, e.g. 1000 for m -> mm) */
-    char title[128];  /* legend entry (gnuplot enhanced text: e_x gives a subscript) */
-    int literal;      /* 1: print the title as it is (names from files may hold _ or ^) */
-    char color[8];    /* "#rrggbb" */
-    double width;     /* line width */
-    int dash;         /* gnuplot dash type, 1 = solid */
-    long every;       /* draw every n-th row */
+    plot_curve_kind kind;
+    const plot_csv *src; /* the data read into memory (not owned): ranges and transients */
+    char data[512];      /* data file, relative to the script's directory */
+    char x[48], y[48];   /* column names (line) */
+    char minus[48];      /* when set, the line is column y minus this column */
+    int ix, iy, iminus;  /* their indices in src (-1 if none) */
+    int group, n_group;  /* band: its columns are fig->pool[group .. group + n_group) */
+    double scale;        /* multiplies y (unit conversion, e.g. 1000 for m -> mm) */
+    char title[128];     /* legend entry (gnuplot enhanced text: e_x gives a subscript); "" = none */
+    int literal;         /* 1: print the title as it is (names from files may hold _ or ^) */
+    char color[8];       /* "#rrggbb" */
+    double width;        /* line width */
+    int dash;            /* gnuplot dash type, 1 = solid */
+    long every;          /* draw every n-th row */
+    long row0, row1;     /* only the data rows row0..row1 (0-based) when row1 >= 0 (a detail) */
 } plot_curve;
 
-enum { PLOT_MAX_CURVES = 24, PLOT_MAX_PANELS = 4 };
+enum { PLOT_MAX_CURVES = 24, PLOT_MAX_PANELS = 12 };
 
-/* One panel of a figure: a y axis with its curves, against time. */
+/* One panel: a y axis with its curves, against time, at a place of the figure's grid. */
 typedef struct plot_panel {
     char title[160];
     char ylabel[64];
+    int row;                  /* 0 = the top row */
+    double u0, u1;            /* its horizontal extent in the row, as fractions of the plot area */
+    double x_lo, x_hi;        /* s, the time shown; NAN = the data's */
+    double y_lo, y_hi;        /* NAN = automatic */
+    int key;                  /* 1: its legend is drawn at the right of its row */
+    char note[160];           /* small text in the panel's top-left corner (e.g. an RMS value) */
     int n_curves;
     plot_curve curves[PLOT_MAX_CURVES];
 } plot_panel;
 
-/* A figure: panels stacked vertically, sharing the time axis. */
+/* A figure: rows of panels sharing the time axis. */
 typedef struct plot_figure {
     char name[32];   /* file stem: NAME.gp, NAME.png, NAME.svg */
     char title[200]; /* over the panels */
     char xlabel[48];
-    char note[240];  /* small text at the bottom (what was left out, how the data were thinned) */
-    int key_first_only; /* 1: the panels share their legend; show it beside the first only */
+    int width;       /* px; 0 = PLOT_WIDTH */
+    int row_height;  /* px per row; 0 = by the number of rows */
     int n_panels;
     plot_panel panels[PLOT_MAX_PANELS];
+    int *pool;       /* column indices of the bands (owned) */
+    int pool_n, pool_cap;
+    int overflow;    /* 1: a panel or curve did not fit (the figure is incomplete) */
 } plot_figure;
 
-/* Starts an empty figure. */
+/* Starts an empty figure (plot_figure_free releases what it allocates). */
 void plot_figure_init(plot_figure *fig, const char *name, const char *title);
-/* Adds a panel and returns it (NULL when full). */
+void plot_figure_free(plot_figure *fig);
+/* Adds a panel on a new row below the others, full width, with a legend; NULL when full. */
 plot_panel *plot_add_panel(plot_figure *fig, const char *title, const char *ylabel);
-/* Adds a curve to a panel; returns it (NULL when full). */
-plot_curve *plot_add_curve(plot_panel *p, const char *data, const char *x, const char *y, double scale,
-                           const char *title, const char *color, long every);
-/* Removes the panels without curves; returns the number left. */
+/* Adds a panel at a row and horizontal extent; NULL when full. */
+plot_panel *plot_add_panel_at(plot_figure *fig, int row, double u0, double u1, const char *title, const char *ylabel);
+/* Adds a line of column y (times scale) against column x of csv, read from data; NULL when full
+ * or when a column is missing. */
+plot_curve *plot_add_curve(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data, const char *x,
+                           const char *y, double scale, const char *title, const char *color);
+/* Adds the band between the lowest and the highest of columns cols[0..n) of csv. */
+plot_curve *plot_add_band(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data, const int *cols,
+                          int n, double scale, const char *title, const char *color);
+/* Removes the panels without curves and renumbers the rows; returns the number of panels left. */
 int plot_drop_empty_panels(plot_figure *fig);
+/* Sets the y range of every panel of a row to the range of all their curves (with a margin). */
+void plot_share_y(plot_figure *fig, int row);
+/* When a curve starts with a transient far larger than what follows (the first seconds of a
+ * compensation, say), splits every row into a narrow panel of the transient and a wide one of the
+ * settled part at its own scale; returns the time of the split (s) or NAN when there is none. */
+double plot_split_transient(plot_figure *fig);
+/* Adds, at the right of every row, a panel of `width` seconds around the largest |value| of curve
+ * c (to show what a long noisy run hides); returns the detail's start time, or NAN. */
+double plot_add_detail(plot_figure *fig, const plot_curve *c, double width);
+/* Range of a curve's values between times t0 and t1 (the rows drawn); returns 0, or -1 if none. */
+int plot_curve_range(const plot_figure *fig, const plot_curve *c, double t0, double t1, double *lo, double *hi);
 
 /* Writes DIR/NAME.gp for a time-series figure (atomically); returns 0 or -1. */
 int plot_write_figure_script(const char *dir, const plot_figure *fig, int formats, const char *generator);
@@ -107,6 +156,24 @@ typedef enum plot_run_status { PLOT_RUN_OK = 0, PLOT_RUN_FAILED = 1, PLOT_RUN_NO
  * no shell), waits for it, checks its exit status and that DIR/NAME.png / .svg exist and are not
  * empty. gnuplot's messages go to DIR/.NAME.log and are printed on stderr if it fails or warns. */
 plot_run_status plot_run_gnuplot(const char *dir, const char *name, int formats, char *msg, size_t msg_size);
+
+/* Several scripts drawn at once (at most `parallel` gnuplot processes): add them, then run. */
+enum { PLOT_BATCH_MAX = 32 };
+typedef struct plot_batch {
+    int n;
+    struct {
+        char dir[4096];
+        char name[32];
+        int formats;
+        plot_run_status status;
+        char msg[400];
+    } job[PLOT_BATCH_MAX];
+} plot_batch;
+/* Adds a script; returns its index, or -1 when the batch is full. */
+int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats);
+/* Runs every script of the batch, `parallel` at a time; each job gets its status and message. */
+void plot_batch_run(plot_batch *b, int parallel);
+
 /* Prints the message for a missing gnuplot on stderr. */
 void plot_report_no_gnuplot(const char *who, const char *where);
 
@@ -123,42 +190,53 @@ typedef struct plot_component {
 /* Components 0..2 are ex, ey, ez (mm), 3..5 eroll, epitch, eyaw (deg). */
 const plot_component *plot_error_component(int k);
 
-/* Names and roles of a run's cables (for legends and colours). */
+/* Names, roles and towers of a run's cables (for legends, colours and line styles). */
 typedef struct plot_cables {
     int n;
-    char names[64][48];
-    int role[64]; /* cdpr_cable_role */
+    char (*names)[48]; /* n names (owned) */
+    int *role;         /* cdpr_cable_role */
+    int *tower;        /* 0-based tower holding it, -1 for a fixed point or unknown */
+    int n_towers;      /* towers of the run (tower<j>_deflection columns) */
 } plot_cables;
-/* The cables of a run: cable<i>_tension columns of the CSV, named and given roles from
- * run_dir/resolved.yaml when it can be read. */
-void plot_read_cables(const char *run_dir, const plot_csv *csv, plot_cables *out);
+/* The cables of a run: cable<i>_tension columns of the CSV, named and given roles and towers from
+ * run_dir/resolved.yaml when it can be read. Returns 0, or -1 out of memory. */
+int plot_read_cables(const char *run_dir, const plot_csv *csv, plot_cables *out);
+void plot_cables_free(plot_cables *c);
 
-/* Curve sets for panels (columns missing from the CSV are left out). */
-void plot_add_error_curves(plot_panel *p, const plot_csv *csv, const char *data, int first_component);
-void plot_add_tension_curves(plot_panel *p, const plot_csv *csv, const char *data, const plot_cables *cables);
-void plot_add_deflection_curves(plot_panel *p, const plot_csv *csv, const char *data);
-void plot_add_estimate_curves(plot_panel *p, const plot_csv *csv, const char *data);
-void plot_add_yaw_angle_curves(plot_panel *p, const plot_csv *csv, const char *data);
-void plot_add_yaw_moment_curves(plot_panel *p, const plot_csv *csv, const char *data);
-/* Sets the figure's note on thinning when a run has more than PLOT_TARGET_POINTS rows. */
-void plot_note_thinning(plot_figure *fig, const plot_csv *csv);
+/* Curve sets for panels (columns missing from the CSV are left out). Errors: components first ..
+ * first + n - 1 of plot_error_component. Tensions and deflections: one curve per cable or tower,
+ * coloured by tower (the same colours in both), dashed by role; a band with its extremes beyond
+ * PLOT_MAX_SINGLE cables or PLOT_MAX_SINGLE_TOWERS towers. */
+void plot_add_error_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data, int first, int n);
+void plot_add_tension_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data,
+                             const plot_cables *cables);
+void plot_add_deflection_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
+void plot_add_estimate_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
+void plot_add_yaw_angle_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
+void plot_add_yaw_moment_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
+/* 1 when the run carried a torsional damper (its columns hold data). */
+int plot_has_damper(const plot_csv *csv);
 
 /* Standard figures of a finished run directory (DIR/timeseries.csv, and DIR/resolved.yaml for the
- * cable names and roles), written into DIR/plots. */
+ * cable names, roles and towers), written into DIR/plots. */
+enum { PLOT_STD_MAX = 8 };
 typedef struct plot_run_report {
     int made;           /* figures drawn */
     int skipped;        /* optional figures left out (columns missing or all zero) */
-    char made_names[8][32];
-    char skip_notes[8][160];
-    plot_run_status status;
+    int failed;         /* figures that could not be drawn (the others still are) */
+    char made_names[PLOT_STD_MAX][32];
+    char skip_notes[PLOT_STD_MAX][160];
+    char fail_notes[PLOT_STD_MAX][440];
+    long every, rows;   /* the thinning of the curves: 1 row in `every` of `rows` */
+    plot_run_status status; /* PLOT_RUN_NO_GNUPLOT when gnuplot is missing */
     int bad_input;      /* 1: the directory holds no usable time series */
     int partial;        /* 1: drawn from the partial time series of a failed run */
-    char message[400];
+    char message[400];  /* why nothing could be drawn, or the first failure */
 } plot_run_report;
 
 /* Draws the standard figures of a run: position_errors, orientation_errors, tensions, deflections,
- * and, when their columns hold data, ez_estimate and yaw_damper. Returns 0 when all went well, -1
- * otherwise (rep->status tells whether gnuplot was missing). */
+ * and, when their columns hold data, ez_estimate and yaw_damper. A figure that fails does not
+ * stop the others. Returns 0 when all went well, -1 otherwise (rep says what failed). */
 int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep);
 /* Same, from a time series already scanned; csv_name is its file name in run_dir. */
 int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
