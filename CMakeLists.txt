@@ -160,6 +160,30 @@ foreach(pc cdpr cdpr-core cdpr-sim cdpr-io)
 endforeach()
 install(FILES examples/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/cdpr/examples)
 
+# ---- the replay page of `cdpr view` (viewer/, three.js from Debian's libjs-three), embedded in the command ----
+set(CDPR_THREE_DIR /usr/share/javascript/three CACHE PATH "three.js r111 (Debian's libjs-three)")
+set(CDPR_VIEWER_INPUTS
+  replay.html=${PROJECT_SOURCE_DIR}/viewer/replay.html
+  replay.css=${PROJECT_SOURCE_DIR}/viewer/replay.css
+  replay.js=${PROJECT_SOURCE_DIR}/viewer/replay.js
+  three.min.js=${CDPR_THREE_DIR}/three.min.js
+  OrbitControls.js=${CDPR_THREE_DIR}/examples/js/controls/OrbitControls.js)
+set(CDPR_VIEWER_FILES)
+foreach(item IN LISTS CDPR_VIEWER_INPUTS)
+  string(REGEX REPLACE "^[^=]*=" "" path "${item}")
+  if(NOT EXISTS "${path}")
+    message(FATAL_ERROR "${path} is missing: `cdpr view` embeds three.js from Debian's libjs-three "
+      "(apt-get install libjs-three, or scripts/bootstrap.sh; or -DCDPR_THREE_DIR=DIR holding three.min.js r111)")
+  endif()
+  list(APPEND CDPR_VIEWER_FILES "${path}")
+endforeach()
+add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/generated/viewer_assets.c
+  COMMAND ${CMAKE_COMMAND} -DOUT=${PROJECT_BINARY_DIR}/generated/viewer_assets.c "-DINPUTS=${CDPR_VIEWER_INPUTS}"
+    -P ${PROJECT_SOURCE_DIR}/viewer/embed.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/viewer/embed.cmake ${CDPR_VIEWER_FILES}
+  COMMENT "Embedding the replay page (viewer/, three.js)" VERBATIM)
+target_sources(cdpr_cli PRIVATE ${PROJECT_BINARY_DIR}/generated/viewer_assets.c)
+
 # ---- libFuzzer targets (clang only; fuzz/CMakeLists.txt, docs/reliability.md) ----
 if(CDPR_FUZZ)
   add_subdirectory(fuzz)

@@ -85,5 +85,6 @@ int cmd_schema(int argc, char **argv);
 int cmd_paper(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_tune_damper(int argc, char **argv);
+int cmd_view(int argc, char **argv);
 
 #endif

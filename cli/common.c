@@ -122,7 +122,8 @@ void cli_free_world(cli_world *w)
  * only from a directory that holds the marker, i.e. where cdpr wrote them. */
 static const char *const own_files[] = {"timeseries.csv", "summary.json", "resolved.yaml", "error.txt",
                                         "timeseries.csv.partial", ".summary.json.tmp", ".resolved.yaml.tmp",
-                                        "timeseries.npy", "timeseries.npy.partial", CLI_MARKER};
+                                        "timeseries.npy", "timeseries.npy.partial", "replay.html", ".replay.html.tmp",
+                                        CLI_MARKER};
 
 static int mkdir_p(const char *dir)
 {

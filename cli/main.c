@@ -19,6 +19,7 @@ static const command commands[] = {
     {"schema", cmd_schema, "print the reference of every scenario key (Markdown)"},
     {"paper", cmd_paper, "run the paper's scenarios and draw its figures 1-11 with a results table"},
     {"plot", cmd_plot, "draw the standard figures of a finished run with gnuplot"},
+    {"view", cmd_view, "write a finished run's 3D replay, DIR/replay.html (opens offline in a browser)"},
 };
 
 /* The command's version, and what it is built from and runs with (each library reports its own). */

@@ -1,0 +1,78 @@
+#!/bin/bash
+# cli_view_browser.sh CDPR SRC — the replay page of `cdpr view` in a real browser: headless Chromium
+# (Debian's chromium-headless-shell or chromium, software WebGL) opens replay.html from disk with no
+# network, at t = 0 and at mid-run; tests/browser/check_replay.py reads the screenshots: no JavaScript
+# error, the towers and cables drawn where an independent projection puts them, in the colours of
+# their tensions, the plots' cursor at the time and moving with it; a robot of 12 cables on 6 towers
+# shows 12 cables. The browser is required: without it this test fails (scripts/bootstrap.sh installs it).
+set -u
+CDPR=$1
+SRC=$2
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+die() { echo "FAIL: $*"; exit 1; }
+
+browser=
+for b in chromium-headless-shell chromium; do
+    command -v "$b" >/dev/null && { browser=$b; break; }
+done
+[ -n "$browser" ] || die "no headless Chromium: the browser test needs chromium-headless-shell (apt-get install chromium-headless-shell)"
+command -v python3 >/dev/null || die "python3 is needed to read the screenshots"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+
+# chrome URL OUT MODE: MODE screenshot (OUT.png) or dom (OUT.html); one fresh profile per call, no network
+chrome() {
+    local prof args
+    prof=$(mktemp -d "$T/profile.XXXX")
+    args=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+          --disable-component-update --disable-sync --disable-extensions --user-data-dir="$prof"
+          --use-angle=swiftshader --enable-unsafe-swiftshader --force-device-scale-factor=1 --hide-scrollbars
+          --window-size=1600,900 --virtual-time-budget=3000 --enable-logging=stderr --v=0)
+    if [ "$3" = screenshot ]; then
+        timeout 120 "$browser" "${args[@]}" --screenshot="$2" "$1" >/dev/null 2>"$2.log"
+    else
+        timeout 120 "$browser" "${args[@]}" --dump-dom "$1" >"$2" 2>"$2.log"
+    fi
+    local rc=$?
+    [ $rc -eq 0 ] || { tail -5 "$2.log"; fail "$browser exited $rc on $1"; }
+    # uncaught exceptions appear in the browser's log even if the page could not record them
+    if grep -a "CONSOLE" "$2.log" | grep -qai "uncaught\|error"; then
+        grep -a "CONSOLE" "$2.log" | grep -ai "uncaught\|error" | head -3
+        fail "JavaScript errors in the console while loading $1"
+    fi
+}
+
+# shoot DIR T COLOR NAME: screenshot and DOM of DIR/replay.html at time T
+shots=()
+shoot() {
+    local url="file://$1/replay.html#t=$2&color=$3"
+    chrome "$url" "$T/$4.png" screenshot
+    chrome "$url" "$T/$4.html" dom
+    [ -s "$T/$4.png" ] || fail "no screenshot $4"
+    shots+=("$2:$3:$T/$4.png:$T/$4.html")
+}
+
+# the paper's robot, 30 s: at t = 0 and mid-run
+"$CDPR" run --quiet --set simulation.duration=30 -o "$T/paper" >/dev/null || die "cdpr run failed"
+"$CDPR" view "$T/paper" --quiet || die "cdpr view failed"
+shots=()
+shoot "$T/paper" 0 tension paper_t0
+shoot "$T/paper" 15 tension paper_mid
+python3 "$SRC/tests/browser/check_replay.py" "$T/paper/replay.html" "${shots[@]}" || fail "the paper's replay (above)"
+
+# 12 cables on 6 towers: coloured by tension, then each cable in its own colour
+"$CDPR" run --quiet "$SRC/tests/browser/hexa12.yaml" --set simulation.duration=12 -o "$T/hexa" >/dev/null || die "cdpr run of hexa12 failed"
+"$CDPR" view "$T/hexa" --quiet || die "cdpr view of hexa12 failed"
+shots=()
+shoot "$T/hexa" 6 tension hexa_tension
+shoot "$T/hexa" 6 cable hexa_cable
+python3 "$SRC/tests/browser/check_replay.py" "$T/hexa/replay.html" "${shots[@]}" || fail "the 12-cable replay (above)"
+
+# how long the page took to be ready (navigation start to the first frame drawn; figure, not a test)
+grep -o 'data-times="[^"]*"' "$T/paper_mid.html" | sed 's/&quot;/"/g; s/^/paper page, ms since navigation: /'
+
+if [ "${CDPR_KEEP_SHOTS:-}" ]; then mkdir -p "$CDPR_KEEP_SHOTS" && cp "$T"/*.png "$CDPR_KEEP_SHOTS"/; fi
+[ $fails -eq 0 ] && { echo "cli_view_browser: all passed"; exit 0; }
+echo "cli_view_browser: $fails failed"
+exit 1
