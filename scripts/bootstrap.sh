@@ -7,7 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libsundials-dev libyaml-dev libcmocka-dev gnuplot-nox fonts-dejavu-core
-          python3-numpy) # numpy: tests/cli_output.sh loads a timeseries.npy
+          python3-numpy # numpy: tests/cli_output.sh loads a timeseries.npy
+          libjs-three chromium-headless-shell) # three.js: cdpr view embeds it; the browser: tests/cli_view_browser.sh
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

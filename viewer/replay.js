@@ -54,12 +54,13 @@
   var DEG = 180 / Math.PI;
 
   /* ---- parameters ---- */
+  function decode(s) { try { return decodeURIComponent(s); } catch (e) { return s; } } /* '50%' stays '50%' */
   function readParams() {
     var p = {}, s = (location.hash || '').replace(/^#/, '') + '&' + (location.search || '').replace(/^\?/, '');
     s.split('&').forEach(function (kv) {
       if (!kv) return;
       var i = kv.indexOf('=');
-      p[decodeURIComponent(i < 0 ? kv : kv.slice(0, i))] = i < 0 ? '' : decodeURIComponent(kv.slice(i + 1));
+      p[decode(i < 0 ? kv : kv.slice(0, i))] = i < 0 ? '' : decode(kv.slice(i + 1));
     });
     return p;
   }
