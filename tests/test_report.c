@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cdpr/report.h"
+#include "report/json.h"
 #include "cdpr/scenario.h"
 #include "cdpr_test.h"
 
@@ -342,6 +343,103 @@ static void test_summary_statistics(void **state)
     cdpr_summary_destroy(s);
 }
 
+/* summary.json, all of it, against the text written out by hand from the rows below. */
+static void test_summary_json_text(void **state)
+{
+    (void)state;
+    const char *names[] = {"t", "ez", "cable1_tension", "tower1_deflection"};
+    cdpr_summary *s = cdpr_summary_create(4, names);
+    const double r[3][4] = {{0, 3, 100, 0.001}, {1, -4, 50, -0.003}, {2, 0, 70, 0.002}};
+    for (int k = 0; k < 3; ++k) cdpr_summary_add(s, r[k]);
+    cdpr_run_info info;
+    memset(&info, 0, sizeof info);
+    info.scenario = "a\"b";
+    info.status = "complete";
+    info.message = "";
+    info.duration = 2;
+    info.stats.t = 2;
+    info.stats.steps = 10;
+    info.stats.rhs_evals = 60;
+    info.stats.error_test_fails = 1;
+    info.stats.resets = 2;
+    info.stats.samples = 3;
+    info.stats.init_residual = 1e-12;
+    info.method = "dp45";
+    info.wall_time = 0.5;
+    const char *extra_names[] = {"x_extra"};
+    const double extra_values[] = {-0.0};
+    info.n_extra = 1;
+    info.extra_names = extra_names;
+    info.extra_values = extra_values;
+    char *got = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&got, &n);
+    assert_int_equal(cdpr_summary_write_json(s, &info, f), 0);
+    fclose(f);
+    /* sqrt(25 / 3) = 2.88675134594..., 10 digits */
+    const char *want = "{\n"
+                       "  \"scenario\": \"a\\\"b\",\n"
+                       "  \"status\": \"complete\",\n"
+                       "  \"message\": \"\",\n"
+                       "  \"duration\": 2,\n"
+                       "  \"simulated_time\": 2,\n"
+                       "  \"rows\": 3,\n"
+                       "  \"errors\": {\n"
+                       "    \"ez\": {\"rms\": 2.886751346, \"max_abs\": 4}\n"
+                       "  },\n"
+                       "  \"tensions\": {\n"
+                       "    \"cable1\": {\"min\": 50, \"max\": 100}\n"
+                       "  },\n"
+                       "  \"tower_deflection_max\": {\n"
+                       "    \"tower1\": 0.003\n"
+                       "  },\n"
+                       "  \"solver\": {\"method\": \"dp45\", \"steps\": 10, \"rhs_evals\": 60, \"rejected_steps\": 1, "
+                       "\"restarts\": 2, \"samples\": 3, \"tower_solve_failures\": 0, \"initial_residual\": 1e-12},\n"
+                       "  \"x_extra\": 0,\n"
+                       "  \"timing\": {\"wall_time_s\": 0.5, \"real_time_factor\": 4}\n"
+                       "}\n";
+    assert_string_equal(got, want);
+    free(got);
+    cdpr_summary_destroy(s);
+}
+
+/* The JSON writer's one-line objects: nested in an indented document, holding an array, misuse caught. */
+static void test_json_inline_object(void **state)
+{
+    (void)state;
+    char *got = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&got, &n);
+    cdpr_json j;
+    cdpr_json_init(&j, f, 2);
+    cdpr_json_begin_object(&j);
+    cdpr_json_key(&j, "a");
+    cdpr_json_begin_inline_object(&j);
+    cdpr_json_key_int(&j, "b", 1);
+    cdpr_json_key(&j, "c");
+    cdpr_json_begin_inline_object(&j);
+    cdpr_json_end_object(&j);
+    cdpr_json_key_number_array(&j, "d", 2, (const double[]){0.5, 2});
+    cdpr_json_end_object(&j);
+    cdpr_json_key_int(&j, "e", 3);
+    cdpr_json_end_object(&j);
+    assert_int_equal(cdpr_json_finish(&j), 0);
+    fclose(f);
+    assert_string_equal(got, "{\n  \"a\": {\"b\": 1, \"c\": {}, \"d\": [0.5, 2]},\n  \"e\": 3\n}\n");
+    free(got);
+    f = fopen("/dev/null", "w");
+    cdpr_json_init(&j, f, 2);
+    cdpr_json_begin_inline_object(&j);
+    cdpr_json_end_array(&j); /* an object closed as an array */
+    assert_int_equal(cdpr_json_finish(&j), -1);
+    cdpr_json_init(&j, f, 0);
+    cdpr_json_begin_inline_object(&j);
+    cdpr_json_int(&j, 1); /* a value without a key */
+    cdpr_json_end_object(&j);
+    assert_int_equal(cdpr_json_finish(&j), -1);
+    fclose(f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -349,7 +447,8 @@ int main(void)
         cmocka_unit_test(test_csv_all_columns),            cmocka_unit_test(test_csv_groups_every),
         cmocka_unit_test(test_npy_layout_and_values),      cmocka_unit_test(test_npy_long_header),
         cmocka_unit_test(test_open_refuses),               cmocka_unit_test(test_io_error_reported),
-        cmocka_unit_test(test_summary_statistics),
+        cmocka_unit_test(test_summary_statistics),         cmocka_unit_test(test_summary_json_text),
+        cmocka_unit_test(test_json_inline_object),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

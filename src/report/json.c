@@ -12,13 +12,16 @@ static void put(cdpr_json *j, const char *s, size_t n)
 
 static void puts_(cdpr_json *j, const char *s) { put(j, s, strlen(s)); }
 
-/* 1 when the innermost level (or an enclosing one) is an inline array */
+/* 1 when the innermost level (or an enclosing one) is an inline array or object */
 static int is_inline(const cdpr_json *j)
 {
     for (int d = 0; d < j->depth; ++d)
-        if (j->kind[d] == 'A') return 1;
+        if (j->kind[d] == 'A' || j->kind[d] == 'O') return 1;
     return 0;
 }
+
+/* 1 when level d is an object ('o', or 'O' written on one line) */
+static int is_object(const cdpr_json *j, int d) { return j->kind[d] == 'o' || j->kind[d] == 'O'; }
 
 static void newline(cdpr_json *j, int level)
 {
@@ -48,7 +51,7 @@ static int before_value(cdpr_json *j)
         if (j->top_done) { j->misuse = 1; return -1; }
         return 0;
     }
-    if (j->kind[j->depth - 1] == 'o') {
+    if (is_object(j, j->depth - 1)) {
         if (!j->have_key) { j->misuse = 1; return -1; }
         j->have_key = 0;
         return 0;
@@ -83,7 +86,7 @@ static void close_(cdpr_json *j, int object, const char *text)
 {
     if (j->depth == 0) { j->misuse = 1; return; }
     char k = j->kind[j->depth - 1];
-    if ((object && k != 'o') || (!object && k == 'o') || j->have_key) { j->misuse = 1; return; }
+    if (object != (k == 'o' || k == 'O') || j->have_key) { j->misuse = 1; return; }
     int inl = is_inline(j);
     j->depth--;
     if (j->count[j->depth] > 0 && j->indent && !inl) newline(j, j->depth);
@@ -92,6 +95,7 @@ static void close_(cdpr_json *j, int object, const char *text)
 }
 
 void cdpr_json_begin_object(cdpr_json *j) { open_(j, 'o', "{"); }
+void cdpr_json_begin_inline_object(cdpr_json *j) { open_(j, 'O', "{"); }
 void cdpr_json_end_object(cdpr_json *j) { close_(j, 1, "}"); }
 void cdpr_json_begin_array(cdpr_json *j) { open_(j, 'a', "["); }
 void cdpr_json_end_array(cdpr_json *j) { close_(j, 0, "]"); }
@@ -150,7 +154,7 @@ static void write_string(cdpr_json *j, const char *s)
 
 void cdpr_json_key(cdpr_json *j, const char *key)
 {
-    if (j->depth == 0 || j->kind[j->depth - 1] != 'o' || j->have_key || !key) { j->misuse = 1; return; }
+    if (j->depth == 0 || !is_object(j, j->depth - 1) || j->have_key || !key) { j->misuse = 1; return; }
     before_item(j);
     write_string(j, key);
     puts_(j, j->indent ? ": " : ":");

@@ -36,7 +36,7 @@ typedef struct cdpr_json {
     FILE *f;                                  /**< where the text goes (not owned) */
     int indent;                               /**< spaces per level; 0 = everything on one line */
     int depth;                                /**< open containers */
-    char kind[CDPR_JSON_MAX_DEPTH];           /**< 'o' object or 'a' array, per open level */
+    char kind[CDPR_JSON_MAX_DEPTH];           /**< 'o' object or 'a' array ('O', 'A': on one line), per open level */
     int count[CDPR_JSON_MAX_DEPTH];           /**< values written at each level */
     int have_key;                             /**< a key was written and waits for its value */
     int top_done;                             /**< the top-level value is complete */
@@ -51,6 +51,9 @@ typedef struct cdpr_json {
 CDPR_API void cdpr_json_init(cdpr_json *j, FILE *f, int indent);
 /** Opens an object ({). */
 CDPR_API void cdpr_json_begin_object(cdpr_json *j);
+/** Opens an object written on one line whatever the indent ({"a": 1, "b": 2}); close it with
+ *  cdpr_json_end_object. */
+CDPR_API void cdpr_json_begin_inline_object(cdpr_json *j);
 /** Closes the innermost object (}). */
 CDPR_API void cdpr_json_end_object(cdpr_json *j);
 /** Opens an array ([). */

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "report/fmt.h"
+#include "report/json.h"
 
 _Static_assert(CDPR_FORMAT_MAX >= FMT_MAX, "CDPR_FORMAT_MAX is the formatter's buffer size");
 
@@ -169,22 +170,13 @@ void cdpr_summary_destroy(cdpr_summary *s)
     free(s);
 }
 
-static void json_string(FILE *f, const char *v)
-{
-    fputc('"', f);
-    for (const char *p = v ? v : ""; *p; ++p) {
-        unsigned char c = (unsigned char)*p;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
-}
+/* ---- summary.json, through the project's JSON writer ---- */
 
-static void json_number(FILE *f, double v)
+/* A number as summary.json has always written it: 10 significant digits, -0 as 0, non-finite as null. */
+static void json_num(cdpr_json *j, const char *key, double v)
 {
-    if (isfinite(v)) fprintf(f, "%.10g", v == 0.0 ? 0.0 : v);
-    else fputs("null", f);
+    cdpr_json_key(j, key);
+    cdpr_json_number_digits(j, v, 10);
 }
 
 static int ends_with(const char *s, const char *suffix)
@@ -193,74 +185,71 @@ static int ends_with(const char *s, const char *suffix)
     return n >= m && strcmp(s + n - m, suffix) == 0;
 }
 
-/* One JSON member per column named <name><suffix>: {"min": .., "max": ..}, or the largest |value|. */
-static void write_columns(FILE *f, const cdpr_summary *s, const char *suffix, int max_abs_only)
+/* One member per column named <name><suffix>: {"min": .., "max": ..}, or the largest |value|. */
+static void write_columns(cdpr_json *j, const cdpr_summary *s, const char *suffix, int max_abs_only)
 {
-    int first = 1;
     for (int i = 0; i < s->n; ++i) {
         if (!ends_with(s->names[i], suffix)) continue;
-        fprintf(f, "%s\n    ", first ? "" : ",");
-        first = 0;
         char name[64];
         snprintf(name, sizeof name, "%.*s", (int)(strlen(s->names[i]) - strlen(suffix)), s->names[i]);
-        json_string(f, name);
         if (max_abs_only) {
-            fputs(": ", f);
-            json_number(f, fmax(fabs(s->min[i]), fabs(s->max[i])));
-        } else {
-            fputs(": {\"min\": ", f);
-            json_number(f, s->min[i]);
-            fputs(", \"max\": ", f);
-            json_number(f, s->max[i]);
-            fputc('}', f);
+            json_num(j, name, fmax(fabs(s->min[i]), fabs(s->max[i])));
+            continue;
         }
+        cdpr_json_key(j, name);
+        cdpr_json_begin_inline_object(j);
+        json_num(j, "min", s->min[i]);
+        json_num(j, "max", s->max[i]);
+        cdpr_json_end_object(j);
     }
 }
 
 int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FILE *f)
 {
-    fputs("{\n  \"scenario\": ", f);
-    json_string(f, info->scenario);
-    fputs(",\n  \"status\": ", f);
-    json_string(f, info->status);
-    fputs(",\n  \"message\": ", f);
-    json_string(f, info->message);
-    fputs(",\n  \"duration\": ", f);
-    json_number(f, info->duration);
-    fputs(",\n  \"simulated_time\": ", f);
-    json_number(f, info->stats.t);
-    fprintf(f, ",\n  \"rows\": %ld,\n  \"errors\": {", s->rows);
+    cdpr_json j;
+    cdpr_json_init(&j, f, 2);
+    cdpr_json_begin_object(&j);
+    cdpr_json_key_string(&j, "scenario", info->scenario ? info->scenario : "");
+    cdpr_json_key_string(&j, "status", info->status ? info->status : "");
+    cdpr_json_key_string(&j, "message", info->message ? info->message : "");
+    json_num(&j, "duration", info->duration);
+    json_num(&j, "simulated_time", info->stats.t);
+    cdpr_json_key_int(&j, "rows", s->rows);
+    cdpr_json_key(&j, "errors");
+    cdpr_json_begin_object(&j);
     for (int k = 0; k < s->n_tr; ++k) {
-        fprintf(f, "%s\n    ", k ? "," : "");
-        json_string(f, s->tr[k].label);
-        fputs(": {\"rms\": ", f);
-        json_number(f, cdpr_summary_rms(s, s->tr[k].label));
-        fputs(", \"max_abs\": ", f);
-        json_number(f, s->tr[k].maxabs);
-        fputc('}', f);
+        cdpr_json_key(&j, s->tr[k].label);
+        cdpr_json_begin_inline_object(&j);
+        json_num(&j, "rms", cdpr_summary_rms(s, s->tr[k].label));
+        json_num(&j, "max_abs", s->tr[k].maxabs);
+        cdpr_json_end_object(&j);
     }
-    fputs("\n  },\n  \"tensions\": {", f);
-    write_columns(f, s, "_tension", 0);
-    fputs("\n  },\n  \"tower_deflection_max\": {", f);
-    write_columns(f, s, "_deflection", 1);
-    fputs("\n  },\n  \"solver\": {\"method\": ", f);
-    json_string(f, info->method);
-    fprintf(f, ", \"steps\": %ld, \"rhs_evals\": %ld, \"rejected_steps\": %ld, \"restarts\": %ld, \"samples\": %ld, "
-               "\"tower_solve_failures\": %ld, \"initial_residual\": ",
-            info->stats.steps, info->stats.rhs_evals, info->stats.error_test_fails, info->stats.resets, info->stats.samples,
-            info->stats.tower_failures);
-    json_number(f, info->stats.init_residual);
-    fputs("}", f);
-    for (int k = 0; k < info->n_extra; ++k) {
-        fputs(",\n  ", f);
-        json_string(f, info->extra_names[k]);
-        fputs(": ", f);
-        json_number(f, info->extra_values[k]);
-    }
-    fputs(",\n  \"timing\": {\"wall_time_s\": ", f);
-    json_number(f, info->wall_time);
-    fputs(", \"real_time_factor\": ", f);
-    json_number(f, info->wall_time > 0 ? info->stats.t / info->wall_time : (double)NAN);
-    fputs("}\n}\n", f);
-    return ferror(f) ? -1 : 0;
+    cdpr_json_end_object(&j);
+    cdpr_json_key(&j, "tensions");
+    cdpr_json_begin_object(&j);
+    write_columns(&j, s, "_tension", 0);
+    cdpr_json_end_object(&j);
+    cdpr_json_key(&j, "tower_deflection_max");
+    cdpr_json_begin_object(&j);
+    write_columns(&j, s, "_deflection", 1);
+    cdpr_json_end_object(&j);
+    cdpr_json_key(&j, "solver");
+    cdpr_json_begin_inline_object(&j);
+    cdpr_json_key_string(&j, "method", info->method ? info->method : "");
+    cdpr_json_key_int(&j, "steps", info->stats.steps);
+    cdpr_json_key_int(&j, "rhs_evals", info->stats.rhs_evals);
+    cdpr_json_key_int(&j, "rejected_steps", info->stats.error_test_fails);
+    cdpr_json_key_int(&j, "restarts", info->stats.resets);
+    cdpr_json_key_int(&j, "samples", info->stats.samples);
+    cdpr_json_key_int(&j, "tower_solve_failures", info->stats.tower_failures);
+    json_num(&j, "initial_residual", info->stats.init_residual);
+    cdpr_json_end_object(&j);
+    for (int k = 0; k < info->n_extra; ++k) json_num(&j, info->extra_names[k], info->extra_values[k]);
+    cdpr_json_key(&j, "timing");
+    cdpr_json_begin_inline_object(&j);
+    json_num(&j, "wall_time_s", info->wall_time);
+    json_num(&j, "real_time_factor", info->wall_time > 0 ? info->stats.t / info->wall_time : (double)NAN);
+    cdpr_json_end_object(&j);
+    cdpr_json_end_object(&j);
+    return cdpr_json_finish(&j);
 }
