@@ -7,6 +7,9 @@
  * its component along the cable), the closed-form solution of the linear (fully active) case and
  * the consistency of the solve (tension = cable law at stretch L - l0 - e).
  */
+#include <stdlib.h>
+#include <string.h>
+
 #include "cdpr/plant.h"
 #include "cdpr_test.h"
 #include "test_robots.h"
@@ -240,6 +243,129 @@ static void test_two_cables_projected(void **state)
 
 /* The paper robot at (0, 0, 4): each tower carries upper_j (top, 15 m) and lower_j (3.75 m).
  * tip_j = C(15, 15) T_u h_u + C(15, 3.75) T_l h_l, both pulls along the tower's diagonal. */
+/* 3x3 determinant of rows (a, b, c). */
+static double det3(const double a[3], const double b[3], const double c[3])
+{
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+}
+
+/* Three cables on one 12 m tower (the general branch of the tower solve, k = 3): anchors at 11, 7 and
+ * 3 m to the platform points (4, 3, 2), (0, 5, 2) and (-3, 4, 2) (distal anchors of a platform whose
+ * origin is at (0, 0, 2)), so that the three cables pull the tower in three directions. Fully active: the hand
+ * solve of (I + K G) T = K g by Cramer's rule with G_ab = C(z_a, z_b) (h_b . q_a). Then a rest
+ * length near slack sends the solve through Newton on the full law: T = law(L - l0 - e) must hold. */
+static void three_cable_case(cdpr_tower_coupling coupling)
+{
+    test_robot r;
+    one_tower_robot(&r, 12.0, coupling);
+    const double z[3] = {11.0, 7.0, 3.0};
+    const cdpr_vec3 P[3] = {cdpr_v3(4, 3, 2), cdpr_v3(0, 5, 2), cdpr_v3(-3, 4, 2)};
+    for (int a = 0; a < 3; ++a) add_cable(&r, z[a], cdpr_v3_sub(P[a], cdpr_v3(0, 0, 2)));
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    double L[3], hx[3], hy[3], qx[3], qy[3], l0[3];
+    for (int a = 0; a < 3; ++a) {
+        cdpr_vec3 l = cdpr_v3_sub(cdpr_v3(0, 0, z[a]), P[a]);
+        L[a] = cdpr_v3_norm(l);
+        hx[a] = -l.x / L[a];
+        hy[a] = -l.y / L[a];
+        double hn = hypot(hx[a], hy[a]);
+        qx[a] = coupling == CDPR_TOWER_PAPER ? hx[a] / hn : hx[a];
+        qy[a] = coupling == CDPR_TOWER_PAPER ? hy[a] / hn : hy[a];
+        l0[a] = L[a] - 0.004;
+    }
+    double y[CDPR_NY];
+    cdpr_pose pose = {cdpr_v3(0, 0, 2), {0, 0, 0}};
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    double EI = paper_EI(), A[3][3], bv[3];
+    for (int a = 0; a < 3; ++a) {
+        double k = m->cables[a].law.ES / l0[a];
+        for (int b = 0; b < 3; ++b)
+            A[a][b] = (a == b) + k * influence(EI, z[a], z[b]) * (hx[b] * qx[a] + hy[b] * qy[a]);
+        bv[a] = k * (L[a] - l0[a]);
+    }
+    double D = det3(A[0], A[1], A[2]), err_T = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        double M[3][3];
+        memcpy(M, A, sizeof M);
+        for (int a = 0; a < 3; ++a) M[a][c] = bv[a];
+        double Tc = det3(M[0], M[1], M[2]) / D;
+        err_T = fmax(err_T, fabs(w->tension[c] - Tc) / Tc);
+        assert_true(cdpr_cable_fully_active(&m->cables[c].law, w->stretch[c])); /* the linear law holds */
+    }
+    assert_true(err_T < 1e-9);
+    /* near slack on the middle cable: scan its geometric stretch up to the first one whose activation
+     * lies in (0.2, 0.8), where the law is far from linear */
+    double s1 = 0.0;
+    for (int step = 1; step <= 4000 && !(s1 > 0.2 && s1 < 0.8); ++step) {
+        l0[1] = L[1] - 1e-6 * step;
+        assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+        s1 = cdpr_activation(m->cables[1].law.act_a, m->cables[1].law.act_b, w->stretch[1]);
+    }
+    double err_c = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        double f = cdpr_cable_force(&m->cables[a].law, l0[a], L[a] - l0[a] - w->elongation[a], 0.0);
+        err_c = fmax(err_c, fabs(w->tension[a] - f));
+    }
+    assert_true(s1 > 0.2 && s1 < 0.8); /* the law is not linear there: the Newton branch ran */
+    assert_true(err_c < 1e-6);
+    assert_int_equal(w->tower_failures, 0);
+    print_message("%s coupling, three cables: T = (%.3f, %.3f, %.3f) N; hand 3x3 solve %.2g (relative); near slack "
+                  "(activation %.3f) consistency %.2g N\n", coupling == CDPR_TOWER_PAPER ? "paper" : "projected",
+                  w->tension[0], w->tension[1], w->tension[2], err_T, s1, err_c);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+static void test_three_cables_paper(void **state)
+{
+    (void)state;
+    three_cable_case(CDPR_TOWER_PAPER);
+}
+
+static void test_three_cables_projected(void **state)
+{
+    (void)state;
+    three_cable_case(CDPR_TOWER_PROJECTED);
+}
+
+/* More than CDPR_MAX_CABLES_PER_TOWER cables on a tower whose index is large (4,500 of 5,000) is
+ * refused by the validator and by cdpr_model_create, which never writes past a tower's fixed arrays
+ * (the suite runs under AddressSanitizer in CI). */
+static void test_too_many_cables_on_a_far_tower(void **state)
+{
+    (void)state;
+    enum { NT = 5000, NC = CDPR_MAX_CABLES_PER_TOWER + 4 };
+    cdpr_tower_def *towers = calloc(NT, sizeof *towers);
+    cdpr_cable_def cables[NC];
+    assert_non_null(towers);
+    for (int j = 0; j < NT; ++j) {
+        towers[j] = cdpr_default_tower_def();
+        towers[j].base = cdpr_v3(cos(0.001 * j) * 20.0, sin(0.001 * j) * 20.0, 0.0);
+    }
+    for (int i = 0; i < NC; ++i) {
+        cables[i] = cdpr_default_cable_def();
+        cables[i].tower = 4500;
+        cables[i].height = 15.0 * (i + 1) / NC;
+        cables[i].distal = cdpr_v3(0.01 * i, 0.0, 0.0);
+    }
+    cdpr_robot_def def = cdpr_default_robot_def();
+    def.n_towers = NT;
+    def.towers = towers;
+    def.n_cables = NC;
+    def.cables = cables;
+    assert_int_equal(cdpr_robot_validate(&def, "robot", NULL, NULL), 1); /* one problem: cable 17 */
+    cdpr_model *m = NULL;
+    char err[256] = "";
+    assert_int_equal(cdpr_model_create(&def, &m, err, sizeof err), CDPR_ERR_INPUT);
+    assert_null(m);
+    assert_non_null(strstr(err, "robot.cables[17].tower"));
+    print_message("%s\n", err);
+    free(towers);
+}
+
 static void test_paper_robot_towers(void **state)
 {
     (void)state;
@@ -290,6 +416,9 @@ int main(void)
         cmocka_unit_test(test_two_cables_paper),
         cmocka_unit_test(test_two_cables_projected),
         cmocka_unit_test(test_paper_robot_towers),
+        cmocka_unit_test(test_three_cables_paper),
+        cmocka_unit_test(test_three_cables_projected),
+        cmocka_unit_test(test_too_many_cables_on_a_far_tower),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cdpr/cable.h"
 #include "cdpr/wind.h"
 
 #define PI 3.14159265358979323846
@@ -436,20 +437,20 @@ static void test_cable_drag(void **state)
     const double rho = 1.2, cd = 1.1, D = 0.012, q = 0.5 * rho * cd * D;
     cdpr_vec3 v = cdpr_v3(10.0, 0.0, 0.0);
     /* vertical 5 m cable across a 10 m/s wind: q |v| v L along x */
-    cdpr_vec3 F = cdpr_wind_cable_drag(rho, cd, D, v, cdpr_v3(0.0, 0.0, 5.0));
+    cdpr_vec3 F = cdpr_cable_drag(rho, cd, D, v, cdpr_v3(0.0, 0.0, 5.0));
     assert_near(F.x, q * 100.0 * 5.0, 1e-12);
     assert_near(fabs(F.y) + fabs(F.z), 0.0, 1e-15);
     /* cable along the wind: no drag */
-    F = cdpr_wind_cable_drag(rho, cd, D, v, cdpr_v3(-3.0, 0.0, 0.0));
+    F = cdpr_cable_drag(rho, cd, D, v, cdpr_v3(-3.0, 0.0, 0.0));
     assert_near(cdpr_v3_norm(F), 0.0, 1e-12);
     /* 45 deg in the x-z plane, length 4 sqrt 2: v_n = (5, 0, -5), |v_n| = 5 sqrt 2 */
-    F = cdpr_wind_cable_drag(rho, cd, D, v, cdpr_v3(4.0, 0.0, 4.0));
+    F = cdpr_cable_drag(rho, cd, D, v, cdpr_v3(4.0, 0.0, 4.0));
     double s = q * 5.0 * sqrt(2.0) * 4.0 * sqrt(2.0);
     assert_near(F.x, 5.0 * s, 1e-12);
     assert_near(F.z, -5.0 * s, 1e-12);
     assert_near(F.y, 0.0, 1e-15);
     /* zero-length cable */
-    F = cdpr_wind_cable_drag(rho, cd, D, v, cdpr_v3(0.0, 0.0, 0.0));
+    F = cdpr_cable_drag(rho, cd, D, v, cdpr_v3(0.0, 0.0, 0.0));
     assert_near(cdpr_v3_norm(F), 0.0, 0.0);
 }
 

@@ -11,6 +11,7 @@
 #define CDPR_CABLE_H
 
 #include "cdpr/export.h"
+#include "cdpr/math.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -23,6 +24,25 @@ typedef struct cdpr_cable_law {
     double act_a;  /**< 1, activation offset a of eq. 3; typical 5 */
     double act_b;  /**< 1/m, activation slope b of eq. 3; typical 1e5 */
 } cdpr_cable_law;
+
+/** Below this value of a - b dl, 1 - activation (eq. 3) is under double precision (exp(-36.8) < 2^-53):
+ *  the cable is fully active and the law is exactly the linear Voigt rod of eq. 4. */
+#define CDPR_ACTIVATION_SATURATED (-36.8)
+
+/** 1 when the cable is fully active at stretch dl (m): eq. 3's activation is 1 to double precision. */
+static inline int cdpr_cable_fully_active(const cdpr_cable_law *law, double dl)
+{
+    return law->act_a - law->act_b * dl < CDPR_ACTIVATION_SATURATED;
+}
+
+/** The linear Voigt rod of eq. 4 for rest length l0 (m): stiffness k = E S / l0 (N/m) and damping
+ *  c = eta S / l0 (N*s/m), so that f_v = k dl + c dl_rate. Every evaluation of the law uses these. */
+static inline void cdpr_cable_voigt_coefficients(const cdpr_cable_law *law, double l0, double *k, double *c)
+{
+    double inv_l0 = 1.0 / l0;
+    *k = law->ES * inv_l0;
+    *c = law->etaS * inv_l0;
+}
 
 /** Activation of eq. 3: 1 / (1 + exp(a - b dl)), evaluated without overflow. */
 CDPR_API double cdpr_activation(double a, double b, double dl);
@@ -43,6 +63,17 @@ CDPR_API double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l
 /** The rest length l0 (m) for which a cable of geometric length L (m), with no tower elongation,
  *  carries tension f > 0 (N) at rest. */
 CDPR_API double cdpr_cable_rest_length_for_force(const cdpr_cable_law *law, double L, double f);
+
+/** Diameter (m) of a round cable of cross-section area (m^2): sqrt(4 area / pi). */
+CDPR_API double cdpr_cable_diameter(double area);
+
+/** Total drag force (N) of a wind of velocity wind_velocity (m/s) on a straight cable whose end-to-end
+ *  vector is cable_vector (m), of diameter (m) and drag coefficient cd (typical 1.2), in air of density
+ *  rho (kg/m^3), by the cross-flow principle: only the velocity component normal to the cable,
+ *  v_n = v - (v.e) e, acts, with 1/2 rho cd diameter |v_n| v_n per metre, times the length. Pass the
+ *  wind velocity relative to the cable to include its motion. Zero for a zero-length cable. */
+CDPR_API cdpr_vec3 cdpr_cable_drag(double rho, double cd, double diameter, cdpr_vec3 wind_velocity,
+                                   cdpr_vec3 cable_vector);
 
 #ifdef __cplusplus
 }

@@ -19,6 +19,11 @@
 extern "C" {
 #endif
 
+/** pi, the one copy of the library. */
+#define CDPR_PI 3.14159265358979323846
+/** Radians per degree. */
+#define CDPR_DEG (CDPR_PI / 180.0)
+
 /** A 3-vector in some frame stated by its user. */
 typedef struct cdpr_vec3 { double x, y, z; } cdpr_vec3;
 /** A 3x3 matrix, row-major. */
@@ -156,10 +161,10 @@ static inline cdpr_quat cdpr_q_derivative(cdpr_quat q, cdpr_vec3 w)
 /** Wraps an angle to (-pi, pi]. */
 static inline double cdpr_wrap_angle(double a)
 {
-    const double two_pi = 6.283185307179586476925286766559;
+    const double two_pi = 2.0 * CDPR_PI;
     a = fmod(a, two_pi);
-    if (a > 3.14159265358979323846) a -= two_pi;
-    if (a <= -3.14159265358979323846) a += two_pi;
+    if (a > CDPR_PI) a -= two_pi;
+    if (a <= -CDPR_PI) a += two_pi;
     return a;
 }
 

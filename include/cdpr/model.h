@@ -100,6 +100,11 @@ CDPR_API cdpr_cable_def cdpr_default_cable_def(void);
 /** Defaults for the damper: the paper's values, disabled. */
 CDPR_API cdpr_damper_def cdpr_default_damper_def(void);
 
+/** Eq. 7 generalised (Bernoulli cantilever clamped at its base): the deflection (m) at height z of a
+ *  tower of bending stiffness EI (N*m^2) per N of horizontal load at height a (both from the base), the
+ *  influence coefficient in m/N; z = a = L gives eq. 7's L^3 / (3 E I). Symmetric in z and a (Maxwell). */
+CDPR_API double cdpr_cantilever_influence(double EI, double z, double a);
+
 /** Second moment of area (m^4) of a circular tube. */
 CDPR_API double cdpr_tube_second_moment(double outer_diameter, double wall);
 /** Inertia tensor of a solid cylinder of axis z (radius, height) about its centre. */

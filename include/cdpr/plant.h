@@ -41,7 +41,8 @@ typedef struct cdpr_plant_inputs {
     cdpr_vec3 force;                /**< N, external force at the centre of mass, world (wind) */
     cdpr_vec3 moment;               /**< N*m, external moment about the centre of mass, world (wind) */
     cdpr_vec3 wind_velocity;        /**< m/s, wind at the cables, world (used when cable_drag > 0) */
-    double cable_drag;              /**< 1/2 rho C_d of the cables (kg/m^3); 0 = no wind drag on cables */
+    double cable_drag;              /**< drag coefficient C_d of the cables (typical 1.2); 0 = no wind drag on cables */
+    double air_density;             /**< kg/m^3, rho of the air for the cables' drag (1.225) */
 } cdpr_plant_inputs;
 
 /** Scratch memory and the results of the last evaluation; one per simulation (not shared between threads).
@@ -85,14 +86,18 @@ CDPR_API cdpr_pose cdpr_plant_pose(const cdpr_model *model, const double *y);
  *  frame); the damper starts aligned and at the platform's spin rate. */
 CDPR_API void cdpr_plant_state_from_pose(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 v, cdpr_vec3 w,
                                          double *y);
+/** The damper's torque M_d (N*m) on the platform about its z axis in state y (eq. 18's coupling:
+ *  c_d theta + b_d theta_dot, theta the damper's angle relative to the platform); 0 without a damper. */
+CDPR_API double cdpr_plant_damper_torque(const cdpr_model *model, const double *y);
+/** The moment (N*m, world) about the centre of mass of a force (N, world) applied with moment (N*m) about
+ *  the platform origin, in state y: the transfer M + (origin - com) x F. */
+CDPR_API cdpr_vec3 cdpr_plant_moment_about_com(const cdpr_model *model, const double *y, cdpr_vec3 force,
+                                               cdpr_vec3 moment);
+/** Cable i's vector (m, world) from its distal anchor to its deflected proximal anchor after the last
+ *  evaluation in work: what an electronic level on the cable sees (cdpr_rise_angle of it). */
+CDPR_API cdpr_vec3 cdpr_plant_deformed_cable_vector(const cdpr_plant_work *work, int i);
 /** Kinetic energy (J) of platform and damper in state y. */
 CDPR_API double cdpr_plant_kinetic_energy(const cdpr_model *model, const double *y);
-
-/** Deflection (m) at height z of a cantilever of bending stiffness EI (N*m^2) under a unit
- *  horizontal load at height a (both from the clamped base): the influence coefficient, m/N. */
-CDPR_API double cdpr_cantilever_influence(double EI, double z, double a);
-/** Eq. 7: free-end deflection L^3 F / (3 E I) of a cantilever of length L under end load F. */
-CDPR_API double cdpr_cantilever_tip_deflection(double L, double EI, double F);
 
 #ifdef __cplusplus
 }

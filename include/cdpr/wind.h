@@ -127,14 +127,6 @@ CDPR_API double cdpr_wind_velocity_psd(const cdpr_wind_def *def, double f);
  *  (rho C_d A U)^2 S_u(f); zero above f_c. */
 CDPR_API double cdpr_wind_force_psd(const cdpr_wind_def *def, double f);
 
-/** Total drag force (N) of a wind of velocity wind_velocity (m/s) on a straight cable whose end-to-end
- *  vector is cable_vector (m), diameter (m), drag coefficient cd_cable (typical 1.2) and air density
- *  rho (kg/m^3), by the cross-flow principle: only the velocity component normal to the cable,
- *  v_n = v - (v.e) e, acts, with 1/2 rho cd_cable diameter |v_n| v_n per metre, times the length.
- *  Pass the wind velocity relative to the cable to include its motion. Zero for a zero-length cable. */
-CDPR_API cdpr_vec3 cdpr_wind_cable_drag(double rho, double cd_cable, double diameter, cdpr_vec3 wind_velocity,
-                                        cdpr_vec3 cable_vector);
-
 #ifdef __cplusplus
 }
 #endif

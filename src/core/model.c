@@ -40,7 +40,7 @@ cdpr_cable_def cdpr_default_cable_def(void)
     c.tower = -1;
     c.E = 130e9;
     c.eta = 1e8;
-    c.area = 3.14159265358979323846 * 0.006 * 0.006;
+    c.area = CDPR_PI * 0.006 * 0.006;
     c.act_a = 5.0;
     c.act_b = 2e5;
     c.role = CDPR_ROLE_OTHER;
@@ -64,7 +64,7 @@ cdpr_damper_def cdpr_default_damper_def(void)
 double cdpr_tube_second_moment(double outer_diameter, double wall)
 {
     double D = outer_diameter, d = outer_diameter - 2.0 * wall;
-    return 3.14159265358979323846 / 64.0 * (D * D * D * D - d * d * d * d);
+    return CDPR_PI / 64.0 * (D * D * D * D - d * d * d * d);
 }
 
 cdpr_mat3 cdpr_cylinder_inertia(double mass, double radius, double height)
@@ -164,22 +164,34 @@ static void validate_cable(const cdpr_robot_def *def, int i, cdpr_issue_sink *s)
 #undef CF
 }
 
+/* At most CDPR_MAX_CABLES_PER_TOWER cables on a tower (the tower solve's fixed-size system), counted
+ * in storage sized by the tower count; the report names the first cable over the limit. */
+static void validate_cables_per_tower(const cdpr_robot_def *def, cdpr_issue_sink *s)
+{
+    if (def->n_towers <= 0) return;
+    int *count = calloc((size_t)def->n_towers, sizeof *count);
+    if (!count) {
+        cdpr_issue_report(s, "towers", "out of memory while counting the cables of %d towers", def->n_towers);
+        return;
+    }
+    for (int i = 0; i < def->n_cables; ++i) {
+        int t = def->cables[i].tower;
+        if (t < 0 || t >= def->n_towers || ++count[t] != CDPR_MAX_CABLES_PER_TOWER + 1) continue;
+        char f[64];
+        snprintf(f, sizeof f, "cables[%d].tower", i + 1);
+        cdpr_issue_report(s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
+    }
+    free(count);
+}
+
 int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issue_fn fn, void *user)
 {
     cdpr_issue_sink s = {fn, user, prefix, 0};
     if (def->n_cables < 1) cdpr_issue_report(&s, "cables", "a robot needs at least one cable");
     if (def->n_towers < 0) cdpr_issue_report(&s, "towers", "negative count");
     validate_towers(def, &s);
-    int per_tower[4096] = {0};
-    for (int i = 0; i < def->n_cables; ++i) {
-        validate_cable(def, i, &s);
-        int t = def->cables[i].tower;
-        if (t >= 0 && t < def->n_towers && t < 4096 && ++per_tower[t] == CDPR_MAX_CABLES_PER_TOWER + 1) {
-            char f[64];
-            snprintf(f, sizeof f, "cables[%d].tower", i + 1);
-            cdpr_issue_report(&s, f, "tower %d carries more than %d cables", t + 1, CDPR_MAX_CABLES_PER_TOWER);
-        }
-    }
+    for (int i = 0; i < def->n_cables; ++i) validate_cable(def, i, &s);
+    validate_cables_per_tower(def, &s);
     const cdpr_platform_def *p = &def->platform;
     if (!(p->mass > 0.0) || !isfinite(p->mass)) cdpr_issue_report(&s, "platform.mass", "must be positive, in kg (got %g)", p->mass);
     if (!finite3(p->com)) cdpr_issue_report(&s, "platform.com", "must be finite");
@@ -213,8 +225,9 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
 
 /* ---- building the model ---- */
 
-/* deflection at height z per unit horizontal load at height a (Bernoulli cantilever) */
-static double cantilever(double EI, double z, double a)
+/* Eq. 7 generalised: deflection at height z per unit horizontal load at height a of a Bernoulli
+ * cantilever clamped at 0 (z = a = L gives eq. 7's L^3 / (3 E I)). */
+double cdpr_cantilever_influence(double EI, double z, double a)
 {
     if (z <= a) return z * z * (3.0 * a - z) / (6.0 * EI);
     return a * a * (3.0 * z - a) / (6.0 * EI);
@@ -251,8 +264,12 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
         c->law.act_b = c->def.act_b;
         c->proximal = proximal_of(def, &c->def);
         c->distal_c = cdpr_v3_sub(c->def.distal, def->platform.com);
-        if (c->def.tower >= 0) {
+        if (c->def.tower >= 0) { /* validated: at most CDPR_MAX_CABLES_PER_TOWER per tower */
             cdpr_tower *t = &m->towers[c->def.tower];
+            if (t->n_cables >= CDPR_MAX_CABLES_PER_TOWER) {
+                cdpr_model_destroy(m);
+                return CDPR_ERR_INPUT;
+            }
             t->cables[t->n_cables++] = i;
         }
     }
@@ -261,9 +278,10 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
         if (!isfinite(t->EI)) continue;
         for (int a = 0; a < t->n_cables; ++a) {
             double za = m->cables[t->cables[a]].def.height;
-            t->tip_influence[a] = cantilever(t->EI, t->def.height, za);
+            t->tip_influence[a] = cdpr_cantilever_influence(t->EI, t->def.height, za);
             for (int b = 0; b < t->n_cables; ++b)
-                t->influence[a * CDPR_MAX_CABLES_PER_TOWER + b] = cantilever(t->EI, za, m->cables[t->cables[b]].def.height);
+                t->influence[a * CDPR_MAX_CABLES_PER_TOWER + b] =
+                    cdpr_cantilever_influence(t->EI, za, m->cables[t->cables[b]].def.height);
         }
     }
     m->platform = def->platform;

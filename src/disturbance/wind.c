@@ -331,13 +331,3 @@ cdpr_vec3 cdpr_wind_velocity(const cdpr_wind *w, double t)
     double u = force_mode(&w->def) ? (w->k_lin > 0.0 ? g / w->k_lin : 0.0) : g;
     return cdpr_v3_scale(w->dir, w->def.mean_speed + u);
 }
-
-cdpr_vec3 cdpr_wind_cable_drag(double rho, double cd_cable, double diameter, cdpr_vec3 wind_velocity,
-                               cdpr_vec3 cable_vector)
-{
-    double len = cdpr_v3_norm(cable_vector);
-    if (!(len > 0.0)) return cdpr_v3(0.0, 0.0, 0.0);
-    cdpr_vec3 e = cdpr_v3_scale(cable_vector, 1.0 / len);
-    cdpr_vec3 vn = cdpr_v3_axpy(wind_velocity, -cdpr_v3_dot(wind_velocity, e), e);
-    return cdpr_v3_scale(vn, 0.5 * rho * cd_cable * diameter * cdpr_v3_norm(vn) * len);
-}

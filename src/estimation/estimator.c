@@ -7,7 +7,7 @@
 
 #include "estimation/est_internal.h"
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG CDPR_DEG
 /* Heights of the lower cables' v_k agree within this (m): exact mirror symmetry (fold mode). */
 #define FOLD_TOL 1e-9
 

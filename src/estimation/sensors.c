@@ -5,7 +5,7 @@
 #include <math.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
+#define DEG CDPR_DEG
 
 cdpr_sensors_def cdpr_default_sensors_def(void)
 {

@@ -5,6 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cdpr/damper.h"
+#include "core/linalg.h"
+#include "core/tower.h"
+
 cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 {
     size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
@@ -26,14 +30,6 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 }
 
 void cdpr_plant_work_destroy(cdpr_plant_work *work) { free(work); }
-
-double cdpr_cantilever_influence(double EI, double z, double a)
-{
-    if (z <= a) return z * z * (3.0 * a - z) / (6.0 * EI);
-    return a * a * (3.0 * z - a) / (6.0 * EI);
-}
-
-double cdpr_cantilever_tip_deflection(double L, double EI, double F) { return L * L * L * F / (3.0 * EI); }
 
 /* ---- phase 1: cable geometry (eq. 1) ---- */
 
@@ -77,46 +73,6 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
 
 static double rest_rate(const cdpr_plant_inputs *in, int i) { return in->rest_length_rate ? in->rest_length_rate[i] : 0.0; }
 
-/* Solves A x = b in place for k <= CDPR_MAX_CABLES_PER_TOWER by Gaussian elimination with partial pivoting. */
-static inline int solve_small(int k, double A[][CDPR_MAX_CABLES_PER_TOWER], double *b)
-{
-    if (k == 1) {
-        if (!(fabs(A[0][0]) > 0.0)) return -1;
-        b[0] /= A[0][0];
-        return 0;
-    }
-    if (k == 2) { /* Cramer's rule: the common case of an upper and a lower cable per tower */
-        double det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
-        if (!(fabs(det) > 1e-300)) return -1;
-        double x0 = (b[0] * A[1][1] - A[0][1] * b[1]) / det;
-        double x1 = (A[0][0] * b[1] - A[1][0] * b[0]) / det;
-        b[0] = x0;
-        b[1] = x1;
-        return 0;
-    }
-    for (int col = 0; col < k; ++col) {
-        int piv = col;
-        for (int r = col + 1; r < k; ++r)
-            if (fabs(A[r][col]) > fabs(A[piv][col])) piv = r;
-        if (!(fabs(A[piv][col]) > 0.0)) return -1;
-        if (piv != col) {
-            for (int c = 0; c < k; ++c) { double t = A[col][c]; A[col][c] = A[piv][c]; A[piv][c] = t; }
-            double t = b[col]; b[col] = b[piv]; b[piv] = t;
-        }
-        for (int r = col + 1; r < k; ++r) {
-            double f = A[r][col] / A[col][col];
-            for (int c = col; c < k; ++c) A[r][c] -= f * A[col][c];
-            b[r] -= f * b[col];
-        }
-    }
-    for (int r = k - 1; r >= 0; --r) {
-        double s = b[r];
-        for (int c = r + 1; c < k; ++c) s -= A[r][c] * b[c];
-        b[r] = s / A[r][r];
-    }
-    return 0;
-}
-
 static void free_cable_tension(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
 {
     const cdpr_cable *c = &m->cables[i];
@@ -126,18 +82,17 @@ static void free_cable_tension(const cdpr_model *m, cdpr_plant_work *w, const cd
     w->tension[i] = cdpr_cable_force(&c->law, l0, dl, w->length_rate[i] - rest_rate(in, i));
 }
 
-/* One tower: unknown tensions T_j of its k cables. The anchor of cable m moves horizontally by
- * d_m = sum_j C(z_m, z_j) T_j h_j (h_j: horizontal part of the pull of cable j on the tower), and
- * cable m sees the elongation e_m = d_m . q_m (q_m: unit horizontal direction for the paper's
- * rule, the full direction for the projected rule). Newton on T_m - f_m(g_m - e_m(T)) = 0. */
-/* The solve for a tower of k cables; inlined with a constant k for the common k = 2 (an upper and a
- * lower cable) so that the compiler unrolls its small loops. */
+/* One tower: unknown tensions T_j of its k cables. Cable m sees the elongation e = G T of its tower's
+ * bending (core/tower.h: eq. 7 superposed, the coupling rule), so its stretch is g_m - e_m with g_m the
+ * geometric length minus the rest length. Newton on T_m - f_m(g_m - e_m(T)) = 0, from the exact
+ * solution of the fully active (linear) law. Inlined with a constant k for the common k = 2 (an upper
+ * and a lower cable) so that the compiler unrolls its small loops. */
 static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model *m, cdpr_plant_work *w,
                                                                 const cdpr_plant_inputs *in, int t, int k)
 {
     const cdpr_tower *tw = &m->towers[t];
     enum { K = CDPR_MAX_CABLES_PER_TOWER };
-    double G[K][K], hx[K], hy[K], g[K], grate[K], T[K], kel[K];
+    double G[K][K], hx[K], hy[K], g[K], grate[K], T[K], kel[K], cel[K];
     const double *C = tw->influence;
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
@@ -145,35 +100,24 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
         hy[a] = -w->unit[i].y;
         g[a] = w->length[i] - in->rest_length[i];
         grate[a] = w->length_rate[i] - rest_rate(in, i);
+        cdpr_cable_voigt_coefficients(&m->cables[i].law, in->rest_length[i], &kel[a], &cel[a]);
     }
-    for (int a = 0; a < k; ++a) {
-        double qx = hx[a], qy = hy[a];
-        if (m->tower_coupling == CDPR_TOWER_PAPER) {
-            double hn2 = qx * qx + qy * qy, inv = hn2 > 0.0 ? 1.0 / sqrt(hn2) : 0.0;
-            qx *= inv;
-            qy *= inv;
-        }
-        for (int b = 0; b < k; ++b) G[a][b] = C[a * K + b] * (hx[b] * qx + hy[b] * qy);
-    }
-    /* Exact solution of the taut linear law (activation 1): (I + K G) T = K g + c grate. When every
-     * cable's activation is 1 to double precision there (1 - activation below double precision, i.e. a - b dl < -36.8), this is the answer. */
+    for (int a = 0; a < k; ++a) cdpr_tower_coupling_row(m->tower_coupling, k, C + a * K, hx, hy, a, G[a]);
+    /* Exact solution of the fully active law (eq. 4 alone): (I + K G) T = K g + c grate. When every
+     * cable is fully active there (cdpr_cable_fully_active) and pulls, this is the answer. */
     int taut = 1;
     {
         double A[K][K];
         for (int a = 0; a < k; ++a) {
-            const cdpr_cable *c = &m->cables[tw->cables[a]];
-            double inv_l0 = 1.0 / in->rest_length[tw->cables[a]];
-            kel[a] = c->law.ES * inv_l0;
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + kel[a] * G[a][b];
-            T[a] = kel[a] * g[a] + c->law.etaS * inv_l0 * grate[a];
+            T[a] = kel[a] * g[a] + cel[a] * grate[a];
         }
-        if (solve_small(k, A, T) != 0)
+        if (cdpr_dense_solve_strided(k, &A[0][0], K, T) != 0)
             for (int a = 0; a < k; ++a) T[a] = 0.0;
         for (int a = 0; a < k && taut; ++a) {
-            const cdpr_cable *c = &m->cables[tw->cables[a]];
             double e = 0.0;
             for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
-            taut = c->law.act_a - c->law.act_b * (g[a] - e) < -36.8 && T[a] > 0.0; /* 1 - activation below double precision */
+            taut = cdpr_cable_fully_active(&m->cables[tw->cables[a]].law, g[a] - e) && T[a] > 0.0;
         }
         if (!taut)
             for (int a = 0; a < k; ++a)
@@ -192,7 +136,7 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
             r[a] = f - T[a];
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + fp * G[a][b];
         }
-        if (solve_small(k, A, r) != 0) break;
+        if (cdpr_dense_solve_strided(k, &A[0][0], K, r) != 0) break;
         double big = 0.0;
         for (int a = 0; a < k; ++a) {
             T[a] += r[a];
@@ -253,12 +197,11 @@ static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
     cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
     for (int i = 0; i < m->n_cables; ++i) {
         cdpr_vec3 f = cdpr_v3_scale(w->unit[i], w->tension[i]);
-        if (in->cable_drag > 0.0) {
-            /* cross-flow drag of the wind on a straight cable; the platform carries half of it */
-            cdpr_vec3 v = in->wind_velocity, u = w->unit[i];
-            cdpr_vec3 vn = cdpr_v3_axpy(v, -cdpr_v3_dot(v, u), u);
-            double D = sqrt(4.0 * m->cables[i].def.area / 3.14159265358979323846);
-            f = cdpr_v3_axpy(f, 0.5 * in->cable_drag * D * w->length[i] * cdpr_v3_norm(vn), vn);
+        if (in->cable_drag > 0.0) { /* wind drag on the straight cable; the platform carries half of it */
+            double D = cdpr_cable_diameter(m->cables[i].def.area);
+            cdpr_vec3 drag = cdpr_cable_drag(in->air_density, in->cable_drag, D, in->wind_velocity,
+                                             cdpr_v3_scale(w->unit[i], w->length[i]));
+            f = cdpr_v3_axpy(f, 0.5, drag);
         }
         F = cdpr_v3_add(F, f);
         M = cdpr_v3_add(M, cdpr_v3_cross(w->arm[i], f));
@@ -308,7 +251,7 @@ int cdpr_plant_rhs(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
     if (m->damper.enabled) {
         double Wd = y[CDPR_Y_DAMPER_RATE];
         theta_dot = Wd - om.z;
-        double Md = m->damper.stiffness * y[CDPR_Y_DAMPER_ANGLE] + m->damper.damping * theta_dot;
+        double Md = cdpr_plant_damper_torque(m, y);
         w->damper_torque = Md;
         tau.z += Md;
         Wd_dot = -Md / m->damper.inertia;
@@ -358,4 +301,24 @@ double cdpr_plant_kinetic_energy(const cdpr_model *m, const double *y)
     double ke = 0.5 * m->mass * cdpr_v3_dot(v, v) + 0.5 * cdpr_v3_dot(om, cdpr_m3_mul_v(m->inertia, om));
     if (m->damper.enabled) ke += 0.5 * m->damper.inertia * y[CDPR_Y_DAMPER_RATE] * y[CDPR_Y_DAMPER_RATE];
     return ke;
+}
+
+double cdpr_plant_damper_torque(const cdpr_model *m, const double *y)
+{
+    if (!m->damper.enabled) return 0.0;
+    /* eq. 18's coupling in the damper's angle relative to the platform: phi = 0, phi_d = theta */
+    double theta = y[CDPR_Y_DAMPER_ANGLE], theta_dot = y[CDPR_Y_DAMPER_RATE] - y[CDPR_Y_OMEGA + 2];
+    return cdpr_damper_moment(m->damper.stiffness, m->damper.damping, 0.0, 0.0, theta, theta_dot);
+}
+
+cdpr_vec3 cdpr_plant_moment_about_com(const cdpr_model *m, const double *y, cdpr_vec3 force, cdpr_vec3 moment)
+{
+    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
+    cdpr_vec3 origin_from_com = cdpr_v3_scale(cdpr_m3_mul_v(cdpr_q_to_m3(q), m->platform.com), -1.0);
+    return cdpr_v3_add(moment, cdpr_v3_cross(origin_from_com, force));
+}
+
+cdpr_vec3 cdpr_plant_deformed_cable_vector(const cdpr_plant_work *w, int i)
+{
+    return cdpr_v3_add(cdpr_v3_scale(w->unit[i], w->length[i]), w->anchor_disp[i]);
 }

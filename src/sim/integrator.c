@@ -37,8 +37,11 @@ struct cdpr_integrator {
     cdpr_dopri *dp; /* the built-in Dormand-Prince (method dp45) */
     cdpr_rhs_fn f;
     void *user;
+    long base_steps, base_rhs, base_fails; /* SUNDIALS counters of the runs before the last re-init */
     char flag_name[64];
 };
+
+static void sundials_counters(const cdpr_integrator *it, long *steps, long *rhs_evals, long *fails);
 
 static int rhs_adapter(realtype t, N_Vector y, N_Vector ydot, void *user_data)
 {
@@ -180,6 +183,14 @@ int cdpr_integrator_interpolate_to(cdpr_integrator *it, double tout, double *y) 
 int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y)
 {
     if (it->dp) return cdpr_dopri_reset(it->dp, t, y);
+    /* CVodeReInit zeroes CVODE's counters (ARKODE's reset keeps them): bank them first */
+    if (it->method == CDPR_METHOD_BDF) {
+        long s, nf, etf;
+        sundials_counters(it, &s, &nf, &etf);
+        it->base_steps += s;
+        it->base_rhs += nf;
+        it->base_fails += etf;
+    }
     memcpy(N_VGetArrayPointer(it->y), y, sizeof(double) * (size_t)it->n);
     switch (it->method) {
     case CDPR_METHOD_ARK_DP45: return ERKStepReset(it->mem, t, it->y);
@@ -188,13 +199,11 @@ int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y)
     }
 }
 
-void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_evals, long *error_test_fails)
+/* The method's own counters since its last (re)initialisation; right-hand sides include those of the
+ * finite-difference Jacobians of the implicit methods. */
+static void sundials_counters(const cdpr_integrator *it, long *steps, long *rhs_evals, long *fails)
 {
-    long s = 0, nf = 0, nfi = 0, etf = 0;
-    if (it->dp) {
-        cdpr_dopri_stats(it->dp, steps, rhs_evals, error_test_fails);
-        return;
-    }
+    long s = 0, nf = 0, nfi = 0, nfls = 0, etf = 0;
     switch (it->method) {
     case CDPR_METHOD_ARK_DP45:
         ERKStepGetNumSteps(it->mem, &s);
@@ -204,18 +213,34 @@ void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_eva
     case CDPR_METHOD_DIRK:
         ARKStepGetNumSteps(it->mem, &s);
         ARKStepGetNumRhsEvals(it->mem, &nf, &nfi);
-        nf += nfi;
+        ARKStepGetNumLinRhsEvals(it->mem, &nfls);
+        nf += nfi + nfls;
         ARKStepGetNumErrTestFails(it->mem, &etf);
         break;
     default:
         CVodeGetNumSteps(it->mem, &s);
         CVodeGetNumRhsEvals(it->mem, &nf);
+        CVodeGetNumLinRhsEvals(it->mem, &nfls);
+        nf += nfls;
         CVodeGetNumErrTestFails(it->mem, &etf);
         break;
     }
-    if (steps) *steps = s;
-    if (rhs_evals) *rhs_evals = nf;
-    if (error_test_fails) *error_test_fails = etf;
+    *steps = s;
+    *rhs_evals = nf;
+    *fails = etf;
+}
+
+void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_evals, long *error_test_fails)
+{
+    if (it->dp) {
+        cdpr_dopri_stats(it->dp, steps, rhs_evals, error_test_fails);
+        return;
+    }
+    long s, nf, etf;
+    sundials_counters(it, &s, &nf, &etf);
+    if (steps) *steps = it->base_steps + s;
+    if (rhs_evals) *rhs_evals = it->base_rhs + nf;
+    if (error_test_fails) *error_test_fails = it->base_fails + etf;
 }
 
 const char *cdpr_integrator_flag_name(const cdpr_integrator *it, int flag)

@@ -36,6 +36,7 @@ void cdpr_sim_inputs_at(cdpr_sim *s, double t, cdpr_plant_inputs *in)
     in->moment = cdpr_v3(0, 0, 0);
     in->wind_velocity = cdpr_v3(0, 0, 0);
     in->cable_drag = 0.0;
+    in->air_density = 0.0;
 }
 
 /* The wind's wrench at t, its moment moved from the platform origin to the centre of mass. */
@@ -44,14 +45,13 @@ static void wind_load(const cdpr_sim *s, double t, const double *y, cdpr_plant_i
     if (!s->wind) return;
     cdpr_vec3 F, M;
     cdpr_wind_eval(s->wind, t, &F, &M);
-    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
-    cdpr_vec3 origin_from_com = cdpr_v3_scale(cdpr_m3_mul_v(cdpr_q_to_m3(q), s->model->platform.com), -1.0);
     in->force = cdpr_v3_add(in->force, F);
-    in->moment = cdpr_v3_add(in->moment, cdpr_v3_add(M, cdpr_v3_cross(origin_from_com, F)));
+    in->moment = cdpr_v3_add(in->moment, cdpr_plant_moment_about_com(s->model, y, F, M));
     const cdpr_wind_def *wd = cdpr_wind_get_def(s->wind);
     if (wd->cable_drag_coefficient > 0.0) {
         in->wind_velocity = cdpr_wind_velocity(s->wind, t);
-        in->cable_drag = 0.5 * wd->air_density * wd->cable_drag_coefficient;
+        in->cable_drag = wd->cable_drag_coefficient;
+        in->air_density = wd->air_density;
     }
 }
 

@@ -105,11 +105,7 @@ int cdpr_sim_loop_create(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_f
 }
 
 /* Cable i's vector from the distal anchor to its deflected proximal anchor (what a level sees). */
-static cdpr_vec3 deformed_vector(const cdpr_sim *s, int i)
-{
-    const cdpr_plant_work *w = s->work;
-    return cdpr_v3_add(cdpr_v3_scale(w->unit[i], w->length[i]), w->anchor_disp[i]);
-}
+static cdpr_vec3 deformed_vector(const cdpr_sim *s, int i) { return cdpr_plant_deformed_cable_vector(s->work, i); }
 
 /* The anchor shift of each lower cable predicted from the measured tensions on its tower, with the
  * nominal cable directions at the target pose (what a controller can compute: eq. 7 superposed). */
@@ -228,9 +224,7 @@ void cdpr_sim_loop_record(cdpr_sim *s, double t, double *row)
     row[c++] = m->damper.enabled ? p.rpy[2] + y[CDPR_Y_DAMPER_ANGLE] : 0.0;
     row[c++] = m->damper.enabled ? y[CDPR_Y_DAMPER_RATE] : 0.0;
     /* M: yaw moment of cables and wind about the centre of mass (the plant was evaluated for this row) */
-    cdpr_quat q = cdpr_q_normalize((cdpr_quat){y[3], y[4], y[5], y[6]});
-    cdpr_vec3 arm = cdpr_v3_scale(cdpr_m3_mul_v(cdpr_q_to_m3(q), m->platform.com), -1.0);
-    double Mz = s->work->moment.z + M.z + cdpr_v3_cross(arm, F).z;
+    double Mz = s->work->moment.z + M.z + cdpr_plant_moment_about_com(m, y, F, cdpr_v3(0, 0, 0)).z;
     if (L && !L->m_started) {
         cdpr_lowpass_reset(&L->m_filter, Mz);
         L->m_started = 1;
@@ -238,8 +232,5 @@ void cdpr_sim_loop_record(cdpr_sim *s, double t, double *row)
     double Mf = L ? cdpr_lowpass_step(&L->m_filter, Mz) : Mz;
     row[c++] = Mz;
     row[c++] = Mf;
-    double Md = 0.0;
-    if (m->damper.enabled)
-        Md = m->damper.stiffness * y[CDPR_Y_DAMPER_ANGLE] + m->damper.damping * (y[CDPR_Y_DAMPER_RATE] - y[CDPR_Y_OMEGA + 2]);
-    row[c++] = Md;
+    row[c++] = cdpr_plant_damper_torque(m, y);
 }
