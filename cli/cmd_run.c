@@ -1,12 +1,13 @@
-/* cmd_run.c — `cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet]` */
+/* cmd_run.c — `cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet] [--view]` */
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "view.h"
 
 static void usage(FILE *f)
 {
-    fputs("usage: cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet]\n"
+    fputs("usage: cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet] [--view]\n"
           "\n"
           "Simulates a scenario (default: the paper's, embedded) and writes DIR/timeseries.csv,\n"
           "DIR/summary.json and DIR/resolved.yaml (every parameter used; `cdpr run DIR/resolved.yaml`\n"
@@ -18,6 +19,7 @@ static void usage(FILE *f)
           "                    or --set robot.cables[2].E=120e9 (repeatable, applied in order)\n"
           "  --force           write into a non-empty directory that holds no previous cdpr output\n"
           "  --quiet           no progress bar\n"
+          "  --view            also write DIR/replay.html, the run's 3D replay (as `cdpr view DIR`)\n"
           "Exit status: 0 done, 1 the run failed numerically, 2 bad input, 130/143 interrupted.\n",
           f);
 }
@@ -26,7 +28,7 @@ int cmd_run(int argc, char **argv)
 {
     const char *file = NULL, *dir = "out/run";
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int n_sets = 0, force = 0, quiet = 0;
+    int n_sets = 0, force = 0, quiet = 0, view = 0;
     if (!sets) return CLI_FAILED;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -36,6 +38,7 @@ int cmd_run(int argc, char **argv)
         else if (!strncmp(a, "--set=", 6)) sets[n_sets++] = a + 6;
         else if (!strcmp(a, "--force")) force = 1;
         else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--view")) view = 1;
         else if (a[0] == '-' ) { fprintf(stderr, "cdpr run: unknown or incomplete option '%s'\n", a); usage(stderr); free(sets); return CLI_BAD_INPUT; }
         else if (!file) file = a;
         else { fprintf(stderr, "cdpr run: more than one scenario file given ('%s')\n", a); free(sets); return CLI_BAD_INPUT; }
@@ -44,6 +47,8 @@ int cmd_run(int argc, char **argv)
     int rc = cli_load_scenario(file, sets, n_sets, &sc);
     free(sets);
     if (rc != CLI_OK) return rc;
+    cli_diag d = {0, &sc};
+    if (view && view_check_scenario(&sc, cli_print_issue, &d) > 0) { cdpr_scenario_free(&sc); return CLI_BAD_INPUT; }
     rc = cli_prepare_output_dir(dir, force);
     if (rc != CLI_OK) { cdpr_scenario_free(&sc); return rc; }
     cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty()};
@@ -61,5 +66,12 @@ int cmd_run(int argc, char **argv)
     }
     cli_run_result_free(&res);
     cdpr_scenario_free(&sc);
+    if (view && (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM)) {
+        view_options vo = view_default_options();
+        view_report vr;
+        int vrc = view_write_replay(dir, &vo, "cdpr run --view", &vr);
+        if (vrc == CLI_OK) view_print_report(stdout, dir, &vr);
+        else if (rc == CLI_OK) rc = vrc;
+    }
     return rc;
 }

@@ -10,6 +10,7 @@
 
 #include "cdpr/kinematics.h"
 #include "cdpr/plant.h"
+#include "cdpr/report.h"
 #include "cli.h"
 #include "view.h"
 #include "view_internal.h"
@@ -25,6 +26,21 @@ view_options view_default_options(void)
 {
     view_options o = {0.0, 0.0, VIEW_DEFAULT_FRAMES, 0};
     return o;
+}
+
+int view_check_scenario(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user)
+{
+    const unsigned need = CDPR_COLUMNS_POSE | CDPR_COLUMNS_ERRORS | CDPR_COLUMNS_CABLES | CDPR_COLUMNS_TOWERS;
+    int n = 0;
+    if (sc->output.format != CDPR_SERIES_CSV) {
+        fn(user, "output.format", "the replay (--view) is made from timeseries.csv: needs csv");
+        n++;
+    }
+    if (sc->output.columns != CDPR_COLUMNS_ALL && (sc->output.columns & need) != need) {
+        fn(user, "output.columns", "the replay (--view) needs the pose, errors, cables and towers columns");
+        n++;
+    }
+    return n;
 }
 
 /* The largest of 1, 2, 5 times a power of ten that is <= x (1 for x < 1). */

@@ -12,6 +12,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "cdpr/scenario.h"
+
 /* One file of the page, embedded by CMake (viewer/embed.cmake writes generated/viewer_assets.c). */
 typedef struct view_asset {
     const char *name;          /* "replay.html", "replay.css", "replay.js", "three.min.js", "OrbitControls.js" */
@@ -54,6 +56,10 @@ view_options view_default_options(void);
  * hold a readable run: message printed as FILE[:LINE:COL]: what) or CLI_FAILED (cannot write).
  * who prefixes messages ("cdpr view"). */
 int view_write_replay(const char *run_dir, const view_options *opts, const char *who, view_report *rep);
+
+/* Checks that a run of scenario sc can be replayed (its time series is a CSV with the pose, error,
+ * cable and tower columns); reports what is not as (path, message) through fn; returns the count. */
+int view_check_scenario(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user);
 
 /* Prints the one-line result of view_write_replay on f. */
 void view_print_report(FILE *f, const char *run_dir, const view_report *rep);

@@ -164,6 +164,12 @@ grep -q '"platform":{"solid":"cylinder","center":\[0,0,0\],"radius":0.4,"size":\
 grep -q '"platform":{"solid":"box","center":\[0,0,0\],"radius":0,"size":\[1.2,1,0.4\]' "$T/hexa/replay.html" ||
     fail "hexa12's platform is not the 1.2 x 1.0 x 0.4 m box: $(grep -o '"platform":{[^}]*' "$T/hexa/replay.html")"
 
+# cdpr run --view: the run and its page in one go; a time series the page cannot read is refused first
+"$CDPR" run --quiet --view --set simulation.duration=2 -o "$T/rv" >"$T/rv.txt" 2>&1 || fail "cdpr run --view failed: $(cat "$T/rv.txt")"
+grep -q "^replay: $T/rv/replay.html" "$T/rv.txt" && [ -s "$T/rv/replay.html" ] || fail "cdpr run --view wrote no page: $(cat "$T/rv.txt")"
+expect_bad "run --view npy" "output.format: the replay" "$CDPR" run --quiet --view --set output.format=npy -o "$T/rv2"
+[ -e "$T/rv2/summary.json" ] && fail "cdpr run --view ran although its time series cannot be replayed"
+
 # a new run in the directory removes the old page
 "$CDPR" run --quiet --set simulation.duration=1 -o "$T/paper" >/dev/null || fail "rerun failed"
 [ -e "$H" ] && fail "a stale replay.html survived a new run in the directory"
