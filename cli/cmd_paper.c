@@ -16,6 +16,7 @@
 #include "cdpr/kinematics.h"
 #include "cli.h"
 #include "plot.h"
+#include "view.h"
 
 /* ==== The runs behind the figures: the one place to change what each run is. ====
  * Each run is the base scenario plus these overrides (the `--set` syntax), applied in order,
@@ -98,6 +99,7 @@ typedef struct run_state {
     char reason[400];   /* why skipped / failed */
     cli_run_result res; /* statistics (res.summary) when it ran */
     int ran;
+    int replay;         /* 1: runs/<name>/replay.html written (the final configuration), -1: it failed */
     double plot_time;   /* s, drawing its plots/ */
     int plot_failures;  /* figures of its plots/ that failed */
     plot_csv csv;       /* the scanned time series, for the figures */
@@ -292,6 +294,11 @@ static void do_run(paper_ctx *ctx, int k, int index)
     cdpr_scenario_free(&sc);
     if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) scan_run_csv(ctx, k);
     if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) plot_run(ctx, k); /* a failed run: as far as it went */
+    if (r->status == RUN_COMPLETE && !strcmp(paper_runs[k].name, "final")) { /* its 3D replay (docs/viewer.md) */
+        view_options vo = view_default_options();
+        view_report vr;
+        r->replay = view_write_replay(dir, &vo, "cdpr paper", &vr) == CLI_OK ? 1 : -1;
+    }
     report_run(ctx, k, index);
 }
 
@@ -1307,6 +1314,12 @@ static int write_results(FILE *f, const void *vctx)
     fprintf(f, "# Results of `cdpr paper`\n\nScenario: %s. Output: runs/<name>/ (timeseries.csv, summary.json, "
                "resolved.yaml, plots/), fig01–fig11 (.png, .svg, .gp).\n\n",
             ctx->scenario ? ctx->scenario : "the embedded paper scenario (examples/paper.yaml)");
+    const run_state *fin = &ctx->runs[find_run("final")];
+    if (fin->replay)
+        fputs(fin->replay > 0 ? "3D replay of the final configuration: [runs/final/replay.html](runs/final/replay.html) "
+                                "(one file, opens offline in a browser; docs/viewer.md).\n\n"
+                              : "3D replay of the final configuration: **failed** (the message was printed).\n\n",
+              f);
     if (ctx->stop_sig)
         fprintf(f, "**INTERRUPTED** by signal %d: the runs and figures below stop where it came; this is not a "
                    "complete reproduction.\n\n",
@@ -1331,7 +1344,8 @@ static void usage(FILE *f)
           "\n"
           "Reproduces the paper's figures 1-11: runs the scenarios behind them on the paper scenario\n"
           "(embedded; or SCENARIO.yaml), each into DIR/runs/RUN/, draws DIR/fig01.png ... fig11.png (and .svg,\n"
-          "with the gnuplot script .gp beside each) and writes DIR/results.md (errors, ratios, timings).\n"
+          "with the gnuplot script .gp beside each) and writes DIR/results.md (errors, ratios, timings), and the\n"
+          "final configuration's 3D replay DIR/runs/final/replay.html (as `cdpr view`).\n"
           "\n"
           "  -o DIR            output directory (default: out/paper)\n"
           "  --only RUN        make only this run (repeatable, or comma-separated); figures 1-2 are always drawn\n"
@@ -1402,6 +1416,7 @@ static void print_where(const paper_ctx *ctx)
     printf("figures: %d of %d drawn: %s/fig*.png%s (gnuplot scripts %s/fig*.gp)\n", drawn, N_FIGS, ctx->dir,
            ctx->formats & PLOT_SVG ? " and .svg" : "", ctx->dir);
     printf("runs:    %s/runs/<name>/ (timeseries.csv, summary.json, resolved.yaml, plots/)\n", ctx->dir);
+    if (ctx->runs[find_run("final")].replay > 0) printf("replay:  %s/runs/final/replay.html\n", ctx->dir);
 }
 
 static int finish(paper_ctx *ctx)
@@ -1413,7 +1428,7 @@ static int finish(paper_ctx *ctx)
     if (ctx->gnuplot_missing) plot_report_no_gnuplot("cdpr paper", ctx->dir);
     print_where(ctx);
     if (ctx->stop_sig) return cli_exit_for_signal(ctx->stop_sig);
-    int ok = !ctx->gnuplot_missing;
+    int ok = !ctx->gnuplot_missing && ctx->runs[find_run("final")].replay >= 0;
     for (int k = 0; k < N_RUNS; ++k) ok &= ctx->runs[k].status == RUN_NOT_SELECTED || ctx->runs[k].status == RUN_COMPLETE;
     for (int f = 0; f < N_FIGS; ++f) {
         int needed = paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM;

@@ -170,6 +170,14 @@ grep -q "^replay: $T/rv/replay.html" "$T/rv.txt" && [ -s "$T/rv/replay.html" ] |
 expect_bad "run --view npy" "output.format: the replay" "$CDPR" run --quiet --view --set output.format=npy -o "$T/rv2"
 [ -e "$T/rv2/summary.json" ] && fail "cdpr run --view ran although its time series cannot be replayed"
 
+# cdpr paper: the final configuration's replay, linked from results.md; no replay for the other runs
+"$CDPR" paper --only final,open_loop --no-run-plots --set simulation.duration=5 -o "$T/pp" --quiet >"$T/pp.txt" 2>&1 ||
+    fail "cdpr paper failed: $(tail -3 "$T/pp.txt")"
+[ -s "$T/pp/runs/final/replay.html" ] || fail "cdpr paper wrote no runs/final/replay.html"
+[ -e "$T/pp/runs/open_loop/replay.html" ] && fail "cdpr paper wrote a replay for open_loop"
+grep -q '\[runs/final/replay.html\](runs/final/replay.html)' "$T/pp/results.md" || fail "results.md does not link the replay"
+grep -q "^replay:  $T/pp/runs/final/replay.html" "$T/pp.txt" || fail "cdpr paper does not say where the replay is"
+
 # a new run in the directory removes the old page
 "$CDPR" run --quiet --set simulation.duration=1 -o "$T/paper" >/dev/null || fail "rerun failed"
 [ -e "$H" ] && fail "a stale replay.html survived a new run in the directory"
