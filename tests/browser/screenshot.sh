@@ -2,7 +2,7 @@
 # screenshot.sh RUN_DIR OUT.png [PARAMS] [WIDTHxHEIGHT] — a picture of RUN_DIR/replay.html (written
 # by `cdpr view`) as headless Chromium draws it, with the page's parameters PARAMS (default t=50%:
 # mid-run; see docs/viewer.md). docs/figures/replay.png is made with
-#   build/cdpr paper -o paper-results && bash tests/browser/screenshot.sh paper-results/final docs/figures/replay.png
+#   build/cdpr paper -o paper-results && bash tests/browser/screenshot.sh paper-results/runs/final docs/figures/replay.png
 set -euo pipefail
 dir=$1
 out=$2
