@@ -77,6 +77,34 @@ int cli_stderr_is_tty(void);
 /* Parses "a,b,c,..." into n doubles; returns 0 or -1. */
 int cli_parse_list(const char *s, double *out, int n);
 
+/* Helpers of the analysis commands (cmd_statics.c). */
+struct cdpr_json;
+struct cdpr_distribution;
+struct cdpr_td_result;
+/* Parses "a,b,..." into at most max doubles (all finite); *count gets how many. 0 or -1. */
+int cli_parse_doubles(const char *s, double *out, int max, int *count);
+/* Parses a pose option "x,y,z,roll,pitch,yaw" (m; degrees unless radians), bounded; prints
+ * "cdpr CMD: OPT: what" and returns CLI_BAD_INPUT on bad input. */
+int cli_parse_pose_option(const char *cmd, const char *opt, const char *s, int radians, cdpr_pose *pose);
+/* Parses exactly n finite numbers; prints the error and returns CLI_BAD_INPUT otherwise. */
+int cli_parse_vector_option(const char *cmd, const char *opt, const char *s, int n, double *out);
+/* Parses one number per cable. */
+int cli_parse_per_cable(const char *cmd, const char *opt, const char *s, int n_cables, double *out);
+/* Writes "key": [x, y, z, roll, pitch, yaw] (SI, radians). */
+void cli_json_pose(struct cdpr_json *j, const char *key, cdpr_pose p);
+/* Finishes a JSON document on stdout: warns about values written as null; CLI_OK or CLI_FAILED. */
+int cli_json_finish(struct cdpr_json *j, const char *cmd);
+/* The trajectory's pose at t = 0. */
+cdpr_pose cli_trajectory_start(const cli_world *w);
+/* "ok", "method-failed", "infeasible", "undecided", "not-applicable". */
+const char *cli_td_status_name(int status);
+/* The members of a tension distribution result (status, tensions, per-cable margins, capacity margin). */
+void cli_json_distribution(struct cdpr_json *j, const struct cdpr_distribution *d, int n, const double *T,
+                           const struct cdpr_td_result *r);
+/* The same as a table on stdout. */
+void cli_print_distribution(const struct cdpr_distribution *d, int n, const double *T, const struct cdpr_td_result *r,
+                            const char *method);
+
 /* Subcommands. */
 int cmd_run(int argc, char **argv);
 int cmd_ik(int argc, char **argv);
@@ -86,5 +114,9 @@ int cmd_paper(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 int cmd_tune_damper(int argc, char **argv);
 int cmd_view(int argc, char **argv);
+int cmd_fk(int argc, char **argv);
+int cmd_statics(int argc, char **argv);
+int cmd_modes(int argc, char **argv);
+int cmd_workspace(int argc, char **argv);
 
 #endif

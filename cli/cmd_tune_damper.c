@@ -5,9 +5,11 @@
 #include <string.h>
 
 #include "cdpr/damper.h"
+#include "cdpr/modes.h"
 #include "cdpr/plant.h"
 #include "cdpr/statics.h"
 #include "cli.h"
+#include "report/json.h"
 
 /* the paper's damper (section IV) */
 #define PAPER_JD 4.0
@@ -22,7 +24,9 @@ static void usage(FILE *f)
           "natural frequency w_p = sqrt(k_yaw / J_zz), Den Hartog's optimal damper for the inertia J_d\n"
           "(default: the scenario's damper.inertia): c_d = J_d (f w_p)^2, f = 1/(1 + J_d/J_zz),\n"
           "b_d = 2 zeta J_d w_p, zeta = sqrt(3 mu / (8 (1 + mu)^3)), and the paper's values beside them.\n"
-          "Angles of --pose in degrees.\n",
+          "The linearisation is that of cdpr modes: its yaw mode (the mode with most of its energy in yaw, all\n"
+          "coordinates moving) is shown beside w_p, and the modes of the platform with the damper as the\n"
+          "scenario defines it. Angles of --pose in degrees.\n",
           f);
 }
 
@@ -78,41 +82,98 @@ int cmd_tune_damper(int argc, char **argv)
     double *l0 = malloc(sizeof(double) * (size_t)n);
     cdpr_plant_work *work = cdpr_plant_work_create(m);
     rc = CLI_OK;
-    cdpr_pose eq;
-    double res = 0.0, K[36];
+    cdpr_linearisation lin, lin_d;
+    int have_damped = 0;
     if (!l0 || !work) rc = CLI_FAILED;
     else if (cdpr_rest_lengths_for_pose(m, &sc.simulation, pose, l0) != 0) {
         fprintf(stderr, "%s: the cables cannot hold the platform at the pose (%.3f, %.3f, %.3f) m\n", sc.source, pose.p.x, pose.p.y, pose.p.z);
         rc = CLI_BAD_INPUT;
-    } else if (cdpr_static_equilibrium(m, work, l0, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), pose, &eq, &res) != CDPR_OK ||
-               cdpr_static_stiffness(m, work, l0, eq, K) != 0) {
-        fprintf(stderr, "%s: no static equilibrium near the pose (residual %.3g of the weight)\n", sc.source, res);
-        rc = CLI_FAILED;
+    } else {
+        /* the primary system: the platform without the damper's degree of freedom (its mass stays on) */
+        cdpr_linearise_def ld = cdpr_default_linearise_def();
+        ld.with_damper = 0;
+        cdpr_status st = cdpr_linearise(m, work, l0, pose, &ld, &lin);
+        if (st != CDPR_OK) {
+            fprintf(stderr, "%s: no static equilibrium near the pose (residual %.3g of the weight)\n", sc.source, lin.relative_residual);
+            rc = CLI_FAILED;
+        } else if (m->damper.enabled) {
+            ld.with_damper = 1;
+            ld.solve_equilibrium = 0;
+            have_damped = cdpr_linearise(m, work, l0, lin.pose, &ld, &lin_d) == CDPR_OK;
+        }
     }
     if (rc == CLI_OK) {
+        cdpr_pose eq = lin.pose;
+        double K[36];
+        for (int i = 0; i < 6; ++i)
+            for (int c = 0; c < 6; ++c) K[6 * i + c] = lin.K[6 * i + c];
         double Jzz = m->platform.inertia.m[8];
         double k = cdpr_condensed_yaw_stiffness(K), kd = K[35];
         double wp = k > 0 ? sqrt(k / Jzz) : (double)NAN;
+        int ym = cdpr_linearisation_mode_of(&lin, 5);
+        double w_mode = ym >= 0 ? 2 * 3.14159265358979323846 * lin.modes[ym].frequency_hz : (double)NAN;
         cdpr_den_hartog dh = cdpr_den_hartog_tuning(Jzz, Jd, wp);
         double wp_paper = cdpr_den_hartog_platform_frequency(Jzz, PAPER_JD, PAPER_CD);
         double zeta_paper = cdpr_damper_damping_ratio(PAPER_JD, PAPER_BD, wp_paper);
         if (json) {
-            printf("{\n  \"pose\": [%.10g, %.10g, %.10g, %.10g, %.10g, %.10g],\n", eq.p.x, eq.p.y, eq.p.z, eq.rpy[0], eq.rpy[1], eq.rpy[2]);
-            printf("  \"yaw_stiffness\": %.10g,\n  \"yaw_stiffness_direct\": %.10g,\n  \"platform_inertia_zz\": %.10g,\n", k, kd, Jzz);
-            printf("  \"omega_p\": %.10g,\n  \"damper_inertia\": %.10g,\n  \"mass_ratio\": %.10g,\n  \"freq_ratio\": %.10g,\n", wp, Jd,
-                   dh.mass_ratio, dh.freq_ratio);
-            printf("  \"damping_ratio\": %.10g,\n  \"stiffness\": %.10g,\n  \"damping\": %.10g,\n", dh.damping_ratio, dh.c_d, dh.b_d);
-            printf("  \"paper\": {\"inertia\": %g, \"stiffness\": %g, \"damping\": %g, \"implied_omega_p\": %.10g, \"damping_ratio\": %.10g}\n}\n",
-                   PAPER_JD, PAPER_CD, PAPER_BD, wp_paper, zeta_paper);
+            cdpr_json j;
+            cdpr_json_init(&j, stdout, 2);
+            cdpr_json_begin_object(&j);
+            cli_json_pose(&j, "pose", eq);
+            cdpr_json_key_number(&j, "yaw_stiffness", k);
+            cdpr_json_key_number(&j, "yaw_stiffness_direct", kd);
+            cdpr_json_key_number(&j, "platform_inertia_zz", Jzz);
+            cdpr_json_key_number(&j, "omega_p", wp);
+            cdpr_json_key_number(&j, "yaw_mode_omega", w_mode);
+            cdpr_json_key_number(&j, "damper_inertia", Jd);
+            cdpr_json_key_number(&j, "mass_ratio", dh.mass_ratio);
+            cdpr_json_key_number(&j, "freq_ratio", dh.freq_ratio);
+            cdpr_json_key_number(&j, "damping_ratio", dh.damping_ratio);
+            cdpr_json_key_number(&j, "stiffness", dh.c_d);
+            cdpr_json_key_number(&j, "damping", dh.b_d);
+            cdpr_json_key(&j, "paper");
+            cdpr_json_begin_object(&j);
+            cdpr_json_key_number(&j, "inertia", PAPER_JD);
+            cdpr_json_key_number(&j, "stiffness", PAPER_CD);
+            cdpr_json_key_number(&j, "damping", PAPER_BD);
+            cdpr_json_key_number(&j, "implied_omega_p", wp_paper);
+            cdpr_json_key_number(&j, "damping_ratio", zeta_paper);
+            cdpr_json_end_object(&j);
+            if (have_damped) {
+                /* the two modes of the platform's yaw and the scenario's damper */
+                cdpr_json_key(&j, "with_scenario_damper");
+                cdpr_json_begin_array(&j);
+                for (int q = 0; q < lin_d.n_modes; ++q) {
+                    const cdpr_mode *md = &lin_d.modes[q];
+                    if (md->energy[5] + md->energy[6] < 0.5) continue;
+                    cdpr_json_begin_object(&j);
+                    cdpr_json_key_number(&j, "frequency_hz", md->frequency_hz);
+                    cdpr_json_key_number(&j, "damping_ratio", md->damping_ratio);
+                    cdpr_json_end_object(&j);
+                }
+                cdpr_json_end_array(&j);
+            }
+            cdpr_json_end_object(&j);
+            rc = cli_json_finish(&j, "tune-damper");
         } else {
             printf("pose (equilibrium): x %.4f m, y %.4f m, z %.4f m\n", eq.p.x, eq.p.y, eq.p.z);
             printf("yaw stiffness: %.4g N*m/rad condensed (other coordinates free), %.4g N*m/rad with them held\n", k, kd);
             printf("platform J_zz: %.4g kg*m^2 -> yaw natural frequency w_p = %.4f rad/s (%.4f Hz)\n", Jzz, wp, wp / (2 * 3.14159265358979323846));
+            printf("yaw mode of the linearised robot (cdpr modes, every coordinate moving): %.4f rad/s\n", w_mode);
             printf("\nDen Hartog damper for J_d = %g kg*m^2 (mu = %.4f):\n", Jd, dh.mass_ratio);
             printf("  frequency ratio f = %.4f, damping ratio zeta = %.4f\n", dh.freq_ratio, dh.damping_ratio);
             printf("  damper.stiffness = %.5g N*m/rad   damper.damping = %.5g N*m*s/rad\n", dh.c_d, dh.b_d);
             printf("\npaper (J_d 4, c_d 3.0728, b_d 0.6171): tuned for w_p = %.4f rad/s, zeta = %.4f\n", wp_paper, zeta_paper);
             printf("to use: --set damper.inertia=%g --set damper.stiffness=%.6g --set damper.damping=%.6g\n", Jd, dh.c_d, dh.b_d);
+            if (have_damped) {
+                printf("with the scenario's damper (c_d %.5g, b_d %.5g) the yaw and damper modes are:", m->damper.stiffness,
+                       m->damper.damping);
+                for (int q = 0; q < lin_d.n_modes; ++q) {
+                    const cdpr_mode *md = &lin_d.modes[q];
+                    if (md->energy[5] + md->energy[6] >= 0.5) printf("  %.4f Hz (zeta %.4f)", md->frequency_hz, md->damping_ratio);
+                }
+                printf("\n");
+            }
         }
     }
     free(l0);

@@ -13,7 +13,11 @@ typedef struct command {
 
 static const command commands[] = {
     {"run", cmd_run, "simulate a scenario (default: the paper's) and write its results"},
-    {"ik", cmd_ik, "cable vectors, lengths and J^T at a pose"},
+    {"ik", cmd_ik, "cable vectors, lengths and J^T at a pose, and whether the cables can hold it"},
+    {"fk", cmd_fk, "the pose for given cable lengths (rigid) or rest lengths (elasto-static)"},
+    {"statics", cmd_statics, "tension distribution, margins and capacity margin at a pose or along the trajectory"},
+    {"modes", cmd_modes, "stiffness, mass and damping at a pose; natural frequencies, damping ratios, mode shapes"},
+    {"workspace", cmd_workspace, "wrench-feasible, compliant-tower and estimator workspaces on a grid, with figures"},
     {"check", cmd_check, "validate a robot or scenario file"},
     {"tune-damper", cmd_tune_damper, "the platform's yaw frequency and the Den Hartog damper for it"},
     {"schema", cmd_schema, "print the reference of every scenario key (Markdown)"},

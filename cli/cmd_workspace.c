@@ -1,0 +1,637 @@
+/* cmd_workspace.c — `cdpr workspace [FILE] --step S -o DIR`: the rigid wrench-feasible workspace, the
+ * workspace with compliant towers, the estimator's workspace and the interference-free one on a grid
+ * (cdpr/workspace.h), written as DIR/workspace.csv and DIR/workspace.json, with gnuplot figures. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cdpr/workspace.h"
+#include "cli.h"
+#include "plot.h"
+#include "report/json.h"
+
+#define PI 3.14159265358979323846
+#define MAX_POSES 10000000L
+#define MAX_SLICES 8
+
+static void usage(FILE *f)
+{
+    fputs("usage: cdpr workspace [FILE] (--step S | --grid N) -o DIR [--orientation roll,pitch,yaw] [--radians]\n"
+          "                      [--box x0,y0,z0,x1,y1,z1] [--wrench fx,fy,fz,mx,my,mz] [--wrench-set hfx,hfy,hfz,hmx,hmy,hmz]\n"
+          "                      [--classes rigid,compliant,estimator,interference] [--method M] [--moment-scale RHO]\n"
+          "                      [--taut N] [--max-sensitivity MM_PER_N] [--clearance M] [--slices z1,z2,...]\n"
+          "                      [--threads N] [--no-plot] [--force] [--set KEY=VALUE ...]\n\n"
+          "Evaluates every pose of a grid (step S in m, or N points along the longest side of the box; default\n"
+          "box: the anchors' extent in plan, from the ground to the highest anchor) at one orientation:\n"
+          "  rigid        a tension distribution within [force_min, force_max] holds the weight + --wrench (and\n"
+          "               every wrench of the --wrench-set box around it); the capacity margin in N;\n"
+          "  compliant    with the scenario's rest-length rule and bending towers: the pose really reached,\n"
+          "               its error and tensions; feasible when every tension is within its bounds;\n"
+          "  estimator    the estimator's lower cables carry >= --taut N (default 100), its estimate is valid\n"
+          "               and its conditioning is <= --max-sensitivity mm of height per N of force error (1);\n"
+          "  interference no cable within its radius (+ --clearance) of another cable or of the platform.\n"
+          "DIR/workspace.csv has one row per pose, the columns x,y,z,feasible first (feasible: rigid class,\n"
+          "1 or 0), then the margins and each class's columns, and `class` (0 infeasible, 1 feasible and the\n"
+          "estimator usable, 2 feasible without the estimator). DIR/workspace.json has the counts, volumes and\n"
+          "surfaces. Figures (gnuplot): slice_z<Z>.png per --slices height (default: the trajectory's start\n"
+          "height and two more), the three workspaces side by side, and cloud.png. Angles in degrees unless\n"
+          "--radians. All cores are used unless --threads.\n",
+          f);
+}
+
+typedef struct ws_opts {
+    const char *file, *dir, *step_s, *grid_s, *orient_s, *box_s, *wrench_s, *wset_s, *classes_s, *method_s, *rho_s;
+    const char *taut_s, *sens_s, *clear_s, *slices_s, *threads_s;
+    int radians, no_plot, force;
+} ws_opts;
+
+typedef struct rest_ctx {
+    const cdpr_model *m;
+    const cdpr_sim_def *sim;
+} rest_ctx;
+
+static int rest_lengths(void *user, cdpr_pose target, double *l0)
+{
+    const rest_ctx *c = user;
+    return cdpr_rest_lengths_for_pose(c->m, c->sim, target, l0);
+}
+
+static int parse_positive(const char *opt, const char *s, double *v, int allow_zero)
+{
+    if (cli_parse_vector_option("workspace", opt, s, 1, v) != CLI_OK) return CLI_BAD_INPUT;
+    if (!(allow_zero ? *v >= 0.0 : *v > 0.0)) {
+        fprintf(stderr, "cdpr workspace: %s: must be %s, got %g\n", opt, allow_zero ? ">= 0" : "positive", *v);
+        return CLI_BAD_INPUT;
+    }
+    return CLI_OK;
+}
+
+/* the grid */
+typedef struct grid {
+    cdpr_vec3 lo;
+    double h;
+    int nx, ny, nz;
+} grid;
+
+typedef struct ws_totals {
+    long n, rigid, compliant, estimator, clear, compliant_done, estimator_done, clear_done;
+    double margin_min, margin_max, err_max, sens_min;
+    cdpr_ws_measure m_rigid, m_compliant, m_estimator, m_clear;
+} ws_totals;
+
+static double signed_field(int inside, double value)
+{
+    /* the field whose sign is the class: the margin where it is finite, +-1 otherwise */
+    if (!isfinite(value)) return inside ? 1.0 : -1.0;
+    if (inside) return value > 1e-12 ? value : 1e-12;
+    return value < -1e-12 ? value : -1e-12;
+}
+
+static void csv_num(FILE *f, double v)
+{
+    if (isfinite(v)) fprintf(f, ",%.10g", v == 0.0 ? 0.0 : v);
+    else fputs(",nan", f);
+}
+
+static int point_class(const cdpr_ws_point *p, int compliant_on, int estimator_on)
+{
+    int ok = compliant_on ? (p->flags & CDPR_WS_COMPLIANT) != 0 : (p->flags & CDPR_WS_FEASIBLE) != 0;
+    if (!ok) return 0;
+    if (estimator_on && (p->flags & CDPR_WS_ESTIMATOR)) return 1;
+    return 2;
+}
+
+typedef struct slice_out {
+    int iz;      /* layer index */
+    FILE *f;     /* its .dat file */
+    char name[64];
+} slice_out;
+
+static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const double rpy[3], int compliant_on,
+                    int estimator_on, int clear_on, slice_out *slices, int n_slices, FILE *csv, FILE *cloud,
+                    ws_totals *tot)
+{
+    long nl = (long)g->nx * g->ny;
+    cdpr_pose *targets = malloc(sizeof *targets * (size_t)nl);
+    cdpr_ws_point *pts = malloc(sizeof *pts * (size_t)nl);
+    double *field = malloc(sizeof(double) * (size_t)nl * 4);
+    cdpr_ws_meter *mt[4] = {cdpr_ws_meter_create(g->nx, g->ny, g->nz, g->h), cdpr_ws_meter_create(g->nx, g->ny, g->nz, g->h),
+                            cdpr_ws_meter_create(g->nx, g->ny, g->nz, g->h), cdpr_ws_meter_create(g->nx, g->ny, g->nz, g->h)};
+    int rc = CLI_OK;
+    if (!targets || !pts || !field || !mt[0] || !mt[1] || !mt[2] || !mt[3]) rc = CLI_FAILED;
+    fputs("x,y,z,feasible,capacity_margin,tension_margin,limiting_cable", csv);
+    if (compliant_on)
+        fputs(",compliant_feasible,reached_dx,reached_dy,reached_dz,reached_droll,reached_dpitch,reached_dyaw,"
+              "compliant_margin,compliant_cable,tower_deflection", csv);
+    if (estimator_on) fputs(",estimator_usable,lower_min_tension,estimator_sensitivity,estimator_error", csv);
+    if (clear_on) fputs(",interference_free,cable_cable_distance,cable_platform_clearance,contacts", csv);
+    fputs(",class\n", csv);
+    tot->margin_min = tot->sens_min = HUGE_VAL;
+    tot->margin_max = tot->err_max = -HUGE_VAL;
+    for (int iz = 0; iz < g->nz && rc == CLI_OK; ++iz) {
+        if (cli_stop_signal) {
+            rc = cli_exit_for_signal(cli_stop_signal);
+            break;
+        }
+        for (int iy = 0; iy < g->ny; ++iy)
+            for (int ix = 0; ix < g->nx; ++ix) {
+                cdpr_pose p = {cdpr_v3(g->lo.x + ix * g->h, g->lo.y + iy * g->h, g->lo.z + iz * g->h), {rpy[0], rpy[1], rpy[2]}};
+                targets[ix + (long)g->nx * iy] = p;
+            }
+        cdpr_workspace_eval(ws, targets, nl, pts);
+        FILE *sf = NULL;
+        for (int s = 0; s < n_slices; ++s)
+            if (slices[s].iz == iz) sf = slices[s].f;
+        for (long k = 0; k < nl; ++k) {
+            const cdpr_ws_point *p = &pts[k];
+            int feas = (p->flags & CDPR_WS_FEASIBLE) != 0, comp = (p->flags & CDPR_WS_COMPLIANT) != 0;
+            int est = (p->flags & CDPR_WS_ESTIMATOR) != 0, clr = (p->flags & CDPR_WS_CLEAR) != 0;
+            int cls = point_class(p, compliant_on, estimator_on);
+            tot->n++;
+            tot->rigid += feas;
+            tot->compliant += comp;
+            tot->estimator += est;
+            tot->clear += clr;
+            if (isfinite(p->capacity_margin)) {
+                tot->margin_min = fmin(tot->margin_min, p->capacity_margin);
+                tot->margin_max = fmax(tot->margin_max, p->capacity_margin);
+            }
+            if (comp) tot->err_max = fmax(tot->err_max, fabs(p->error[2]));
+            if (est) tot->sens_min = fmin(tot->sens_min, p->sensitivity);
+            field[k] = signed_field(feas, p->capacity_margin);
+            field[nl + k] = signed_field(comp, p->compliant_margin);
+            field[2 * nl + k] = est ? 1.0 : -1.0;
+            field[3 * nl + k] = clr ? 1.0 : -1.0;
+            fprintf(csv, "%.10g,%.10g,%.10g,%d", p->target.p.x, p->target.p.y, p->target.p.z, feas);
+            csv_num(csv, p->capacity_margin);
+            csv_num(csv, p->tension_margin);
+            fprintf(csv, ",%d", p->limiting_cable + 1);
+            if (compliant_on) {
+                fprintf(csv, ",%d", comp);
+                for (int q = 0; q < 6; ++q) csv_num(csv, p->error[q]);
+                csv_num(csv, p->compliant_margin);
+                fprintf(csv, ",%d", p->compliant_cable + 1);
+                csv_num(csv, p->tower_deflection);
+            }
+            if (estimator_on) {
+                fprintf(csv, ",%d", est);
+                csv_num(csv, p->lower_tension);
+                csv_num(csv, p->sensitivity);
+                csv_num(csv, p->estimator_error);
+            }
+            if (clear_on) {
+                fprintf(csv, ",%d", clr);
+                csv_num(csv, p->cable_cable);
+                csv_num(csv, p->cable_platform);
+                fprintf(csv, ",%d", p->contacts);
+            }
+            fprintf(csv, ",%d\n", cls);
+            if (cloud && cls) fprintf(cloud, "%.6g %.6g %.6g %d\n", p->target.p.x, p->target.p.y, p->target.p.z, cls);
+        }
+        if (sf) {
+            /* x y margin[N] | z error [mm] | sensitivity [mm/N]; NaN where the class fails, a blank line per row */
+            for (int iy = 0; iy < g->ny; ++iy) {
+                for (int ix = 0; ix < g->nx; ++ix) {
+                    const cdpr_ws_point *p = &pts[ix + (long)g->nx * iy];
+                    double a = (p->flags & CDPR_WS_FEASIBLE) ? p->capacity_margin : (double)NAN;
+                    double b = (p->flags & CDPR_WS_COMPLIANT) ? p->error[2] * 1e3 : (double)NAN;
+                    double c = (p->flags & CDPR_WS_ESTIMATOR) ? p->sensitivity * 1e3 : (double)NAN;
+                    fprintf(sf, "%.6g %.6g %.6g %.6g %.6g\n", p->target.p.x, p->target.p.y, a, b, c);
+                }
+                fputc('\n', sf);
+            }
+        }
+        for (int q = 0; q < 4; ++q) cdpr_ws_meter_add(mt[q], field + q * nl);
+    }
+    if (rc == CLI_OK) {
+        tot->m_rigid = cdpr_ws_meter_result(mt[0]);
+        tot->m_compliant = cdpr_ws_meter_result(mt[1]);
+        tot->m_estimator = cdpr_ws_meter_result(mt[2]);
+        tot->m_clear = cdpr_ws_meter_result(mt[3]);
+    }
+    for (int q = 0; q < 4; ++q) cdpr_ws_meter_destroy(mt[q]);
+    free(targets);
+    free(pts);
+    free(field);
+    (void)o;
+    return rc;
+}
+
+static void json_measure(cdpr_json *j, const char *key, const cdpr_ws_measure *m, long count, int evaluated)
+{
+    cdpr_json_key(j, key);
+    if (!evaluated) {
+        cdpr_json_null(j);
+        return;
+    }
+    cdpr_json_begin_object(j);
+    cdpr_json_key_int(j, "points", count);
+    cdpr_json_key_number(j, "volume_voxel", m->volume_voxel);
+    cdpr_json_key_number(j, "volume", m->volume);
+    cdpr_json_key_number(j, "surface", m->surface);
+    cdpr_json_key_bool(j, "touches_box", m->touches_box);
+    cdpr_json_end_object(j);
+}
+
+static int write_gnuplot(const char *dir, const slice_out *slices, int n_slices, const grid *g, int compliant_on,
+                         int estimator_on)
+{
+    for (int s = 0; s < n_slices; ++s) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s.gp", dir, slices[s].name);
+        FILE *f = fopen(path, "w");
+        if (!f) return -1;
+        int panels = 1 + compliant_on + estimator_on;
+        plot_script_begin(f, slices[s].name, "cdpr workspace", PLOT_PNG, 420 * panels + 60, 460);
+        double z = g->lo.z + slices[s].iz * g->h;
+        fprintf(f, "  set multiplot layout 1,%d title 'Workspaces at z = %.3f m (grid step %.3g m)'\n", panels, z, g->h);
+        fputs("  set size ratio -1\n  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set palette rgb 33,13,10\n"
+              , f);
+        fprintf(f, "  set xrange [%.6g:%.6g]\n  set yrange [%.6g:%.6g]\n", g->lo.x - g->h / 2, g->lo.x + (g->nx - 0.5) * g->h,
+                g->lo.y - g->h / 2, g->lo.y + (g->ny - 0.5) * g->h);
+        fprintf(f, "  set title 'rigid: capacity margin [N]'\n  plot '%s.dat' using 1:2:3 with image notitle\n", slices[s].name);
+        if (compliant_on)
+            fprintf(f, "  set title 'compliant towers: reached z - target z [mm]'\n"
+                       "  plot '%s.dat' using 1:2:4 with image notitle\n", slices[s].name);
+        if (estimator_on)
+            fprintf(f, "  set title 'estimator usable: sensitivity [mm/N]'\n"
+                       "  plot '%s.dat' using 1:2:5 with image notitle\n", slices[s].name);
+        fputs("  unset multiplot\n", f);
+        plot_script_end(f);
+        if (fclose(f) != 0) return -1;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s/cloud.gp", dir);
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    plot_script_begin(f, "cloud", "cdpr workspace", PLOT_PNG, 900, 700);
+    fputs("  set title 'Feasible poses' \n  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set zlabel 'z [m]'\n"
+          "  set view 60, 30\n  set view equal xyz\n  set key top left\n", f);
+    fprintf(f, "  set xrange [%.6g:%.6g]\n  set yrange [%.6g:%.6g]\n  set zrange [%.6g:%.6g]\n", g->lo.x,
+            g->lo.x + (g->nx - 1) * g->h, g->lo.y, g->lo.y + (g->ny - 1) * g->h, g->lo.z, g->lo.z + (g->nz - 1) * g->h);
+    fprintf(f, "  splot 'cloud.dat' using 1:2:($4 == 2 ? $3 : 1/0) with points pt 7 ps 0.4 lc rgb '%s' title '%s', \\\n"
+               "        'cloud.dat' using 1:2:($4 == 1 ? $3 : 1/0) with points pt 7 ps 0.4 lc rgb '%s' title 'and the estimator usable'\n",
+            plot_color(1), compliant_on ? "feasible with compliant towers" : "wrench-feasible (rigid)", plot_color(0));
+    (void)estimator_on;
+    plot_script_end(f);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+typedef struct json_ctx {
+    const grid *g;
+    const double *rpy;
+    const ws_totals *t;
+    int compliant_on, estimator_on, clear_on;
+    const char *note;
+    const cdpr_workspace_def *def;
+} json_ctx;
+
+static int write_json(FILE *f, const void *arg)
+{
+    const json_ctx *c = arg;
+    cdpr_json j;
+    cdpr_json_init(&j, f, 2);
+    cdpr_json_begin_object(&j);
+    cdpr_json_key(&j, "grid");
+    cdpr_json_begin_object(&j);
+    double lo[3] = {c->g->lo.x, c->g->lo.y, c->g->lo.z};
+    double hi[3] = {c->g->lo.x + (c->g->nx - 1) * c->g->h, c->g->lo.y + (c->g->ny - 1) * c->g->h,
+                    c->g->lo.z + (c->g->nz - 1) * c->g->h};
+    int nn[3] = {c->g->nx, c->g->ny, c->g->nz};
+    cdpr_json_key_number_array(&j, "lo", 3, lo);
+    cdpr_json_key_number_array(&j, "hi", 3, hi);
+    cdpr_json_key_number(&j, "step", c->g->h);
+    cdpr_json_key(&j, "points");
+    cdpr_json_int_array(&j, 3, nn);
+    cdpr_json_end_object(&j);
+    cdpr_json_key_number_array(&j, "orientation", 3, c->rpy);
+    cdpr_json_key_number_array(&j, "external_wrench", 6, c->def->ext_wrench);
+    cdpr_json_key_number_array(&j, "wrench_set", 6, c->def->distribution.wrench_box);
+    cdpr_json_key_string(&j, "method", cdpr_td_method_name(c->def->distribution.method));
+    cdpr_json_key_int(&j, "poses", c->t->n);
+    json_measure(&j, "rigid", &c->t->m_rigid, c->t->rigid, 1);
+    json_measure(&j, "compliant", &c->t->m_compliant, c->t->compliant, c->compliant_on);
+    json_measure(&j, "estimator", &c->t->m_estimator, c->t->estimator, c->estimator_on);
+    json_measure(&j, "interference_free", &c->t->m_clear, c->t->clear, c->clear_on);
+    cdpr_json_key(&j, "capacity_margin_range");
+    double mr[2] = {c->t->margin_min, c->t->margin_max};
+    cdpr_json_number_array(&j, isfinite(mr[0]) ? 2 : 0, mr);
+    if (c->compliant_on) cdpr_json_key_number(&j, "max_reached_z_error", c->t->err_max > -HUGE_VAL ? c->t->err_max : (double)NAN);
+    if (c->estimator_on) {
+        cdpr_json_key_number(&j, "taut_tension", c->def->taut_tension);
+        cdpr_json_key_number(&j, "max_sensitivity", c->def->max_sensitivity);
+    }
+    cdpr_json_key_string(&j, "estimator_note", c->note);
+    cdpr_json_end_object(&j);
+    return cdpr_json_finish(&j);
+}
+
+static int remove_own_files(const char *dir)
+{
+    /* a previous workspace output in the same directory: none of its files may pass for this run's */
+    char path[4096];
+    snprintf(path, sizeof path, "%s/.cdpr-output", dir);
+    if (access(path, F_OK) != 0) return 0;
+    static const char *const names[] = {"workspace.csv", "workspace.json", "cloud.gp", "cloud.png", "cloud.dat"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
+        snprintf(path, sizeof path, "%s/%s", dir, names[k]);
+        unlink(path);
+    }
+    return 0;
+}
+
+int cmd_workspace(int argc, char **argv)
+{
+    ws_opts o;
+    memset(&o, 0, sizeof o);
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int n_sets = 0;
+    if (!sets) return CLI_FAILED;
+    for (int i = 1; i < argc; ++i) {
+        const char *a = argv[i];
+        int more = i + 1 < argc;
+        const char **slot = NULL;
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) { usage(stdout); free(sets); return CLI_OK; }
+        else if (!strcmp(a, "--radians")) { o.radians = 1; continue; }
+        else if (!strcmp(a, "--no-plot")) { o.no_plot = 1; continue; }
+        else if (!strcmp(a, "--force")) { o.force = 1; continue; }
+        else if (!strcmp(a, "-o")) slot = &o.dir;
+        else if (!strcmp(a, "--step")) slot = &o.step_s;
+        else if (!strcmp(a, "--grid")) slot = &o.grid_s;
+        else if (!strcmp(a, "--orientation")) slot = &o.orient_s;
+        else if (!strcmp(a, "--box")) slot = &o.box_s;
+        else if (!strcmp(a, "--wrench")) slot = &o.wrench_s;
+        else if (!strcmp(a, "--wrench-set")) slot = &o.wset_s;
+        else if (!strcmp(a, "--classes")) slot = &o.classes_s;
+        else if (!strcmp(a, "--method")) slot = &o.method_s;
+        else if (!strcmp(a, "--moment-scale")) slot = &o.rho_s;
+        else if (!strcmp(a, "--taut")) slot = &o.taut_s;
+        else if (!strcmp(a, "--max-sensitivity")) slot = &o.sens_s;
+        else if (!strcmp(a, "--clearance")) slot = &o.clear_s;
+        else if (!strcmp(a, "--slices")) slot = &o.slices_s;
+        else if (!strcmp(a, "--threads")) slot = &o.threads_s;
+        else if (!strcmp(a, "--set")) {
+            if (!more) slot = NULL;
+            else { sets[n_sets++] = argv[++i]; continue; }
+        } else if (a[0] != '-') {
+            if (!o.file) { o.file = a; continue; }
+            fprintf(stderr, "cdpr workspace: one file at a time\n");
+            free(sets);
+            return CLI_BAD_INPUT;
+        }
+        if (!slot || !more) {
+            fprintf(stderr, "cdpr workspace: unknown option '%s' (or its value is missing)\n", a);
+            usage(stderr);
+            free(sets);
+            return CLI_BAD_INPUT;
+        }
+        *slot = argv[++i];
+    }
+    if (!o.dir) { fprintf(stderr, "cdpr workspace: -o DIR is required\n"); free(sets); return CLI_BAD_INPUT; }
+    if (!o.step_s == !o.grid_s) { fprintf(stderr, "cdpr workspace: give either --step S or --grid N\n"); free(sets); return CLI_BAD_INPUT; }
+    cdpr_scenario sc;
+    int rc = cli_load_scenario(o.file, sets, n_sets, &sc);
+    free(sets);
+    if (rc != CLI_OK) return rc;
+    cli_world w;
+    if ((rc = cli_build_world(&sc, &w)) != CLI_OK) {
+        cdpr_scenario_free(&sc);
+        return rc;
+    }
+    const cdpr_model *m = w.model;
+    cdpr_workspace_def def = cdpr_default_workspace_def();
+    rest_ctx rctx = {m, &sc.simulation};
+    double rpy[3] = {0, 0, 0}, box[6], v;
+    int compliant_on = 1, estimator_on = 1, clear_on = 1;
+    cdpr_vec3 blo, bhi;
+    cdpr_workspace_default_box(m, &blo, &bhi);
+    grid g;
+    memset(&g, 0, sizeof g);
+    double zs[MAX_SLICES];
+    int n_slices = 0;
+    /* options */
+    if (rc == CLI_OK && o.orient_s) {
+        if (cli_parse_vector_option("workspace", "--orientation", o.orient_s, 3, rpy) != CLI_OK) rc = CLI_BAD_INPUT;
+        for (int k = 0; k < 3 && rc == CLI_OK; ++k) rpy[k] *= o.radians ? 1.0 : PI / 180.0;
+    }
+    if (rc == CLI_OK && o.box_s) {
+        if (cli_parse_vector_option("workspace", "--box", o.box_s, 6, box) != CLI_OK) rc = CLI_BAD_INPUT;
+        else if (!(box[3] >= box[0] && box[4] >= box[1] && box[5] >= box[2]) || fabs(box[0]) > 1e6 || fabs(box[3]) > 1e6 ||
+                 fabs(box[1]) > 1e6 || fabs(box[4]) > 1e6 || fabs(box[2]) > 1e6 || fabs(box[5]) > 1e6) {
+            fprintf(stderr, "cdpr workspace: --box: need x0 <= x1, y0 <= y1, z0 <= z1 within 1000 km\n");
+            rc = CLI_BAD_INPUT;
+        } else {
+            blo = cdpr_v3(box[0], box[1], box[2]);
+            bhi = cdpr_v3(box[3], box[4], box[5]);
+        }
+    }
+    if (rc == CLI_OK && o.wrench_s && cli_parse_vector_option("workspace", "--wrench", o.wrench_s, 6, def.ext_wrench) != CLI_OK)
+        rc = CLI_BAD_INPUT;
+    if (rc == CLI_OK && o.wset_s &&
+        cli_parse_vector_option("workspace", "--wrench-set", o.wset_s, 6, def.distribution.wrench_box) != CLI_OK)
+        rc = CLI_BAD_INPUT;
+    if (rc == CLI_OK && o.method_s && cdpr_td_method_from_name(o.method_s, &def.distribution.method) != 0) {
+        fprintf(stderr, "cdpr workspace: --method: unknown method '%s'\n", o.method_s);
+        rc = CLI_BAD_INPUT;
+    }
+    if (rc == CLI_OK && o.rho_s) {
+        if (parse_positive("--moment-scale", o.rho_s, &v, 0) != CLI_OK) rc = CLI_BAD_INPUT;
+        else def.distribution.moment_scale = v;
+    }
+    if (rc == CLI_OK && o.taut_s) {
+        if (parse_positive("--taut", o.taut_s, &v, 1) != CLI_OK) rc = CLI_BAD_INPUT;
+        else def.taut_tension = v;
+    }
+    if (rc == CLI_OK && o.sens_s) {
+        if (parse_positive("--max-sensitivity", o.sens_s, &v, 0) != CLI_OK) rc = CLI_BAD_INPUT;
+        else def.max_sensitivity = v * 1e-3; /* mm/N -> m/N */
+    }
+    if (rc == CLI_OK && o.clear_s) {
+        if (parse_positive("--clearance", o.clear_s, &v, 1) != CLI_OK) rc = CLI_BAD_INPUT;
+        else def.clearance = v;
+    }
+    if (rc == CLI_OK && o.threads_s) {
+        if (parse_positive("--threads", o.threads_s, &v, 0) != CLI_OK || v != floor(v) || v > 256) {
+            if (rc == CLI_OK) fprintf(stderr, "cdpr workspace: --threads: a whole number from 1 to 256\n");
+            rc = CLI_BAD_INPUT;
+        } else def.threads = (int)v;
+    }
+    if (rc == CLI_OK && o.classes_s) {
+        compliant_on = estimator_on = clear_on = 0;
+        char buf[256];
+        snprintf(buf, sizeof buf, "%s", o.classes_s);
+        for (char *tok = strtok(buf, ","); tok && rc == CLI_OK; tok = strtok(NULL, ",")) {
+            if (!strcmp(tok, "rigid")) continue;
+            else if (!strcmp(tok, "compliant")) compliant_on = 1;
+            else if (!strcmp(tok, "estimator")) estimator_on = compliant_on = 1;
+            else if (!strcmp(tok, "interference")) clear_on = 1;
+            else {
+                fprintf(stderr, "cdpr workspace: --classes: unknown class '%s' (rigid, compliant, estimator, interference)\n", tok);
+                rc = CLI_BAD_INPUT;
+            }
+        }
+    }
+    /* the grid */
+    if (rc == CLI_OK) {
+        double ext = fmax(bhi.x - blo.x, fmax(bhi.y - blo.y, bhi.z - blo.z));
+        if (o.step_s) {
+            if (parse_positive("--step", o.step_s, &g.h, 0) != CLI_OK) rc = CLI_BAD_INPUT;
+        } else {
+            if (parse_positive("--grid", o.grid_s, &v, 0) != CLI_OK || v != floor(v) || v < 2 || v > 1e4) {
+                if (rc == CLI_OK) fprintf(stderr, "cdpr workspace: --grid: a whole number of points from 2 to 10000\n");
+                rc = CLI_BAD_INPUT;
+            } else g.h = ext > 0.0 ? ext / (v - 1.0) : 1.0;
+        }
+        if (rc == CLI_OK) {
+            double cnt[3] = {floor((bhi.x - blo.x) / g.h + 1e-9) + 1, floor((bhi.y - blo.y) / g.h + 1e-9) + 1,
+                             floor((bhi.z - blo.z) / g.h + 1e-9) + 1};
+            if (cnt[0] * cnt[1] * cnt[2] > (double)MAX_POSES || cnt[0] * cnt[1] > 4e6) {
+                fprintf(stderr, "cdpr workspace: --step: %g m gives %.3g poses over the box; at most %ld: use a larger step\n",
+                        g.h, cnt[0] * cnt[1] * cnt[2], MAX_POSES);
+                rc = CLI_BAD_INPUT;
+            } else {
+                g.lo = blo;
+                g.nx = (int)cnt[0];
+                g.ny = (int)cnt[1];
+                g.nz = (int)cnt[2];
+            }
+        }
+    }
+    if (rc == CLI_OK) {
+        if (o.slices_s) {
+            if (cli_parse_doubles(o.slices_s, zs, MAX_SLICES, &n_slices) != 0) {
+                fprintf(stderr, "cdpr workspace: --slices: at most %d finite heights separated by commas\n", MAX_SLICES);
+                rc = CLI_BAD_INPUT;
+            }
+        } else {
+            double z0 = cli_trajectory_start(&w).p.z;
+            zs[0] = z0;
+            zs[1] = blo.z + 0.25 * (bhi.z - blo.z);
+            zs[2] = blo.z + 0.75 * (bhi.z - blo.z);
+            n_slices = 3;
+        }
+    }
+    if (rc == CLI_OK && compliant_on) {
+        def.rest_lengths = rest_lengths;
+        def.rest_user = &rctx;
+    }
+    def.estimator = estimator_on;
+    def.estimator_def = &sc.control.estimator;
+    def.interference = clear_on;
+    cdpr_workspace *ws = NULL;
+    char err[300];
+    if (rc == CLI_OK && cdpr_workspace_create(m, &def, &ws, err, sizeof err) != CDPR_OK) {
+        fprintf(stderr, "cdpr workspace: %s\n", err);
+        rc = CLI_BAD_INPUT;
+    }
+    const char *note = ws ? cdpr_workspace_estimator_note(ws) : "";
+    if (rc == CLI_OK && estimator_on && note[0]) {
+        fprintf(stderr, "cdpr workspace: warning: no estimator class: %s\n", note);
+        estimator_on = 0;
+    }
+    if (rc == CLI_OK) {
+        remove_own_files(o.dir);
+        rc = cli_prepare_output_dir(o.dir, o.force);
+    }
+    /* the slices: the nearest layers, distinct */
+    slice_out slices[MAX_SLICES];
+    int ns = 0;
+    for (int s = 0; s < n_slices && rc == CLI_OK; ++s) {
+        int iz = (int)floor((zs[s] - g.lo.z) / g.h + 0.5);
+        if (iz < 0 || iz >= g.nz) {
+            fprintf(stderr, "cdpr workspace: --slices: z = %g m is outside the box (%g .. %g m); left out\n", zs[s], g.lo.z,
+                    g.lo.z + (g.nz - 1) * g.h);
+            continue;
+        }
+        int dup = 0;
+        for (int q = 0; q < ns; ++q) dup |= slices[q].iz == iz;
+        if (dup) continue;
+        slices[ns].iz = iz;
+        snprintf(slices[ns].name, sizeof slices[ns].name, "slice_z%.3f", g.lo.z + iz * g.h);
+        char path[4096];
+        snprintf(path, sizeof path, "%s/%s.dat", o.dir, slices[ns].name);
+        slices[ns].f = fopen(path, "w");
+        if (!slices[ns].f) {
+            fprintf(stderr, "cdpr workspace: cannot write %s\n", path);
+            rc = CLI_FAILED;
+            break;
+        }
+        ++ns;
+    }
+    ws_totals tot;
+    memset(&tot, 0, sizeof tot);
+    if (rc == CLI_OK) {
+        char tmp[4096], fin[4096], cpath[4096];
+        snprintf(tmp, sizeof tmp, "%s/.workspace.csv.tmp", o.dir);
+        snprintf(fin, sizeof fin, "%s/workspace.csv", o.dir);
+        snprintf(cpath, sizeof cpath, "%s/cloud.dat", o.dir);
+        FILE *csv = fopen(tmp, "w"), *cloud = fopen(cpath, "w");
+        if (!csv || !cloud) {
+            fprintf(stderr, "cdpr workspace: cannot write in %s\n", o.dir);
+            rc = CLI_FAILED;
+        } else {
+            cli_install_signal_handlers();
+            double t0 = cli_now();
+            rc = run_grid(ws, &o, &g, rpy, compliant_on, estimator_on, clear_on, slices, ns, csv, cloud, &tot);
+            double t1 = cli_now();
+            if (fclose(csv) != 0 && rc == CLI_OK) rc = CLI_FAILED;
+            csv = NULL;
+            if (rc == CLI_OK && rename(tmp, fin) != 0) rc = CLI_FAILED;
+            if (rc != CLI_OK) unlink(tmp);
+            if (rc == CLI_OK) {
+                fprintf(stderr, "cdpr workspace: %ld poses in %.2f s on %d thread%s\n", tot.n, t1 - t0,
+                        cdpr_workspace_threads(ws), cdpr_workspace_threads(ws) > 1 ? "s" : "");
+            }
+        }
+        if (csv) fclose(csv);
+        if (cloud) fclose(cloud);
+    }
+    for (int s = 0; s < ns; ++s)
+        if (slices[s].f) fclose(slices[s].f);
+    if (rc == CLI_OK) {
+        json_ctx jc = {&g, rpy, &tot, compliant_on, estimator_on, clear_on, note, &def};
+        if (cli_write_file_atomic(o.dir, "workspace.json", write_json, &jc) != 0) {
+            fprintf(stderr, "cdpr workspace: cannot write %s/workspace.json\n", o.dir);
+            rc = CLI_FAILED;
+        }
+    }
+    if (rc == CLI_OK) {
+        printf("%ld poses (%d x %d x %d, step %.4g m) -> %s/workspace.csv, workspace.json\n", tot.n, g.nx, g.ny, g.nz, g.h, o.dir);
+        printf("  rigid (wrench-feasible): %ld poses, %.4g m^3 (voxels %.4g m^3), surface %.4g m^2%s\n", tot.rigid,
+               tot.m_rigid.volume, tot.m_rigid.volume_voxel, tot.m_rigid.surface, tot.m_rigid.touches_box ? " (cut by the box)" : "");
+        if (compliant_on)
+            printf("  compliant towers:        %ld poses, %.4g m^3, surface %.4g m^2; largest |z error| %.3f mm\n", tot.compliant,
+                   tot.m_compliant.volume, tot.m_compliant.surface, tot.err_max > -HUGE_VAL ? tot.err_max * 1e3 : 0.0);
+        if (estimator_on)
+            printf("  estimator usable:        %ld poses, %.4g m^3, surface %.4g m^2 (lower cables >= %g N, <= %g mm/N)\n",
+                   tot.estimator, tot.m_estimator.volume, tot.m_estimator.surface, def.taut_tension, def.max_sensitivity * 1e3);
+        if (clear_on)
+            printf("  interference-free:       %ld poses, %.4g m^3\n", tot.clear, tot.m_clear.volume);
+    }
+    if (rc == CLI_OK && !o.no_plot) {
+        if (write_gnuplot(o.dir, slices, ns, &g, compliant_on, estimator_on) != 0) {
+            fprintf(stderr, "cdpr workspace: cannot write the gnuplot scripts in %s\n", o.dir);
+            rc = CLI_FAILED;
+        } else {
+            char msg[512];
+            for (int s = 0; s <= ns && rc == CLI_OK; ++s) {
+                const char *name = s < ns ? slices[s].name : "cloud";
+                plot_run_status ps = plot_run_gnuplot(o.dir, name, PLOT_PNG, msg, sizeof msg);
+                if (ps == PLOT_RUN_NO_GNUPLOT) {
+                    plot_report_no_gnuplot("cdpr workspace", o.dir);
+                    break;
+                }
+                if (ps != PLOT_RUN_OK) {
+                    fprintf(stderr, "cdpr workspace: %s\n", msg);
+                    rc = CLI_FAILED;
+                }
+            }
+        }
+    }
+    cdpr_workspace_destroy(ws);
+    cli_free_world(&w);
+    cdpr_scenario_free(&sc);
+    return rc;
+}
