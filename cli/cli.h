@@ -34,6 +34,13 @@ void cli_print_issue(void *user, const char *path, const char *message);
  * CLI_BAD_INPUT (diagnostics printed). */
 int cli_load_scenario(const char *path, const char *const *sets, int n_sets, cdpr_scenario *sc);
 
+/* Loads a scenario (the embedded paper scenario when path is NULL), applies the overrides and sets it up
+ * (cdpr_scenario_setup: model, trajectory and, with_sim, the simulation), before anything is written. Every problem
+ * is printed; one that an override brings at another key is blamed on the override ("--set:N:COL: KEY: with this
+ * value, ..."). Returns CLI_OK (sc and w to free) or CLI_BAD_INPUT. */
+int cli_prepare(const char *path, const char *const *sets, int n_sets, int with_sim, cdpr_scenario *sc,
+                cdpr_scenario_world *w);
+
 /* Model + trajectory of a scenario, built and checked. */
 typedef struct cli_world {
     cdpr_model *model;
@@ -53,6 +60,8 @@ typedef struct cli_run_opts {
     const char *dir;   /* output directory (prepared) */
     const char *label; /* shown in the progress line */
     int progress;      /* draw a progress bar on stderr */
+    cdpr_scenario_world *world; /* set up already (cli_prepare): run it instead of setting up again; NULL = set up here.
+                                 * The caller keeps it and frees it after the run. */
 } cli_run_opts;
 
 typedef struct cli_run_result {

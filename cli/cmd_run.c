@@ -44,14 +44,20 @@ int cmd_run(int argc, char **argv)
         else { fprintf(stderr, "cdpr run: more than one scenario file given ('%s')\n", a); free(sets); return CLI_BAD_INPUT; }
     }
     cdpr_scenario sc;
-    int rc = cli_load_scenario(file, sets, n_sets, &sc);
+    cdpr_scenario_world w;
+    /* everything is checked, the simulation's set-up included, before the directory is touched */
+    int rc = cli_prepare(file, sets, n_sets, 1, &sc, &w);
     free(sets);
     if (rc != CLI_OK) return rc;
     cli_diag d = {0, &sc};
     if (view && view_check_scenario(&sc, cli_print_issue, &d) > 0) { cdpr_scenario_free(&sc); return CLI_BAD_INPUT; }
     rc = cli_prepare_output_dir(dir, force);
-    if (rc != CLI_OK) { cdpr_scenario_free(&sc); return rc; }
-    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty()};
+    if (rc != CLI_OK) {
+        cdpr_scenario_world_free(&w);
+        cdpr_scenario_free(&sc);
+        return rc;
+    }
+    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty(), &w};
     cli_run_result res;
     rc = cli_run_scenario(&sc, &opts, &res);
     if (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM) {
@@ -65,6 +71,7 @@ int cmd_run(int argc, char **argv)
                    1e3 * cdpr_summary_rms(res.summary, "ez"));
     }
     cli_run_result_free(&res);
+    cdpr_scenario_world_free(&w);
     cdpr_scenario_free(&sc);
     if (view && (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM)) {
         view_options vo = view_default_options();

@@ -85,26 +85,214 @@ int cli_load_scenario(const char *path, const char *const *sets, int n_sets, cdp
 
 int cli_build_world(const cdpr_scenario *sc, cli_world *w)
 {
-    char err[512] = "";
     cli_diag d = {0, sc};
+    cdpr_scenario_world sw;
     memset(w, 0, sizeof *w);
-    if (cdpr_model_create(&sc->robot, &w->model, err, sizeof err) != CDPR_OK) {
-        /* err is "path: message" */
-        char *colon = strstr(err, ": ");
-        if (colon) {
-            *colon = 0;
-            cli_print_issue(&d, err, colon + 2);
-        } else {
-            cli_print_issue(&d, "robot", err);
-        }
-        return CLI_BAD_INPUT;
-    }
-    if (cdpr_trajectory_create(&sc->trajectory, &w->traj, err, sizeof err) != CDPR_OK) {
-        cli_print_issue(&d, "trajectory", err);
-        cli_free_world(w);
-        return CLI_BAD_INPUT;
-    }
+    cdpr_status st = cdpr_scenario_setup(sc, 0, &sw, cli_print_diag, &d);
+    if (st != CDPR_OK) return st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED;
+    w->model = sw.model;
+    w->traj = sw.traj;
     return CLI_OK;
+}
+
+/* ---- loading and setting up, with every problem blamed on the key the user gave ---- */
+
+/* One diagnostic kept until it is known whom to blame. */
+typedef struct kept_diag {
+    char *file, *path, *msg;
+    int line, col;
+} kept_diag;
+
+typedef struct diag_list {
+    kept_diag *d;
+    int n, cap;
+} diag_list;
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s ? s : "") + 1;
+    char *p = malloc(n);
+    if (p) memcpy(p, s ? s : "", n);
+    return p;
+}
+
+static void keep_diag(void *user, const char *file, int line, int col, const char *path, const char *message)
+{
+    diag_list *l = user;
+    if (l->n == l->cap) {
+        int cap = l->cap ? 2 * l->cap : 16;
+        kept_diag *d = realloc(l->d, (size_t)cap * sizeof *d);
+        if (!d) return;
+        l->d = d;
+        l->cap = cap;
+    }
+    kept_diag *k = &l->d[l->n++];
+    k->file = dup_str(file);
+    k->path = dup_str(path);
+    k->msg = dup_str(message);
+    k->line = line;
+    k->col = col;
+}
+
+static void free_diags(diag_list *l)
+{
+    for (int i = 0; i < l->n; ++i) {
+        free(l->d[i].file);
+        free(l->d[i].path);
+        free(l->d[i].msg);
+    }
+    free(l->d);
+    memset(l, 0, sizeof *l);
+}
+
+/* Loads (embedded scenario when path is NULL) and sets up; collects the problems into l. */
+static cdpr_status load_and_setup(const char *path, const char *const *sets, int n_sets, int with_sim, cdpr_scenario *sc,
+                                  cdpr_scenario_world *w, diag_list *l)
+{
+    cdpr_status st;
+    memset(w, 0, sizeof *w);
+    if (path) {
+        st = cdpr_scenario_load_file(path, sets, n_sets, sc, keep_diag, l);
+    } else {
+        const char *text = cdpr_paper_scenario_yaml();
+        st = cdpr_scenario_load_string("<embedded paper scenario>", text, strlen(text), sets, n_sets, sc, keep_diag, l);
+    }
+    if (st != CDPR_OK) return st;
+    st = cdpr_scenario_setup(sc, with_sim, w, keep_diag, l);
+    if (st != CDPR_OK) cdpr_scenario_free(sc);
+    return st;
+}
+
+/* a and b name the same value or one lies inside the other ("a.b" and "a.b[2]"). */
+static int related(const char *a, const char *b)
+{
+    size_t na = strlen(a), nb = strlen(b), n = na < nb ? na : nb;
+    if (strncmp(a, b, n) != 0) return 0;
+    char next = na < nb ? b[n] : a[n];
+    return next == '\0' || next == '.' || next == '[';
+}
+
+/* path is key or lies inside it ("a.b[2]" in "a.b"). */
+static int inside(const char *path, const char *key)
+{
+    size_t n = strlen(key);
+    return strncmp(path, key, n) == 0 && (path[n] == '\0' || path[n] == '.' || path[n] == '[');
+}
+
+/* The KEY of override "KEY=VALUE" (into out) and the column of its value. */
+static int override_key(const char *set, char *out, size_t size)
+{
+    const char *eq = strchr(set, '=');
+    size_t n = eq ? (size_t)(eq - set) : strlen(set);
+    while (n > 0 && set[n - 1] == ' ') --n;
+    snprintf(out, size, "%.*s", (int)n, set);
+    return eq ? (int)(eq - set) + 2 : 1;
+}
+
+/* The problems of the scenario with every override but one (skip), computed once per skip. */
+typedef struct trial_cache {
+    diag_list *runs; /* n_sets entries; runs[j] valid when done[j] */
+    int *done;
+} trial_cache;
+
+static int problem_without(const char *file, const char *const *sets, int n_sets, int skip, int with_sim,
+                           trial_cache *c, const char *path)
+{
+    if (!c->done[skip]) {
+        const char **rest = calloc((size_t)n_sets, sizeof *rest);
+        int n = 0;
+        for (int j = 0; rest && j < n_sets; ++j)
+            if (j != skip) rest[n++] = sets[j];
+        cdpr_scenario sc;
+        cdpr_scenario_world w;
+        if (rest && load_and_setup(file, rest, n, with_sim, &sc, &w, &c->runs[skip]) == CDPR_OK) {
+            cdpr_scenario_world_free(&w);
+            cdpr_scenario_free(&sc);
+        }
+        free(rest);
+        c->done[skip] = 1;
+    }
+    const diag_list *l = &c->runs[skip];
+    for (int i = 0; i < l->n; ++i)
+        if (related(l->d[i].path, path)) return 1;
+    return 0;
+}
+
+/* A problem at a key the overrides did not set comes from the override without which it goes away (tried in
+ * order; without any of them in turn it stays: it is the file's own, or several overrides make it together, and
+ * it stays where it is). It is reported at that override, as "with this value, <key>: <message>", unless the
+ * override's key has a problem of its own: that is the cause, and the consequence is not repeated. */
+static void blame_overrides(const char *file, const char *const *sets, int n_sets, int with_sim, diag_list *l)
+{
+    char key[256];
+    int *culprit = calloc((size_t)l->n, sizeof *culprit);
+    trial_cache c = {calloc((size_t)n_sets, sizeof(diag_list)), calloc((size_t)n_sets, sizeof(int))};
+    if (!culprit || !c.runs || !c.done) {
+        free(culprit);
+        free(c.runs);
+        free(c.done);
+        return;
+    }
+    for (int i = 0; i < l->n; ++i) {
+        kept_diag *d = &l->d[i];
+        if (strcmp(d->file, "--set") == 0) continue; /* at an override already */
+        int under_override = 0;
+        for (int k = 0; k < n_sets && !under_override; ++k) {
+            override_key(sets[k], key, sizeof key);
+            under_override = inside(d->path, key);
+        }
+        if (under_override) continue;
+        for (int j = 0; j < n_sets && !culprit[i]; ++j)
+            if (!problem_without(file, sets, n_sets, j, with_sim, &c, d->path)) culprit[i] = j + 1;
+    }
+    for (int j = 0; j < n_sets; ++j) free_diags(&c.runs[j]);
+    free(c.runs);
+    free(c.done);
+    for (int i = 0; i < l->n; ++i) {
+        if (!culprit[i]) continue;
+        kept_diag *d = &l->d[i];
+        int col = override_key(sets[culprit[i] - 1], key, sizeof key);
+        int direct = 0;
+        for (int j = 0; j < l->n && !direct; ++j)
+            direct = !culprit[j] && strcmp(l->d[j].file, "--set") == 0 && l->d[j].line == culprit[i] && inside(l->d[j].path, key);
+        char msg[1024];
+        const char *dot = strchr(d->path, '.');
+        if (dot) snprintf(msg, sizeof msg, "with this value, %s: %s", d->path, d->msg);
+        else snprintf(msg, sizeof msg, "with this value, %s", d->msg);
+        free(d->file);
+        free(d->path);
+        free(d->msg);
+        d->file = dup_str("--set");
+        d->path = dup_str(key);
+        d->msg = direct ? NULL : dup_str(msg);
+        d->line = culprit[i];
+        d->col = col;
+    }
+    /* the same message twice at one key (several cables with one cause) is said once */
+    for (int i = 0; i < l->n; ++i)
+        for (int j = 0; j < i && l->d[i].msg; ++j)
+            if (l->d[j].msg && strcmp(l->d[j].path, l->d[i].path) == 0 && strcmp(l->d[j].msg, l->d[i].msg) == 0) {
+                free(l->d[i].msg);
+                l->d[i].msg = NULL;
+            }
+    free(culprit);
+}
+
+int cli_prepare(const char *path, const char *const *sets, int n_sets, int with_sim, cdpr_scenario *sc,
+                cdpr_scenario_world *w)
+{
+    diag_list l = {NULL, 0, 0};
+    cdpr_status st = load_and_setup(path, sets, n_sets, with_sim, sc, w, &l);
+    if (st == CDPR_OK) {
+        free_diags(&l);
+        return CLI_OK;
+    }
+    if (st == CDPR_ERR_IO && l.n == 0) fprintf(stderr, "%s: cannot read the file: %s\n", path, strerror(errno));
+    if (st != CDPR_ERR_IO && n_sets > 0) blame_overrides(path, sets, n_sets, with_sim, &l);
+    for (int i = 0; i < l.n; ++i)
+        if (l.d[i].msg) cli_print_diag(NULL, l.d[i].file, l.d[i].line, l.d[i].col, l.d[i].path, l.d[i].msg);
+    free_diags(&l);
+    return st == CDPR_ERR_NOMEM ? CLI_FAILED : CLI_BAD_INPUT;
 }
 
 void cli_free_world(cli_world *w)

@@ -59,15 +59,21 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
 {
     memset(res, 0, sizeof *res);
     cli_world w;
-    if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
-    cli_diag d = {0, sc};
     cdpr_sim *sim = NULL;
-    cdpr_sim_modules mods = cdpr_scenario_modules(sc);
-    cdpr_status st = cdpr_sim_create_with(w.model, w.traj, &sc->simulation, &sc->output, &mods, &sim, cli_print_issue, &d);
-    if (st != CDPR_OK) {
-        if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));
-        cli_free_world(&w);
-        return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
+    cdpr_status st;
+    if (opts->world) { /* set up by the caller, which frees it */
+        memset(&w, 0, sizeof w);
+        sim = opts->world->sim;
+    } else {
+        if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
+        cli_diag d = {0, sc};
+        cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+        st = cdpr_sim_create_with(w.model, w.traj, &sc->simulation, &sc->output, &mods, &sim, cli_print_issue, &d);
+        if (st != CDPR_OK) {
+            if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));
+            cli_free_world(&w);
+            return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
+        }
     }
     const char *const *names;
     int nc = cdpr_sim_columns(sim, &names);
@@ -92,7 +98,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         cdpr_series_close(ts);
         if (ts_tmp[0]) remove(ts_tmp);
         free(row);
-        cdpr_sim_destroy(sim);
+        if (!opts->world) cdpr_sim_destroy(sim);
         cli_free_world(&w);
         return res->exit_code = CLI_FAILED;
     }
@@ -178,7 +184,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         }
     }
     free(row);
-    cdpr_sim_destroy(sim);
+    if (!opts->world) cdpr_sim_destroy(sim);
     cli_free_world(&w);
     return res->exit_code;
 }

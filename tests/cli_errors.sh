@@ -5,6 +5,7 @@
 # names the simulated time. docs/reliability.md lists the guarantees.
 set -u
 CDPR=$(cd "$(dirname "$1")" && pwd)/$(basename "$1") # absolute: the script works in a temporary directory
+SRC=$(cd "$2" && pwd)
 fails=0
 checks=0
 fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
@@ -128,7 +129,7 @@ expect_bad "target far away (pre-tension)" 10 "^far\.yaml:17:13: trajectory: the
     "$CDPR" check far.yaml
 # a platform the cables cannot hold: tension limits below what the weight needs (20 kg on six cables
 # of at most 20 N), and a single cable pulling sideways from a tower 5 m off the target
-expect_bad "infeasible tension limits" 10 "^base\.yaml:17:13: trajectory: the cables cannot hold the platform at the target \(0\.000, 0\.000, 4\.000\) m at t = 0\.000 s" \
+expect_bad "infeasible tension limits" 10 "^--set:1:51: robot\.cable_defaults\.force_max: the cables cannot hold the platform at the target \(0\.000, 0\.000, 4\.000\) m at t = 0\.000 s: cable 1 would carry 58\.3 N, above its force_max 20 N" \
     "$CDPR" check base.yaml --set 'robot.cable_defaults={diameter: 0.006, force_max: 20}'
 cat >one.yaml <<'EOF'
 robot:
@@ -144,8 +145,17 @@ expect_bad "negative duration" 10 "^--set:1:21: simulation\.duration: must be ze
     "$CDPR" check base.yaml --set simulation.duration=-1
 variant durneg '18s/duration: 2/duration: -0.5/'
 expect_bad "negative duration (file)" 10 "^durneg\.yaml:18:24: simulation\.duration: must be zero" "$CDPR" run durneg.yaml -o "$T/never" --quiet
-expect_bad "endless duration" 10 "^base\.yaml:18:13: simulation\.rest_table_rate: the rest-length table would be too large" \
-    "$CDPR" check base.yaml --set simulation.duration=1e7
+# the documented limit, 1e7 s, is the one enforced, and it costs no set-up time (the rest-length table covers the
+# trajectory only); with wind the record of the whole run limits it, and the message says so at the key given
+expect_bad "endless duration" 10 "^--set:1:21: simulation\.duration: 1\.1e\+07 s is out of range: times are at most 1e\+07 s" \
+    "$CDPR" check base.yaml --set simulation.duration=1.1e7
+checks=$((checks + 1))
+t0=$(now_ms)
+"$CDPR" check base.yaml --set simulation.duration=1e7 >"$T/out" 2>"$T/err" || fail "duration 1e7 (the documented limit) refused: $(head -2 "$T/err")"
+[ $(($(now_ms) - t0)) -le 2000 ] || fail "duration 1e7: the check took $(($(now_ms) - t0)) ms"
+grep -q "10000000.0 s to simulate" "$T/out" || fail "duration 1e7: $(cat "$T/out")"
+expect_bad "a run longer than the wind record allows" 10 "^--set:1:21: simulation\.duration: with wind the run lasts at most 52427 s at wind\.cutoff_hz = 2 Hz" \
+    "$CDPR" check --set simulation.duration=1e5
 expect_bad "negative hold" 10 "^--set:1:23: trajectory\.hold_start: " "$CDPR" check base.yaml --set trajectory.hold_start=-1
 # zero is documented as "the trajectory's duration": 0 s for a hold without hold times, one row
 checks=$((checks + 1))
@@ -153,7 +163,7 @@ checks=$((checks + 1))
 [ "$(wc -l <"$T/zero/timeseries.csv" 2>/dev/null)" = 2 ] || fail "duration 0 on a hold: expected the header and one row at t = 0"
 checks=$((checks + 1))
 "$CDPR" check base.yaml --set simulation.duration=0 --set trajectory.hold_start=3 >"$T/out" 2>&1 || fail "duration 0 with a 3 s hold: $(cat "$T/out")"
-grep -q "3.0 s of trajectory" "$T/out" || fail "duration 0 did not take the trajectory's 3 s: $(cat "$T/out")"
+grep -q "3.0 s to simulate" "$T/out" || fail "duration 0 did not take the trajectory's 3 s: $(cat "$T/out")"
 
 # ---- --set ----
 expect_bad "--set without =" 10 "^--set:1:1: expected KEY=VALUE" "$CDPR" check base.yaml --set foo
@@ -168,7 +178,7 @@ expect_bad "--set into a scalar" 10 "^--set:1:21: robot\.platform\.mass\.x: 'rob
     "$CDPR" check base.yaml --set robot.platform.mass.x=1
 expect_bad "--set empty value" 10 "^--set:1:21: robot\.platform\.mass: empty value" "$CDPR" check base.yaml --set robot.platform.mass=
 expect_bad "--set YAML syntax" 10 "^--set:1:19: YAML syntax error" "$CDPR" check base.yaml --set 'trajectory.center=[0, 0'
-expect_bad "--set second override" 10 "^--set:2:17: simulation\.rtol: must lie in \(0, 1\)" \
+expect_bad "--set second override" 10 "^--set:2:17: simulation\.rtol: must lie in \[1e-12, 1\)" \
     "$CDPR" check base.yaml --set simulation.duration=1 --set simulation.rtol=-1
 expect_bad "--set without argument" 10 "unknown or incomplete option '--set'" "$CDPR" run base.yaml --set
 expect_bad "unknown option" 10 "unknown or incomplete option '--frobnicate'" "$CDPR" run base.yaml --frobnicate
@@ -205,12 +215,16 @@ rm -f big.yaml
 expect_bad "endless input (/dev/zero)" 5 "^/dev/zero: .*(too large|larger than|at most)" "$CDPR" check /dev/zero
 
 # ---- a numerical failure: exit 1, the time named, nothing under the final names ----
+# Every value is in range, but the vertical loop has a gain of 1000 and nothing limits its output or the winches:
+# the closed loop is unstable and reels the platform in until the integrator cannot go on (0.8 s).
+UNSTABLE=(--set 'control.vertical_pid={kp: 1000, out_min: 0, out_max: 0, rate_max: 0}' --set 'control.winch={tau: 0, speed_max: 0}'
+    --set simulation.duration=3 --set wind.duration=1)
 checks=$((checks + 1))
-"$CDPR" run base.yaml -o "$T/num" --quiet --set 'simulation.initial_state={pose: [0, 0, 4, 0, 0, 0], twist: [1e300, 0, 0, 0, 0, 0]}' \
-    >"$T/out" 2>"$T/err"
+cp "$SRC/examples/paper.yaml" paper.yaml
+"$CDPR" run paper.yaml -o "$T/num" --quiet "${UNSTABLE[@]}" >"$T/out" 2>"$T/err"
 rc=$?
 [ $rc -eq 1 ] || fail "numerical failure: exit status $rc, expected 1"
-grep -qE "^base\.yaml: the run failed: t = [0-9]+\.[0-9]+ s: the integrator failed" "$T/err" ||
+grep -qE "^paper\.yaml: the run failed: t = [0-9]+\.[0-9]+ s: the integrator failed" "$T/err" ||
     fail "numerical failure: no message naming the time: $(head -2 "$T/err")"
 grep -qE "^t = [0-9]+\.[0-9]+ s: " "$T/num/error.txt" 2>/dev/null || fail "numerical failure: error.txt missing or without the time"
 [ -e "$T/num/timeseries.csv" ] && fail "numerical failure: the rows sit under the final name timeseries.csv"

@@ -82,7 +82,10 @@ user_file_ok "$P/notes.txt" 5 "reuse"
 user_file_ok "$P/plots-by-hand/fig.txt" 6 "reuse"
 
 # 6. a failed run in a previous output leaves no old result that could pass for its own
-run "$P" --set 'simulation.initial_state={pose: [0, 0, 4, 0, 0, 0], twist: [1e300, 0, 0, 0, 0, 0]}'
+# (the paper's robot with an unstable vertical loop: gain 1000, nothing limiting it; the integrator stops at 0.8 s)
+"$CDPR" run "$SRC/examples/paper.yaml" -o "$P" --quiet --set 'control.vertical_pid={kp: 1000, out_min: 0, out_max: 0, rate_max: 0}' \
+    --set 'control.winch={tau: 0, speed_max: 0}' --set simulation.duration=3 --set wind.duration=1 >"$T/out" 2>"$T/err"
+RC=$?
 [ $RC -eq 1 ] || fail "the numerically failing run: exit $RC, expected 1"
 for f in timeseries.csv summary.json resolved.yaml; do
     [ -e "$P/$f" ] && fail "after a failed run, the previous run's $f is still there"

@@ -103,25 +103,23 @@ for sig in INT TERM; do
     check_results "$D" "run SIG$sig" 50
 done
 
-# ---- cdpr run, stopped during the set-up (a fine 200 Hz table of a 2000 s run: seconds) ----
+# ---- cdpr run, stopped during the set-up (a fine 200 Hz table of a 2000 s trajectory: seconds) ----
+# The set-up comes before the output directory is prepared (a scenario that fails there leaves no trace), so
+# a run stopped during it has written nothing at all.
 for sig in INT TERM; do
     D=$T/setup_$sig
     fg "$CDPR" run "$SRC/examples/small.yaml" -o "$D" --quiet --set simulation.duration=2000 \
-        --set simulation.rest_table_rate=200 >/dev/null 2>&1 &
+        --set trajectory.hold_end=2000 --set simulation.rest_table_rate=200 >/dev/null 2>&1 &
     pid=$!
     pids+=("$pid")
-    wait_size "$D/.cdpr-output" 0 || fail "setup SIG$sig: the output directory was not prepared"
-    sleep 0.2
-    if [ -e "$D/timeseries.csv.partial" ] || ! kill -0 "$pid" 2>/dev/null; then
+    sleep 0.3
+    if [ -e "$D" ] || ! kill -0 "$pid" 2>/dev/null; then
         fail "setup SIG$sig: the set-up was over before the signal (the test does not test it)"
     fi
     stop "$pid" "$sig"
     [ "$STOP_RC" -eq "$(expected_rc $sig)" ] || fail "setup SIG$sig: exit status $STOP_RC, expected $(expected_rc $sig)"
     [ "$STOP_MS" -le 1000 ] || fail "setup SIG$sig: took $STOP_MS ms to stop"
-    for f in timeseries.csv summary.json resolved.yaml; do
-        [ -e "$D/$f" ] && fail "setup SIG$sig: $f written although nothing was computed"
-    done
-    no_leftovers "$D" "setup SIG$sig"
+    [ -e "$D" ] && fail "setup SIG$sig: the output directory exists although the run never started"
 done
 
 # ---- cdpr paper, stopped inside its first run ----

@@ -195,15 +195,15 @@ static void test_disabled_and_validation(void **state)
     d = block_def();
     d.ch[1].cutoff_hz = 25.0; /* Nyquist at 50 Hz sampling */
     assert_int_equal(cdpr_filter_init(&f, &d, 50.0, err, sizeof err), CDPR_ERR_INPUT);
-    assert_non_null(strstr(err, "ch[1].cutoff_hz"));
+    assert_non_null(strstr(err, "channel2.cutoff"));
     d = block_def();
     d.ch[0].order = 9;
     assert_int_equal(cdpr_filter_validate(&d, 50.0, err, sizeof err), CDPR_ERR_INPUT);
-    assert_non_null(strstr(err, "ch[0].order"));
+    assert_non_null(strstr(err, "channel1.order"));
     d = block_def();
     d.weight[1] = (double)NAN;
     assert_int_equal(cdpr_filter_validate(&d, 50.0, err, sizeof err), CDPR_ERR_INPUT);
-    assert_non_null(strstr(err, "weight[1]"));
+    assert_non_null(strstr(err, "weights[2]"));
     assert_int_equal(cdpr_filter_validate(&d, 0.0, err, sizeof err), CDPR_ERR_INPUT);
     cdpr_lowpass lp;
     assert_int_equal(cdpr_lowpass_init(&lp, 0, 1.0, 10.0), CDPR_ERR_INPUT);

@@ -295,11 +295,11 @@ static void test_physics_checks(void **state)
     /* non-positive mass: found by cdpr_robot_validate, placed at the value */
     expect_fail("robot:\n  towers:\n" TOWER1 "  platform: {mass: -350, inertia: [1, 1, 1]}\n  cables:\n" CABLE1,
                 "t.yaml:4:20: robot.platform.mass: ", "must be positive, in kg (got -350)");
-    /* zero area in the cable's own keys, and from cable_defaults (placed at the default) */
+    /* zero area in the cable's own keys, and from cable_defaults (reported once, at the default) */
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 "    - {tower: 1, height: 8, distal: [1, 0, 0], area: 0}\n",
                 "t.yaml:7:54: robot.cables[2].area: ", "cross-section must be positive");
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cable_defaults:\n    area: 0\n  cables:\n" CABLE1,
-                "t.yaml:6:11: robot.cables[1].area: ", "cross-section must be positive");
+                "t.yaml:6:11: robot.cable_defaults.area: ", "cross-section must be positive");
     /* coincident anchors: cable 2 repeats cable 1 */
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 CABLE1, "t.yaml:7:37: robot.cables[2].distal: ",
                 "coincides with cable 1 at both ends");
@@ -314,7 +314,7 @@ static void test_physics_checks(void **state)
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 "output: {precision: 30}\n",
                 "t.yaml:7:21: output.precision: ", "between 1 and 17");
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 "simulation: {rtol: 2}\n",
-                "t.yaml:7:20: simulation.rtol: ", "must lie in (0, 1)");
+                "t.yaml:7:20: simulation.rtol: ", "must lie in [1e-12, 1)");
 }
 
 static void test_bad_enum(void **state)
@@ -644,7 +644,7 @@ static void test_round_trip(void **state)
     /* awkward values: thirds, tiny and huge numbers, negative zero, a waypoint list, a rigid tower,
      * a fixed anchor, an initial state, an enabled damper */
     const char *ov[] = {"robot.towers[2]={base: [0.1, 1e-300, -0.0], height: 15.000000000000002, rigid: true}",
-                        "robot.cables[3]={point: [0.3333333333333333, 2e300, 7], distal: [0, 0, 0.1], role: other}",
+                        "robot.cables[3]={point: [0.3333333333333333, 20000.000000000004, 7], distal: [0, 0, 0.1], role: other}",
                         "trajectory={kind: polyline, waypoints: [[0, 0, 4], [1, 0.1, 4], [1, 1, 4.2]], blend_radius: 0.05}",
                         "simulation.initial_state={pose: [0, 0, 4, 0.001, -0.002, 0.003], twist: [0.1, 0, 0, 0, 0, 1e-7]}",
                         "damper={stiffness: 2.718281828459045}", "robot.platform={mass: 351.7, com: [0, 0, 0.01], "

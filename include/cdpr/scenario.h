@@ -25,6 +25,16 @@
 extern "C" {
 #endif
 
+/** Largest magnitude (m) of any length or coordinate in a scenario file (keys in m): 100 km. No cable robot is
+ *  larger, and squares of the numbers the model computes stay far from overflow. */
+#define CDPR_SCENARIO_MAX_LENGTH 1e5
+/** Largest magnitude (s) of any time in a scenario file (keys in s), the longest run: 1e7 s (116 days). */
+#define CDPR_SCENARIO_MAX_TIME 1e7
+/** Largest mass (kg) in a scenario file: a million tonnes. */
+#define CDPR_SCENARIO_MAX_MASS 1e9
+/** Largest moment of inertia (kg*m^2) in a scenario file: the inverse of an inertia tensor stays finite. */
+#define CDPR_SCENARIO_MAX_INERTIA 1e20
+
 /** Receives one diagnostic: file name, 1-based line and column (0 when unknown), dotted field
  *  path (may be empty) and message. */
 typedef void (*cdpr_diag_fn)(void *user, const char *file, int line, int col, const char *path, const char *message);
@@ -97,6 +107,55 @@ CDPR_API int cdpr_scenario_locate_in(const cdpr_scenario *sc, const char *path, 
 CDPR_API const char *cdpr_scenario_cable_name(const cdpr_scenario *sc, int i);
 /** Writes the schema reference (every key: type, unit, default, meaning) as Markdown tables. */
 CDPR_API void cdpr_scenario_write_schema(FILE *out);
+
+/** What a run of a scenario needs, built from it (cdpr_scenario_setup); free with cdpr_scenario_world_free. */
+typedef struct cdpr_scenario_world {
+    cdpr_model *model;     /**< the robot */
+    cdpr_trajectory *traj; /**< the target motion */
+    cdpr_sim *sim;         /**< the simulation (NULL when not asked for); it points into the model, the trajectory
+                            *   and the scenario, which must outlive it */
+} cdpr_scenario_world;
+
+/** Builds the model, the trajectory and (with_sim != 0) the simulation of a loaded scenario, after the checks
+ *  that need them: towers sharing a base or all on one line, cables of zero length at the start, time scales
+ *  no integrator can follow (a stiffness, a damping or a mass far off), an initial state far from the
+ *  target, a run longer than its tables allow (the wind record), a closed loop the robot cannot run. Every
+ *  problem is reported through diag at the key it concerns, FILE:LINE:COL from the scenario's marks, all of
+ *  them and not only the first. Returns CDPR_OK, or CDPR_ERR_INPUT (or CDPR_ERR_NOMEM) with *out empty. */
+CDPR_API cdpr_status cdpr_scenario_setup(const cdpr_scenario *sc, int with_sim, cdpr_scenario_world *out,
+                                         cdpr_diag_fn diag, void *user);
+/** Frees what cdpr_scenario_setup built and zeroes w (an empty world is fine). */
+CDPR_API void cdpr_scenario_world_free(cdpr_scenario_world *w);
+
+/** What a key of a scenario file holds (cdpr_scenario_keys). */
+typedef enum cdpr_key_type {
+    CDPR_KEY_NUMBER = 1, /**< a finite number */
+    CDPR_KEY_INTEGER,    /**< an integer (int) */
+    CDPR_KEY_SEED,       /**< an unsigned 64-bit integer */
+    CDPR_KEY_BOOL,       /**< true or false */
+    CDPR_KEY_CHOICE,     /**< one of a list of names */
+    CDPR_KEY_VECTOR,     /**< a list of n numbers */
+    CDPR_KEY_MATRIX,     /**< a 3x3 nested list of numbers (n = 9, row-major) */
+    CDPR_KEY_NAME        /**< a label */
+} cdpr_key_type;
+
+/** One key of a scenario, as cdpr_scenario_keys reports it. The pointers are valid during the call. */
+typedef struct cdpr_key_info {
+    const char *path;     /**< dotted path with 1-based indices, as --set takes it: "robot.cables[2].E" */
+    cdpr_key_type type;   /**< what it holds */
+    int n;                /**< numbers in a vector or matrix, else 1 */
+    const char *unit;     /**< SI unit, "" if none */
+    const char *doc;      /**< one sentence */
+    const double *value;  /**< numbers and vectors: the value in effect (n numbers); NULL for the other types
+                           *   and for input alternatives that are not stored (diameter, outer_diameter, shape) */
+    int alternative;      /**< 1: an input form that is converted while loading (diameter -> area, ...) */
+    int given;            /**< 1: written in the file or by --set; 0: a default */
+} cdpr_key_info;
+
+/** Calls fn for every key of the scenario schema (sections, nested mappings, input alternatives), with the
+ *  lists expanded for the entries sc holds (robot.towers[1].height ... robot.cables[8].E,
+ *  trajectory.waypoints[1], ...), in the schema's order. Returns the number of keys. */
+CDPR_API int cdpr_scenario_keys(const cdpr_scenario *sc, void (*fn)(void *user, const cdpr_key_info *key), void *user);
 /** Frees what the scenario owns and zeroes it. */
 CDPR_API void cdpr_scenario_free(cdpr_scenario *sc);
 

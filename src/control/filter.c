@@ -160,13 +160,16 @@ cdpr_status cdpr_filter_validate(const cdpr_filter_def *def, double sample_rate,
     for (int i = 0; i < 2; ++i) {
         const cdpr_filter_channel_def *c = &def->ch[i];
         if (c->order < 1 || c->order > CDPR_LOWPASS_MAX_ORDER)
-            return cdpr_input_error(err, err_size, "ch[%d].order: must be 1..%d (got %d)", i, CDPR_LOWPASS_MAX_ORDER, c->order);
+            return cdpr_input_error(err, err_size, "channel%d.order: must be 1 to %d (got %d)", i + 1, CDPR_LOWPASS_MAX_ORDER,
+                                    c->order);
         if (!isfinite(c->cutoff_hz) || !(c->cutoff_hz > 0.0))
-            return cdpr_input_error(err, err_size, "ch[%d].cutoff_hz: must be a finite number > 0 (got %g)", i, c->cutoff_hz);
+            return cdpr_input_error(err, err_size, "channel%d.cutoff: must be a positive frequency in Hz (got %g)", i + 1,
+                                    c->cutoff_hz);
         if (!(c->cutoff_hz < 0.5 * sample_rate))
-            return cdpr_input_error(err, err_size, "ch[%d].cutoff_hz: %g Hz is not below the Nyquist frequency %g Hz", i,
-                        c->cutoff_hz, 0.5 * sample_rate);
-        if (!isfinite(def->weight[i])) return cdpr_input_error(err, err_size, "weight[%d]: must be a finite number", i);
+            return cdpr_input_error(err, err_size,
+                                    "channel%d.cutoff: %g Hz is not below the Nyquist frequency %g Hz of the %g Hz samples",
+                                    i + 1, c->cutoff_hz, 0.5 * sample_rate, sample_rate);
+        if (!isfinite(def->weight[i])) return cdpr_input_error(err, err_size, "weights[%d]: must be a finite number", i + 1);
     }
     return CDPR_OK;
 }

@@ -122,6 +122,19 @@ double cdpr_wind_force_psd(const cdpr_wind_def *d, double f)
 
 /* ---- validation ---- */
 
+/** Largest wind force on the platform a scenario may ask for (N): far beyond any cable robot's strength,
+ *  low enough that every force and moment the model derives from it stays finite. */
+#define CDPR_WIND_MAX_FORCE 1e12
+
+/* An upper bound of the wind's force (N): the mean drag plus six standard deviations of the gusts, quadratic. */
+static double wind_force_bound(const cdpr_wind_def *d)
+{
+    double k = 0.5 * d->air_density * d->drag_coefficient * d->drag_area;
+    if (force_mode(d)) return k * d->mean_speed * d->mean_speed + 6.0 * sqrt(d->force_psd * d->cutoff_hz);
+    double u = d->mean_speed * (1.0 + 6.0 * d->turbulence_intensity);
+    return k * u * u;
+}
+
 
 static long grid_points(const cdpr_wind_def *d)
 {
@@ -154,15 +167,43 @@ cdpr_status cdpr_wind_validate(const cdpr_wind_def *d, char *err, size_t err_siz
         if (f[i].strict ? !(f[i].v > f[i].lo) : !(f[i].v >= f[i].lo))
             return cdpr_input_error(err, err_size, "%s: must be %s 0 (got %g)", f[i].name, f[i].strict ? ">" : ">=", f[i].v);
     }
+    if (d->cutoff_hz < 1e-6)
+        return cdpr_input_error(err, err_size, "cutoff_hz: must be at least 1e-6 Hz (a slower gust, of 11 days, is no gust; got %g)",
+                                d->cutoff_hz);
     if (d->spectrum != CDPR_WIND_WHITE && d->spectrum != CDPR_WIND_DAVENPORT && d->spectrum != CDPR_WIND_KAIMAL)
         return cdpr_input_error(err, err_size, "spectrum: unknown spectrum %d (white, davenport or kaimal)", (int)d->spectrum);
     if (force_mode(d) && d->spectrum != CDPR_WIND_WHITE)
         return cdpr_input_error(err, err_size, "force_psd: a direct force PSD is white; use the physical model for this spectrum");
     if (!force_mode(d) && d->spectrum != CDPR_WIND_WHITE && !(d->mean_speed > 0.0))
         return cdpr_input_error(err, err_size, "mean_speed: the Davenport and Kaimal spectra need a mean speed > 0");
-    if (grid_points(d) < 0)
-        return cdpr_input_error(err, err_size, "duration: %g s at cutoff_hz %g needs more than %ld table points", d->duration,
-                    d->cutoff_hz, (long)CDPR_WIND_MAX_GRID);
+    if (grid_points(d) < 0) {
+        /* the record needs duration * GRID_PER_CUTOFF * cutoff_hz points: name the factor further from the usual */
+        int cut = log10(d->cutoff_hz / 50.0) > log10(d->duration / 1e4);
+        double most = (double)CDPR_WIND_MAX_GRID / CDPR_WIND_GRID_PER_CUTOFF;
+        return cdpr_input_error(err, err_size,
+                                "%s: a record of %g s at cutoff_hz %g Hz needs more than %ld table points (duration times "
+                                "cutoff_hz is at most %.0f s Hz)", cut ? "cutoff_hz" : "duration", d->duration, d->cutoff_hz,
+                                (long)CDPR_WIND_MAX_GRID, floor(most));
+    }
+    if (d->enabled && !(wind_force_bound(d) <= CDPR_WIND_MAX_FORCE)) {
+        /* name the value that lies furthest outside what a wind on a platform can be */
+        struct { const char *name; double v, hi; } c[] = {{"mean_speed", d->mean_speed, 100.0},
+                                                          {"turbulence_intensity", d->turbulence_intensity, 1.0},
+                                                          {"drag_area", d->drag_area, 1e4},
+                                                          {"drag_coefficient", d->drag_coefficient, 10.0},
+                                                          {"air_density", d->air_density, 10.0},
+                                                          {"force_psd", d->force_psd, 1e12}};
+        int worst = force_mode(d) ? 5 : 0;
+        double out = -1.0;
+        for (int i = 0; i < 6; ++i) {
+            if ((force_mode(d) && i == 1) || (!force_mode(d) && i == 5)) continue; /* not part of this mode's force */
+            double o = c[i].v > c[i].hi ? log10(c[i].v / c[i].hi) : 0.0;
+            if (o > out) out = o, worst = i;
+        }
+        return cdpr_input_error(err, err_size,
+                                "%s: %g makes the wind's force on the platform (0.5 rho C_d A U^2 with its gusts) exceed "
+                                "%g N", c[worst].name, c[worst].v, CDPR_WIND_MAX_FORCE);
+    }
     return CDPR_OK;
 }
 

@@ -87,8 +87,15 @@ int io_marks_add(struct cdpr_scenario_marks *m, const char *path, int origin, in
     }
     char *p = dup_string(path);
     if (!p) return -1;
-    m->items[m->n++] = (io_mark){p, origin, line, col};
+    m->items[m->n++] = (io_mark){p, origin, line, col, NULL};
     return 0;
+}
+
+int io_marks_add_alias(struct cdpr_scenario_marks *m, const char *path, const char *alias, int origin, int line, int col)
+{
+    if (io_marks_add(m, path, origin, line, col) != 0) return -1;
+    m->items[m->n - 1].alias = dup_string(alias);
+    return m->items[m->n - 1].alias ? 0 : -1;
 }
 
 static const io_mark *find_exact(const struct cdpr_scenario_marks *m, const char *path)
@@ -96,6 +103,12 @@ static const io_mark *find_exact(const struct cdpr_scenario_marks *m, const char
     for (int i = m->n - 1; i >= 0; --i)
         if (strcmp(m->items[i].path, path) == 0) return &m->items[i];
     return NULL;
+}
+
+void io_marks_user_path(const struct cdpr_scenario_marks *m, const char *path, char *out)
+{
+    const io_mark *k = m ? find_exact(m, path) : NULL;
+    snprintf(out, IO_PATH_MAX, "%s", k && k->alias ? k->alias : path);
 }
 
 int io_marks_find(const struct cdpr_scenario_marks *m, const char *path, const io_mark **out)
@@ -113,7 +126,10 @@ int io_marks_find(const struct cdpr_scenario_marks *m, const char *path, const i
 void io_marks_free(struct cdpr_scenario_marks *m)
 {
     if (!m) return;
-    for (int i = 0; i < m->n; ++i) free(m->items[i].path);
+    for (int i = 0; i < m->n; ++i) {
+        free(m->items[i].path);
+        free(m->items[i].alias);
+    }
     free(m->items);
     for (int i = 0; i < m->n_cable_names; ++i) free(m->cable_names[i]);
     free(m->cable_names);

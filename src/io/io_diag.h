@@ -49,6 +49,7 @@ void io_diag_free(io_diags *d);
 typedef struct io_mark {
     char *path;
     int origin, line, col;
+    char *alias; /**< the key the value came from when it was inherited ("robot.cable_defaults.E"), or NULL */
 } io_mark;
 
 /** Private part of a cdpr_scenario: marks and the cable names. */
@@ -61,6 +62,11 @@ struct cdpr_scenario_marks {
 
 /** Records where path stood (a later record of the same path wins). Returns -1 on allocation failure. */
 int io_marks_add(struct cdpr_scenario_marks *m, const char *path, int origin, int line, int col);
+/** Records that path took its value from the key alias (at origin, line, col): problems found at path are
+ *  reported at alias. Returns -1 on allocation failure. */
+int io_marks_add_alias(struct cdpr_scenario_marks *m, const char *path, const char *alias, int origin, int line, int col);
+/** The key a problem at path is reported at: the alias of its mark, or path itself (into out, IO_PATH_MAX). */
+void io_marks_user_path(const struct cdpr_scenario_marks *m, const char *path, char *out);
 /** Finds path: 1 exact, 0 nearest recorded parent (path cut at '.' or '['), -1 nothing. */
 int io_marks_find(const struct cdpr_scenario_marks *m, const char *path, const io_mark **out);
 /** Frees the marks and the names. */

@@ -165,12 +165,15 @@ static void file_path(const char *path, char *out)
 static void on_issue(void *user, const char *path, const char *message)
 {
     io_binder *b = user;
-    char p[IO_PATH_MAX];
-    file_path(path, p);
+    char p[IO_PATH_MAX], q[IO_PATH_MAX];
+    file_path(path, q);
+    io_marks_user_path(b->marks, q, p); /* robot.cables[3].E inherited from robot.cable_defaults.E */
     for (int i = 0; i < b->n_err; ++i)
         if (io_path_related(p, b->err_paths[i])) return; /* a consequence of a problem already reported */
+    for (int i = 0; i < b->diags->n; ++i)
+        if (strcmp(b->diags->items[i].path, p) == 0) return; /* one problem per key (every cable has the default) */
     const io_mark *m = NULL;
-    io_marks_find(b->marks, p, &m);
+    io_marks_find(b->marks, q, &m);
     if (m) io_diag_add(b->diags, m->origin, m->line, m->col, p, "%s", message);
     else io_diag_add(b->diags, IO_ORIGIN_NONE, 0, 0, p, "%s", message);
 }

@@ -70,6 +70,14 @@ typedef struct schema_custom {
     size_t item_size;               /**< lists of mappings: size of one entry's struct */
     void (*item_default)(void *item); /**< lists of mappings: fills an entry with its defaults */
     const char *default_doc;        /**< default shown in the reference when none can be printed */
+    /* for cdpr_scenario_keys (schema_keys.c): */
+    int key_type;                   /**< a scalar-like value: its cdpr_key_type (0 = walk item_table/alt_tables) */
+    int key_n;                      /**< numbers in it (CDPR_KEY_VECTOR, CDPR_KEY_MATRIX) */
+    /** Lists: the number of entries present in base (the struct holding the field). */
+    int (*n_items)(const void *base);
+    /** Lists: entry i (0-based) of base, or NULL. */
+    const void *(*item_at)(const void *base, int i);
+    const schema_table *const *alt_tables; /**< mappings of several forms (a shape): each form's table, NULL-terminated */
 } schema_custom;
 
 /** One key of a mapping. */
@@ -149,6 +157,9 @@ void io_path_index(char *out, const char *parent, int index);
 
 /** Reads a finite double. Returns 0, or -1 after reporting. */
 int io_get_double(io_binder *b, const ynode *n, const char *path, double *out);
+/** Refuses a value beyond the range of its unit (lengths in m, times in s; see CDPR_SCENARIO_MAX_*): 0, or -1
+ *  after reporting. */
+int io_check_range(io_binder *b, const ynode *n, const char *path, const char *unit, double v);
 /** Reads an int. */
 int io_get_int(io_binder *b, const ynode *n, const char *path, int *out);
 /** Reads true/false. */

@@ -321,6 +321,29 @@ void io_bind_table(io_binder *b, const ynode *map, const char *path, const schem
     if (t->after) t->after(b, map, path, base);
 }
 
+int io_check_range(io_binder *b, const ynode *n, const char *path, const char *unit, double v)
+{
+    if (!unit) return 0;
+    if (strcmp(unit, "m") == 0 && !(fabs(v) <= CDPR_SCENARIO_MAX_LENGTH)) {
+        io_error(b, n, path, "%g m is out of range: lengths and coordinates are at most %g m (100 km) in magnitude", v,
+                 CDPR_SCENARIO_MAX_LENGTH);
+        return -1;
+    }
+    if (strcmp(unit, "s") == 0 && !(fabs(v) <= CDPR_SCENARIO_MAX_TIME)) {
+        io_error(b, n, path, "%g s is out of range: times are at most %g s (116 days)", v, CDPR_SCENARIO_MAX_TIME);
+        return -1;
+    }
+    if (strcmp(unit, "kg") == 0 && !(fabs(v) <= CDPR_SCENARIO_MAX_MASS)) {
+        io_error(b, n, path, "%g kg is out of range: masses are at most %g kg", v, CDPR_SCENARIO_MAX_MASS);
+        return -1;
+    }
+    if (strcmp(unit, "kg*m^2") == 0 && !(fabs(v) <= CDPR_SCENARIO_MAX_INERTIA)) {
+        io_error(b, n, path, "%g kg*m^2 is out of range: moments of inertia are at most %g kg*m^2", v, CDPR_SCENARIO_MAX_INERTIA);
+        return -1;
+    }
+    return 0;
+}
+
 void io_bind_field(io_binder *b, const ynode *node, const char *path, const schema_field *f, void *base)
 {
     char *target = (char *)base + f->offset;
@@ -328,7 +351,8 @@ void io_bind_field(io_binder *b, const ynode *node, const char *path, const sche
     switch (f->type) {
     case ST_DOUBLE: {
         double v;
-        if (io_get_double(b, node, path, &v) == 0) memcpy(target, &v, sizeof v);
+        if (io_get_double(b, node, path, &v) == 0 && io_check_range(b, node, path, f->unit, v) == 0)
+            memcpy(target, &v, sizeof v);
         break;
     }
     case ST_SEED: {
@@ -358,7 +382,15 @@ void io_bind_field(io_binder *b, const ynode *node, const char *path, const sche
     }
     case ST_VEC: {
         double v[16];
-        if (f->n <= 16 && io_get_vec(b, node, path, f->n, v) == 0) memcpy(target, v, (size_t)f->n * sizeof v[0]);
+        if (f->n <= 16 && io_get_vec(b, node, path, f->n, v) == 0) {
+            int bad = 0;
+            for (int k = 0; k < f->n; ++k) {
+                char p[IO_PATH_MAX];
+                io_path_index(p, path, k + 1);
+                bad |= io_check_range(b, node->vals[k], p, f->unit, v[k]) != 0;
+            }
+            if (!bad) memcpy(target, v, (size_t)f->n * sizeof v[0]);
+        }
         break;
     }
     case ST_MAP: io_bind_table(b, node, path, (const schema_table *)f->aux, target); break;

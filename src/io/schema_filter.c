@@ -1,4 +1,5 @@
 /* schema_filter.c — the `filter` section: the two-channel low-pass blocks of III.E (cdpr/filter.h). */
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <string.h>
@@ -38,18 +39,35 @@ static void filter_defaults(cdpr_scenario *sc)
     sc->filter.attitude = cdpr_filter_default_def();
 }
 
+/* Every problem of a block, at its key: the filter module's validation reports the first one ("channel1.cutoff:
+ * ..."); that field is then given its default and the block checked again, until it passes. */
 static int block_validate(const cdpr_filter_def *d, double fs, const char *prefix, cdpr_issue_fn fn, void *user)
 {
-    char err[256] = "";
-    cdpr_filter_def e = *d;
+    cdpr_filter_def e = *d, fallback = cdpr_filter_default_def();
     e.enabled = 1;
-    if (cdpr_filter_validate(&e, fs, err, sizeof err) == CDPR_OK) return 0;
-    if (fn) {
-        char path[128];
-        snprintf(path, sizeof path, "%s", prefix);
-        fn(user, path, err);
+    int n = 0;
+    for (int round = 0; round < 8; ++round) {
+        char err[256] = "";
+        if (cdpr_filter_validate(&e, fs, err, sizeof err) == CDPR_OK) break;
+        const char *colon = strstr(err, ": ");
+        char path[160];
+        if (colon) snprintf(path, sizeof path, "%s.%.*s", prefix, (int)(colon - err), err);
+        else snprintf(path, sizeof path, "%s", prefix);
+        if (fn) fn(user, path, colon ? colon + 2 : err);
+        n++;
+        int ch = strncmp(err, "channel2", 8) == 0;
+        if (strncmp(err, "weights", 7) == 0) {
+            e.weight[0] = fallback.weight[0];
+            e.weight[1] = fallback.weight[1];
+        } else if (strstr(err, ".order")) {
+            e.ch[ch].order = fallback.ch[ch].order;
+        } else if (strstr(err, ".cutoff")) {
+            e.ch[ch].cutoff_hz = fmin(fallback.ch[ch].cutoff_hz, 0.25 * fs);
+        } else {
+            break; /* the sample rate: reported with the simulation's settings */
+        }
     }
-    return 1;
+    return n;
 }
 
 static int filter_validate(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user)

@@ -6,7 +6,9 @@
  * and cable_defaults are copied into every cable before the cable's own keys.
  */
 #include <assert.h>
+#include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,6 +31,14 @@ typedef struct robot_state {
 } robot_state;
 
 static int has_key(const ynode *map, const char *key) { return ymap_get(map, key) != NULL; }
+
+/* Of two keys given together that exclude each other, the one to report: the one given by the later override
+ * (the file's own keys come first), the second on a tie. */
+static const char *later_key(const ynode *map, const char *a, const char *b)
+{
+    const ynode *na = ymap_get(map, a), *nb = ymap_get(map, b);
+    return na && nb && na->origin > nb->origin ? a : b;
+}
 
 static cdpr_scenario *scenario_of(io_binder *b) { return b->sc; }
 
@@ -66,8 +76,9 @@ static void tower_after(io_binder *b, const ynode *map, const char *path, void *
         return;
     }
     if (has_I && (has_od || has_wall)) {
-        io_path_key(p, path, "I");
-        io_error(b, ymap_get(map, "I"), p, "give either I or outer_diameter + wall, not both");
+        const char *key = later_key(map, has_od ? "outer_diameter" : "wall", "I");
+        io_path_key(p, path, key);
+        io_error(b, ymap_get(map, key), p, "give either I or outer_diameter + wall, not both");
         return;
     }
     if (has_od != has_wall) {
@@ -146,9 +157,13 @@ static void write_towers(io_writer *w, const schema_field *f, const void *base)
     w->indent -= 4;
 }
 
+static int n_towers(const void *base) { return ((const cdpr_robot_def *)base)->n_towers; }
+static const void *tower_at(const void *base, int i) { return &((const cdpr_robot_def *)base)->towers[i]; }
+
 static const schema_custom towers_custom = {.type_doc = "list of mappings", .bind = bind_towers, .write = write_towers,
                                             .item_table = &tower_table, .list = 1, .item_size = sizeof(cdpr_tower_def),
-                                            .item_default = default_tower, .default_doc = "[] (none)"};
+                                            .item_default = default_tower, .default_doc = "[] (none)",
+                                            .n_items = n_towers, .item_at = tower_at};
 
 /* ---- platform ---- */
 
@@ -233,7 +248,6 @@ static void bind_inertia(io_binder *b, const ynode *node, const char *path, void
 {
     cdpr_platform_def *pl = base;
     const char *what = "[Ixx, Iyy, Izz] (principal) or a 3x3 nested list [[Ixx, Ixy, Ixz], [...], [...]]";
-    (void)f;
     if (io_expect_seq(b, node, path, what) != 0) return;
     int nested = node->n == 3, flat = node->n == 3;
     for (int i = 0; i < node->n; ++i) {
@@ -246,12 +260,19 @@ static void bind_inertia(io_binder *b, const ynode *node, const char *path, void
     if (flat) {
         for (int i = 0; i < 3; ++i) {
             io_path_index(p, path, i + 1);
-            bad |= io_get_double(b, node->vals[i], p, &J[4 * i]) != 0;
+            bad |= io_get_double(b, node->vals[i], p, &J[4 * i]) != 0 ||
+                   io_check_range(b, node->vals[i], p, f->unit, J[4 * i]) != 0;
         }
     } else if (nested) {
         for (int i = 0; i < 3; ++i) {
             io_path_index(p, path, i + 1);
-            bad |= io_get_vec(b, node->vals[i], p, 3, &J[3 * i]) != 0;
+            int row_bad = io_get_vec(b, node->vals[i], p, 3, &J[3 * i]) != 0;
+            for (int k = 0; k < 3 && !row_bad; ++k) {
+                char q[IO_PATH_MAX];
+                io_path_index(q, p, k + 1);
+                row_bad |= io_check_range(b, node->vals[i]->vals[k], q, f->unit, J[3 * i + k]) != 0;
+            }
+            bad |= row_bad;
         }
     } else {
         io_error(b, node, path, "expected %s", what);
@@ -273,9 +294,12 @@ static void write_inertia(io_writer *w, const schema_field *f, const void *base)
 }
 
 static const schema_custom inertia_custom = {.type_doc = "3x3 nested list, or [Ixx, Iyy, Izz]", .bind = bind_inertia,
-                                             .write = write_inertia, .default_doc = "one of inertia, shape"};
+                                             .write = write_inertia, .default_doc = "one of inertia, shape",
+                                             .key_type = CDPR_KEY_MATRIX, .key_n = 9};
+static const schema_table *const shape_tables[] = {&cylinder_table, &box_table, NULL};
 static const schema_custom shape_custom = {.type_doc = "{type: cylinder, radius, height} or {type: box, size: [sx, sy, sz]}",
-                                           .bind = bind_shape, .default_doc = "one of inertia, shape"};
+                                           .bind = bind_shape, .default_doc = "one of inertia, shape",
+                                           .alt_tables = shape_tables};
 
 static void platform_after(io_binder *b, const ynode *map, const char *path, void *base)
 {
@@ -283,8 +307,9 @@ static void platform_after(io_binder *b, const ynode *map, const char *path, voi
     (void)base;
     int has_inertia = has_key(map, "inertia"), has_shape = has_key(map, "shape");
     if (has_inertia && has_shape) {
-        io_path_key(p, path, "shape");
-        io_error(b, ymap_get(map, "shape"), p, "give either inertia or shape, not both");
+        const char *key = later_key(map, "inertia", "shape");
+        io_path_key(p, path, key);
+        io_error(b, ymap_get(map, key), p, "give either inertia or shape, not both");
     } else if (!has_inertia && !has_shape) {
         io_path_key(p, path, "inertia");
         io_error(b, map, p, "missing the platform's inertia: give inertia or shape");
@@ -310,12 +335,16 @@ static void bind_diameter(io_binder *b, const ynode *node, const char *path, voi
     cdpr_cable_def *c = base;
     double d;
     (void)f;
-    if (io_get_double(b, node, path, &d) != 0) return;
+    if (io_get_double(b, node, path, &d) != 0 || io_check_range(b, node, path, "m", d) != 0) return;
     if (!(d > 0.0)) {
         io_error(b, node, path, "must be positive, in m (got %g)", d);
         return;
     }
     c->area = 0.25 * 3.14159265358979323846 * d * d;
+    if (!(c->area > 0.0)) {
+        io_error(b, node, path, "%g m is too thin: the cross-section pi d^2 / 4 is 0 in double precision", d);
+        return;
+    }
     char parent[IO_PATH_MAX], p[IO_PATH_MAX];
     snprintf(parent, sizeof parent, "%s", path);
     io_path_parent(parent);
@@ -323,14 +352,16 @@ static void bind_diameter(io_binder *b, const ynode *node, const char *path, voi
     io_mark_at(b, p, node);
 }
 
-static const schema_custom diameter_custom = {.type_doc = "number", .bind = bind_diameter, .default_doc = "(area's default)"};
+static const schema_custom diameter_custom = {.type_doc = "number", .bind = bind_diameter, .default_doc = "(area's default)",
+                                              .key_type = CDPR_KEY_NUMBER};
 
 static void both_diameter_area(io_binder *b, const ynode *map, const char *path)
 {
     if (has_key(map, "diameter") && has_key(map, "area")) {
         char p[IO_PATH_MAX];
-        io_path_key(p, path, "area");
-        io_error(b, ymap_get(map, "area"), p, "give either diameter or area, not both");
+        const char *key = later_key(map, "diameter", "area");
+        io_path_key(p, path, key);
+        io_error(b, ymap_get(map, key), p, "give either diameter or area, not both");
     }
 }
 
@@ -443,9 +474,11 @@ static void write_tower_index(io_writer *w, const schema_field *f, const void *b
 static int on_tower(const void *base) { return ((const cdpr_cable_def *)base)->tower >= 0; }
 static int on_point(const void *base) { return ((const cdpr_cable_def *)base)->tower < 0; }
 
-static const schema_custom name_custom = {.type_doc = "name", .bind = bind_name, .write = write_name, .default_doc = "none"};
+static const schema_custom name_custom = {.type_doc = "name", .bind = bind_name, .write = write_name, .default_doc = "none",
+                                          .key_type = CDPR_KEY_NAME};
 static const schema_custom tower_index_custom = {.type_doc = "integer (1-based)", .bind = bind_tower_index,
-                                                 .write = write_tower_index, .default_doc = "one of tower, point"};
+                                                 .write = write_tower_index, .default_doc = "one of tower, point",
+                                                 .key_type = CDPR_KEY_INTEGER};
 
 static void cable_after(io_binder *b, const ynode *map, const char *path, void *base)
 {
@@ -454,14 +487,17 @@ static void cable_after(io_binder *b, const ynode *map, const char *path, void *
     both_diameter_area(b, map, path);
     int has_tower = has_key(map, "tower"), has_height = has_key(map, "height"), has_point = has_key(map, "point");
     if (has_tower && has_point) {
-        io_path_key(p, path, "point");
-        io_error(b, ymap_get(map, "point"), p, "give either tower + height or point, not both");
+        const char *key = later_key(map, "tower", "point"); /* the one an override added, if any */
+        io_path_key(p, path, key);
+        io_error(b, ymap_get(map, key), p, "give either tower + height or point, not both");
     } else if (has_tower && !has_height) {
         io_path_key(p, path, "height");
         io_error(b, map, p, "missing required key 'height' (the anchor's height above the tower's base)");
     } else if (has_height && !has_tower) {
-        io_path_key(p, path, "tower");
-        io_error(b, ymap_get(map, "height"), p, "height is the anchor's height on a tower: give tower too");
+        io_path_key(p, path, "height");
+        io_error(b, ymap_get(map, "height"), p,
+                 has_point ? "is the anchor's height on a tower, and this cable's anchor is a point: give tower instead of point"
+                           : "is the anchor's height on a tower: give tower too");
     } else if (!has_tower && !has_point) {
         io_path_key(p, path, "tower");
         io_error(b, map, p, "missing the proximal anchor: give tower + height, or point");
@@ -484,15 +520,18 @@ static const schema_field cable_fields[] = {
 };
 static const schema_table cable_table = {cable_fields, 14, cable_after, NULL};
 
+/* A cable's keys that come from cable_defaults are marked at the default, and their problems are reported at
+ * robot.cable_defaults.<key> (once, not once per cable). */
 static void inherit_marks(io_binder *b, const ynode *defaults, const char *cable_path)
 {
     if (!defaults) return;
     for (int k = 0; k < defaults->n; ++k) {
-        const ynode *key = defaults->keys[k];
+        const ynode *key = defaults->keys[k], *v = defaults->vals[k];
         if (!key || !key->text) continue;
-        char p[IO_PATH_MAX];
+        char p[IO_PATH_MAX], alias[IO_PATH_MAX];
         io_path_key(p, cable_path, strcmp(key->text, "diameter") == 0 ? "area" : key->text);
-        io_mark_at(b, p, defaults->vals[k]);
+        io_path_key(alias, "robot.cable_defaults", key->text);
+        if (io_marks_add_alias(b->marks, p, alias, v->origin, v->line, v->col) != 0) b->nomem = 1;
     }
 }
 
@@ -552,9 +591,12 @@ static void write_cables(io_writer *w, const schema_field *f, const void *base)
     w->indent -= 4;
 }
 
+static int n_cables(const void *base) { return ((const cdpr_robot_def *)base)->n_cables; }
+static const void *cable_at(const void *base, int i) { return &((const cdpr_robot_def *)base)->cables[i]; }
+
 static const schema_custom cables_custom = {.type_doc = "list of mappings", .bind = bind_cables, .write = write_cables,
                                             .item_table = &cable_table, .list = 1, .item_size = sizeof(cdpr_cable_def),
-                                            .item_default = default_cable};
+                                            .item_default = default_cable, .n_items = n_cables, .item_at = cable_at};
 
 /* ---- the section ---- */
 
@@ -577,9 +619,53 @@ static const schema_table robot_table = {robot_fields, 7, NULL, NULL};
 
 static void robot_defaults(cdpr_scenario *sc) { sc->robot = cdpr_default_robot_def(); }
 
+/* What the model's own validation leaves open and a scenario cannot mean: a cable that is taut only when stretched
+ * (or compressed) by more than a metre is no tension-only cable (eq. 3 switches at a stretch of a/b; the paper's
+ * robot: 25 um). The value further from the usual is named. */
+static int activation_validate(const cdpr_robot_def *r, cdpr_issue_fn fn, void *user)
+{
+    int n = 0;
+    for (int i = 0; i < r->n_cables; ++i) {
+        const cdpr_cable_def *c = &r->cables[i];
+        if (!(c->act_b > 0.0) || !isfinite(c->act_b) || !isfinite(c->act_a)) continue; /* reported by the model */
+        double at = c->act_a / c->act_b;
+        if (fabs(at) <= 1.0) continue;
+        double off_a = fabs(c->act_a) > 100.0 ? log10(fabs(c->act_a) / 100.0) : 0.0;
+        double off_b = c->act_b < 100.0 ? log10(100.0 / c->act_b) : 0.0;
+        char path[IO_PATH_MAX], msg[256];
+        snprintf(path, sizeof path, "robot.cables[%d].%s", i + 1, off_b > off_a ? "activation_b" : "activation_a");
+        char stretch[48];
+        if (isfinite(at)) snprintf(stretch, sizeof stretch, "%.3g m", at);
+        else snprintf(stretch, sizeof stretch, "%s1e308 m", at > 0 ? "more than " : "less than -");
+        snprintf(msg, sizeof msg,
+                 "the cable would become taut at a stretch of activation_a / activation_b = %s (eq. 3): it must be "
+                 "within 1 m of its rest length (the paper's robot: 25 um)", stretch);
+        if (fn) fn(user, path, msg);
+        n++;
+    }
+    return n;
+}
+
+/* A bending tower's stiffness E I (eq. 7) must be a positive number, not one that underflows to zero. */
+static int bending_validate(const cdpr_robot_def *r, cdpr_issue_fn fn, void *user)
+{
+    int n = 0;
+    for (int j = 0; j < r->n_towers; ++j) {
+        const cdpr_tower_def *t = &r->towers[j];
+        double I = t->I > 0.0 ? t->I : cdpr_tube_second_moment(t->outer_diameter, t->wall);
+        if (t->rigid || !(t->E > 0.0) || !(I > 0.0) || t->E * I > 0.0) continue; /* the others are the model's to report */
+        char path[IO_PATH_MAX];
+        snprintf(path, sizeof path, "robot.towers[%d].E", j + 1);
+        if (fn) fn(user, path, "the bending stiffness E I of eq. 7 is 0 in double precision: the tower would not resist bending");
+        n++;
+    }
+    return n;
+}
+
 static int robot_validate(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user)
 {
-    return cdpr_robot_validate(&sc->robot, "robot", fn, user);
+    return cdpr_robot_validate(&sc->robot, "robot", fn, user) + activation_validate(&sc->robot, fn, user) +
+           bending_validate(&sc->robot, fn, user);
 }
 
 /* One form per tower in the bound struct: I (from the tube if needed), no tube; nothing for a rigid one. */

@@ -39,25 +39,34 @@ static void sensors_defaults(cdpr_scenario *sc)
     sc->sensors.def = cdpr_default_sensors_def();
 }
 
-static int channel_ok(const cdpr_channel_def *c)
+/* Each field of a channel at its own key. */
+static int channel_validate(const cdpr_channel_def *c, const char *prefix, const char *unit, cdpr_issue_fn fn, void *user)
 {
-    const double v[] = {c->sigma, c->bias_sigma, c->bias_walk, c->resolution, c->range, c->rate};
-    for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k)
-        if (!(v[k] >= 0.0) || !isfinite(v[k])) return 0;
-    return isfinite(c->bias);
+    const struct { const char *key; double v; const char *what; } f[] = {
+        {"sigma", c->sigma, "must be zero (no noise) or a positive standard deviation"},
+        {"bias_sigma", c->bias_sigma, "must be zero or a positive standard deviation"},
+        {"bias_walk", c->bias_walk, "must be zero (no drift) or a positive rate of drift"},
+        {"resolution", c->resolution, "must be zero (not quantised) or a positive step"},
+        {"range", c->range, "must be zero (no clipping) or a positive range"},
+        {"rate", c->rate, "must be zero (every control sample) or a positive rate in Hz"}};
+    int n = 0;
+    char path[96], msg[160];
+    for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k) {
+        if (f[k].v >= 0.0 && isfinite(f[k].v)) continue;
+        n++;
+        snprintf(path, sizeof path, "%s.%s", prefix, f[k].key);
+        if (k == 5) snprintf(msg, sizeof msg, "%s (got %g)", f[k].what, f[k].v);
+        else snprintf(msg, sizeof msg, "%s, in %s%s (got %g)", f[k].what, unit, k == 2 ? "/sqrt(s)" : "", f[k].v);
+        if (fn) fn(user, path, msg);
+    }
+    return n;
 }
 
 static int sensors_validate(const cdpr_scenario *sc, cdpr_issue_fn fn, void *user)
 {
-    int n = 0;
-    const struct { const char *path; const cdpr_channel_def *c; } ch[] = {
-        {"sensors.force", &sc->sensors.def.force}, {"sensors.level", &sc->sensors.def.level}, {"sensors.imu", &sc->sensors.def.imu}};
-    for (int k = 0; k < 3; ++k)
-        if (!channel_ok(ch[k].c)) {
-            n++;
-            if (fn) fn(user, ch[k].path, "sigma, bias_sigma, bias_walk, resolution, range and rate must be zero or positive");
-        }
-    return n;
+    return channel_validate(&sc->sensors.def.force, "sensors.force", "N", fn, user) +
+           channel_validate(&sc->sensors.def.level, "sensors.level", "rad", fn, user) +
+           channel_validate(&sc->sensors.def.imu, "sensors.imu", "rad", fn, user);
 }
 
 const schema_section schema_section_sensors = {

@@ -34,7 +34,14 @@ static void bind_waypoints(io_binder *b, const ynode *node, const char *path, vo
         double v[3] = {0, 0, 0};
         io_path_index(p, path, i + 1);
         io_mark_at(b, p, node->vals[i]);
-        if (io_get_vec(b, node->vals[i], p, 3, v) == 0) sc->waypoints[i] = cdpr_v3(v[0], v[1], v[2]);
+        if (io_get_vec(b, node->vals[i], p, 3, v) != 0) continue;
+        int bad = 0;
+        for (int k = 0; k < 3; ++k) {
+            char q[IO_PATH_MAX];
+            io_path_index(q, p, k + 1);
+            bad |= io_check_range(b, node->vals[i]->vals[k], q, "m", v[k]) != 0;
+        }
+        if (!bad) sc->waypoints[i] = cdpr_v3(v[0], v[1], v[2]);
     }
     t->waypoints = sc->waypoints;
     t->n_waypoints = node->n;
@@ -55,8 +62,12 @@ static void write_waypoints(io_writer *w, const schema_field *f, const void *bas
     }
 }
 
+static int n_waypoints(const void *base) { return ((const cdpr_trajectory_def *)base)->n_waypoints; }
+static const void *waypoint_at(const void *base, int i) { return &((const cdpr_trajectory_def *)base)->waypoints[i]; }
+
 static const schema_custom waypoints_custom = {.type_doc = "list of [x, y, z]", .bind = bind_waypoints,
-                                               .write = write_waypoints, .default_doc = "[] (none)"};
+                                               .write = write_waypoints, .default_doc = "[] (none)", .list = 1,
+                                               .key_n = 3, .n_items = n_waypoints, .item_at = waypoint_at};
 
 static const schema_field trajectory_fields[] = {
     {.key = "kind", .type = ST_ENUM, .offset = offsetof(cdpr_trajectory_def, kind), .unit = "",

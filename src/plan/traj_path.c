@@ -146,7 +146,7 @@ static void closed_shape(const cdpr_trajectory_def *def, traj_closed *c)
     c->ax = def->radius_x;
     c->ay = c->lemniscate ? SQRT8 * def->radius_y : def->radius_y;
     c->center = def->center;
-    c->u0 = def->phase;
+    c->u0 = remainder(def->phase, TWO_PI); /* the curves are 2 pi periodic; a huge phase keeps its tables finite */
     c->laps = def->laps;
 }
 

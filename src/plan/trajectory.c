@@ -99,10 +99,22 @@ static void validate_common(const cdpr_trajectory_def *d, cdpr_issue_sink *s)
     check_positive(s, "max_accel", d->max_accel, "m/s^2");
 }
 
+/* A closed path thinner than this fraction of its width is a line traversed to and fro: its arc-length table
+ * (u of sigma, plan/traj_path.c) would need ever more intervals near the turning points. */
+#define TRAJ_MIN_ASPECT 1e-6
+
 static void validate_closed(const cdpr_trajectory_def *d, cdpr_issue_sink *s)
 {
     check_positive(s, "radius_x", d->radius_x, "m");
     check_positive(s, "radius_y", d->radius_y, "m");
+    if (positive(d->radius_x) && positive(d->radius_y)) {
+        int x_thin = d->radius_x < d->radius_y;
+        double thin = x_thin ? d->radius_x : d->radius_y, wide = x_thin ? d->radius_y : d->radius_x;
+        if (thin < TRAJ_MIN_ASPECT * wide)
+            cdpr_issue_report(s, x_thin ? "radius_x" : "radius_y",
+                              "%g m is less than %g of %s (%g m): the closed path degenerates into a line (use a polyline)",
+                              thin, TRAJ_MIN_ASPECT, x_thin ? "radius_y" : "radius_x", wide);
+    }
     if (!isfinite(d->phase)) cdpr_issue_report(s, "phase", "must be finite, in rad");
     if (d->laps < 1 || d->laps > 1000000) cdpr_issue_report(s, "laps", "must be between 1 and 1000000 (got %d)", d->laps);
     if (!isfinite(d->z_amplitude)) {

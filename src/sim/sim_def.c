@@ -70,15 +70,19 @@ int cdpr_sim_def_validate(const cdpr_sim_def *d, const char *prefix, cdpr_issue_
     int n = 0;
     n += check(fn, user, prefix, "duration", d->duration >= 0.0 && isfinite(d->duration) && d->duration <= 1e7,
                "must be zero (the trajectory's duration) or a positive time in s, at most 1e7");
-    n += check(fn, user, prefix, "rtol", d->rtol > 0.0 && d->rtol < 1.0, "must lie in (0, 1)");
-    n += check(fn, user, prefix, "atol", d->atol > 0.0 && isfinite(d->atol), "must be positive");
-    n += check(fn, user, prefix, "max_step", d->max_step >= 0.0 && isfinite(d->max_step), "must be zero (no limit) or positive, in s");
-    n += check(fn, user, prefix, "initial_step", d->initial_step >= 0.0 && isfinite(d->initial_step), "must be zero (automatic) or positive, in s");
+    /* tolerances tighter than these are below what double precision delivers over a run: the step size
+     * collapses and the run stalls or fails; steps below these floors make a run of seconds take hours */
+    n += check(fn, user, prefix, "rtol", d->rtol >= 1e-12 && d->rtol < 1.0, "must lie in [1e-12, 1)");
+    n += check(fn, user, prefix, "atol", d->atol >= 1e-12 && isfinite(d->atol), "must be at least 1e-12 (state units)");
+    n += check(fn, user, prefix, "max_step", d->max_step == 0.0 || (d->max_step >= 1e-6 && isfinite(d->max_step)),
+               "must be zero (no limit) or at least 1e-6 s");
+    n += check(fn, user, prefix, "initial_step", d->initial_step == 0.0 || (d->initial_step >= 1e-9 && isfinite(d->initial_step)),
+               "must be zero (automatic) or at least 1e-9 s");
     n += check(fn, user, prefix, "sample_rate", d->sample_rate > 0.0 && d->sample_rate <= 1e6, "must be a positive rate in Hz, at most 1e6");
     n += check(fn, user, prefix, "pretension.upper", d->pretension_upper >= 0.0 && isfinite(d->pretension_upper), "must be zero or positive, in N");
     n += check(fn, user, prefix, "pretension.lower", d->pretension_lower >= 0.0 && isfinite(d->pretension_lower), "must be zero or positive, in N");
     n += check(fn, user, prefix, "pretension.other", d->pretension_other >= 0.0 && isfinite(d->pretension_other), "must be zero or positive, in N");
-    n += check(fn, user, prefix, "rest_table_rate", d->rest_table_rate > 0.0 && d->rest_table_rate <= 1e5, "must be a positive rate in Hz, at most 1e5");
+    n += check(fn, user, prefix, "rest_table_rate", d->rest_table_rate > 0.0 && d->rest_table_rate <= 1e3, "must be a positive rate in Hz, at most 1000 (the rest lengths change slowly)");
     int pose_ok = 1;
     for (int k = 0; k < 6; ++k) pose_ok = pose_ok && isfinite(d->initial_pose[k]) && isfinite(d->initial_twist[k]);
     n += check(fn, user, prefix, "initial_state", pose_ok, "pose and twist must be finite");
