@@ -50,7 +50,11 @@ int cmd_run(int argc, char **argv)
     free(sets);
     if (rc != CLI_OK) return rc;
     cli_diag d = {0, &sc};
-    if (view && view_check_scenario(&sc, cli_print_issue, &d) > 0) { cdpr_scenario_free(&sc); return CLI_BAD_INPUT; }
+    if (view && view_check_scenario(&sc, cli_print_issue, &d) > 0) {
+        cdpr_scenario_world_free(&w);
+        cdpr_scenario_free(&sc);
+        return CLI_BAD_INPUT;
+    }
     rc = cli_prepare_output_dir(dir, force);
     if (rc != CLI_OK) {
         cdpr_scenario_world_free(&w);
