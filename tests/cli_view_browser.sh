@@ -21,7 +21,7 @@ command -v python3 >/dev/null || die "python3 is needed to read the screenshots"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 
-# chrome URL OUT MODE: MODE screenshot (OUT.png) or dom (OUT.html); one fresh profile per call, no network
+# chrome URL PNG DOM: the screenshot and the DOM after the page ran; a fresh profile per call, no network
 chrome() {
     local prof args
     prof=$(mktemp -d "$T/profile.XXXX")
@@ -29,12 +29,15 @@ chrome() {
           --disable-component-update --disable-sync --disable-extensions --user-data-dir="$prof"
           --use-angle=swiftshader --enable-unsafe-swiftshader --force-device-scale-factor=1 --hide-scrollbars
           --window-size=1600,900 --virtual-time-budget=3000 --enable-logging=stderr --v=0)
-    if [ "$3" = screenshot ]; then
-        timeout 120 "$browser" "${args[@]}" --screenshot="$2" "$1" >/dev/null 2>"$2.log"
-    else
-        timeout 120 "$browser" "${args[@]}" --dump-dom "$1" >"$2" 2>"$2.log"
-    fi
+    timeout 120 "$browser" "${args[@]}" --screenshot="$2" --dump-dom "$1" >"$3" 2>"$2.log"
     local rc=$?
+    if [ $rc -eq 124 ]; then # a browser that hung (seen once on a machine loaded 5 times over): once more
+        echo "note: $browser timed out on $1; trying once more"
+        prof=$(mktemp -d "$T/profile.XXXX")
+        args[9]=--user-data-dir="$prof"
+        timeout 120 "$browser" "${args[@]}" --screenshot="$2" --dump-dom "$1" >"$3" 2>"$2.log"
+        rc=$?
+    fi
     [ $rc -eq 0 ] || { tail -5 "$2.log"; fail "$browser exited $rc on $1"; }
     # uncaught exceptions appear in the browser's log even if the page could not record them
     if grep -a "CONSOLE" "$2.log" | grep -qai "uncaught\|error"; then
@@ -47,8 +50,7 @@ chrome() {
 shots=()
 shoot() {
     local url="file://$1/replay.html#t=$2&color=$3"
-    chrome "$url" "$T/$4.png" screenshot
-    chrome "$url" "$T/$4.html" dom
+    chrome "$url" "$T/$4.png" "$T/$4.html"
     [ -s "$T/$4.png" ] || fail "no screenshot $4"
     shots+=("$2:$3:$T/$4.png:$T/$4.html")
 }
@@ -60,6 +62,17 @@ shots=()
 shoot "$T/paper" 0 tension paper_t0
 shoot "$T/paper" 15 tension paper_mid
 python3 "$SRC/tests/browser/check_replay.py" "$T/paper/replay.html" "${shots[@]}" || fail "the paper's replay (above)"
+
+# slack cables: the paper's robot with its lower cables pretensioned to 50 N only goes slack on
+# two of them; they must be drawn dashed in the slack colour where they are
+"$CDPR" run --quiet --set simulation.duration=30 --set simulation.pretension.lower=50 -o "$T/slack" >/dev/null ||
+    die "cdpr run (slack) failed"
+"$CDPR" view "$T/slack" --quiet || die "cdpr view (slack) failed"
+shots=()
+shoot "$T/slack" 25 tension slack
+python3 "$SRC/tests/browser/check_replay.py" "$T/slack/replay.html" "${shots[@]}" || fail "the replay with slack cables (above)"
+n_slack=$(grep -o 'data-slack="[0-9]*"' "$T/slack.html" | grep -o '[0-9]*')
+[ "${n_slack:-0}" -ge 1 ] || fail "no slack cable in the slack run at t = 25 s (data-slack=${n_slack:-none})"
 
 # 12 cables on 6 towers: coloured by tension, then each cable in its own colour
 "$CDPR" run --quiet "$SRC/tests/browser/hexa12.yaml" --set simulation.duration=12 -o "$T/hexa" >/dev/null || die "cdpr run of hexa12 failed"

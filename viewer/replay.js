@@ -166,7 +166,8 @@
   function v3(a) { return new THREE.Vector3(a[0], a[1], a[2]); }
   function onLayer(obj, layer) { obj.traverse(function (o) { o.layers.set(layer); }); return obj; }
 
-  function label(text, color, height) {
+  /* a text sprite: height in world units, or (fixed) as a fraction of the picture's height */
+  function label(text, color, height, fixed) {
     var c = document.createElement('canvas'), g = c.getContext('2d'), px = 40;
     g.font = 'bold ' + px + 'px DejaVu Sans, Helvetica, Arial, sans-serif';
     c.width = Math.ceil(g.measureText(text).width) + 16;
@@ -177,8 +178,10 @@
     g.fillText(text, 8, c.height / 2);
     var tex = new THREE.CanvasTexture(c);
     tex.minFilter = THREE.LinearFilter;
-    var s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthWrite: false, transparent: true }));
+    var s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthWrite: false, transparent: true, sizeAttenuation: !fixed }));
+    if (fixed) height *= 2 * Math.tan(19 * Math.PI / 180); /* the main camera's 38 degrees */
     s.scale.set(height * c.width / c.height, height, 1);
+    s.center.set(0.5, 0);
     return s;
   }
 
@@ -220,8 +223,8 @@
     var len = 1.5 * step;
     [[1, 0, 0, 0xff6b6b, 'x'], [0, 1, 0, 0x6bdc7b, 'y']].forEach(function (a) {
       var dir = new THREE.Vector3(a[0], a[1], a[2]);
-      scene.add(new THREE.ArrowHelper(dir, new THREE.Vector3(0, 0, 0.01), len, a[3], 0.25 * len, 0.12 * len));
-      var l = label(a[4], '#' + a[3].toString(16), 0.5 * step);
+      scene.add(onLayer(new THREE.ArrowHelper(dir, new THREE.Vector3(0, 0, 0.01), len, a[3], 0.25 * len, 0.12 * len), LAYER_MAIN));
+      var l = onLayer(label(a[4], '#' + a[3].toString(16), 0.5 * step), LAYER_MAIN);
       l.position.copy(dir).multiplyScalar(len * 1.2);
       scene.add(l);
     });
@@ -266,8 +269,8 @@
                                  new THREE.LineDashedMaterial({ color: COLORS.towerGhost, dashSize: 0.3, gapSize: 0.2 }));
       ghost.computeLineDistances();
       scene.add(ghost);
-      var l = label(t.name, '#c9d1dc', clamp(0.035 * radius, 0.3, 3));
-      l.position.copy(g.base).add(new THREE.Vector3(0, 0, t.height + 0.06 * radius));
+      var l = onLayer(label(t.name, '#c9d1dc', 0.024, true), LAYER_MAIN);
+      l.position.copy(g.base).add(new THREE.Vector3(0, 0, t.height + 0.02 * radius));
       scene.add(l);
       g.label = l;
       towersG.push(g);
@@ -360,12 +363,17 @@
       var solid = onLayer(new THREE.Mesh(unitCyl, mat), LAYER_MAIN), thin = onLayer(new THREE.Mesh(unitCyl, mat), LAYER_INSET);
       var tex = dashTex.clone();
       tex.needsUpdate = true;
-      var dashed = new THREE.Mesh(unitCyl, new THREE.MeshBasicMaterial({ color: COLORS.slack, alphaMap: tex, alphaTest: 0.5 }));
-      dashed.visible = false;
+      var dashed = onLayer(new THREE.Mesh(unitCyl, new THREE.MeshBasicMaterial({ color: COLORS.slack, alphaMap: tex, alphaTest: 0.5 })), LAYER_MAIN);
+      var tex2 = dashTex.clone();
+      tex2.needsUpdate = true;
+      var dashedThin = onLayer(new THREE.Mesh(unitCyl, new THREE.MeshBasicMaterial({ color: COLORS.slack, alphaMap: tex2, alphaTest: 0.5 })), LAYER_INSET);
+      dashed.visible = dashedThin.visible = false;
       scene.add(solid);
       scene.add(thin);
       scene.add(dashed);
-      cablesG.push({ def: c, solid: solid, thin: thin, dashed: dashed, tex: tex, r: r, a: new THREE.Vector3(), b: new THREE.Vector3(),
+      scene.add(dashedThin);
+      cablesG.push({ def: c, solid: solid, thin: thin, dashed: dashed, dashedThin: dashedThin, tex: tex, tex2: tex2, r: r,
+                     a: new THREE.Vector3(), b: new THREE.Vector3(),
                      slack: false, tension: 0 });
     });
   }
@@ -489,7 +497,7 @@
       }
       for (var q = 0; q < g.segs.length; ++q) stretch(g.segs[q], g.points[q], g.points[q + 1], g.r);
       for (var p = 0; p < g.joints.length; ++p) g.joints[p].position.copy(g.points[p]);
-      g.label.position.copy(g.points[g.points.length - 1]).add(tmpA.set(0, 0, 0.06 * radius));
+      g.label.position.copy(g.points[g.points.length - 1]).add(tmpA.set(0, 0, 0.02 * radius));
     });
     /* platform: target pose + E times the error */
     var pos = [], rot = [], refp = [], refr = [];
@@ -517,9 +525,11 @@
       var len = stretch(c.solid, c.a, c.b, c.r);
       stretch(c.thin, c.a, c.b, 0.02 * platform.rp);
       stretch(c.dashed, c.a, c.b, c.r * 1.15);
+      stretch(c.dashedThin, c.a, c.b, 0.025 * platform.rp);
       c.tex.repeat.set(1, Math.max(1, len / (0.012 * radius * 2)));
+      c.tex2.repeat.set(1, Math.max(1, len / (0.12 * platform.rp)));
       c.solid.visible = c.thin.visible = !c.slack;
-      c.dashed.visible = c.slack;
+      c.dashed.visible = c.dashedThin.visible = c.slack;
       var col = state.color === 'cable' ? rgb(cableHex(i)) : tensionRGB(c.tension / TMAX);
       c.solid.material.color.setRGB(col[0] / 255, col[1] / 255, col[2] / 255);
     }
@@ -872,7 +882,9 @@
     window.addEventListener('resize', resize);
     /* the plots' cells change size when the table below them fills or the window changes */
     if (window.ResizeObserver) {
-      var ro = new ResizeObserver(function () { layoutPlots(); draw(); });
+      var ro = new ResizeObserver(function () {
+        if (plots.some(function (p) { return p.cv.clientWidth !== p.w || p.cv.clientHeight !== p.h; })) { layoutPlots(); dirty = true; }
+      });
       plots.forEach(function (p) { ro.observe(p.cv.parentNode); });
     }
   }
@@ -909,6 +921,7 @@
       st.setAttribute('data-tension-max', String(TMAX));
     }
     st.setAttribute('data-errors', String(errors.length));
+    st.setAttribute('data-draws', String(draws));
   }
 
   /* ---- the loop ---- */
@@ -924,8 +937,10 @@
     if (dirty) draw();
     requestAnimationFrame(frame);
   }
+  var draws = 0;
   function draw() {
     dirty = false;
+    draws++;
     locate(state.t);
     if (renderer) { updateScene(); render(); }
     drawPlots();
