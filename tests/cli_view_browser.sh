@@ -21,23 +21,25 @@ command -v python3 >/dev/null || die "python3 is needed to read the screenshots"
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 
-# chrome URL PNG DOM: the screenshot and the DOM after the page ran; a fresh profile per call, no network
+# chrome URL OUT MODE: MODE screenshot (OUT.png) or dom (OUT.html); a fresh profile per call, no network.
+# (One call with both --screenshot and --dump-dom hung now and then on a loaded machine: two calls.)
 chrome() {
-    local prof args
-    prof=$(mktemp -d "$T/profile.XXXX")
-    args=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
-          --disable-component-update --disable-sync --disable-extensions --user-data-dir="$prof"
-          --use-angle=swiftshader --enable-unsafe-swiftshader --force-device-scale-factor=1 --hide-scrollbars
-          --window-size=1600,900 --virtual-time-budget=3000 --enable-logging=stderr --v=0)
-    timeout 120 "$browser" "${args[@]}" --screenshot="$2" --dump-dom "$1" >"$3" 2>"$2.log"
-    local rc=$?
-    if [ $rc -eq 124 ]; then # a browser that hung (seen once on a machine loaded 5 times over): once more
-        echo "note: $browser timed out on $1; trying once more"
+    local prof args rc try
+    for try in 1 2; do
         prof=$(mktemp -d "$T/profile.XXXX")
-        args[9]=--user-data-dir="$prof"
-        timeout 120 "$browser" "${args[@]}" --screenshot="$2" --dump-dom "$1" >"$3" 2>"$2.log"
+        args=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
+              --disable-component-update --disable-sync --disable-extensions --user-data-dir="$prof"
+              --use-angle=swiftshader --enable-unsafe-swiftshader --force-device-scale-factor=1 --hide-scrollbars
+              --window-size=1600,900 --virtual-time-budget=3000 --enable-logging=stderr --v=0)
+        if [ "$3" = screenshot ]; then
+            timeout 180 "$browser" "${args[@]}" --screenshot="$2" "$1" >/dev/null 2>"$2.log"
+        else
+            timeout 180 "$browser" "${args[@]}" --dump-dom "$1" >"$2" 2>"$2.log"
+        fi
         rc=$?
-    fi
+        [ $rc -eq 124 ] || break
+        echo "note: $browser timed out on $1 ($3, try $try)"
+    done
     [ $rc -eq 0 ] || { tail -5 "$2.log"; fail "$browser exited $rc on $1"; }
     # uncaught exceptions appear in the browser's log even if the page could not record them
     if grep -a "CONSOLE" "$2.log" | grep -qai "uncaught\|error"; then
@@ -50,7 +52,8 @@ chrome() {
 shots=()
 shoot() {
     local url="file://$1/replay.html#t=$2&color=$3"
-    chrome "$url" "$T/$4.png" "$T/$4.html"
+    chrome "$url" "$T/$4.png" screenshot
+    chrome "$url" "$T/$4.html" dom
     [ -s "$T/$4.png" ] || fail "no screenshot $4"
     shots+=("$2:$3:$T/$4.png:$T/$4.html")
 }

@@ -455,8 +455,45 @@
     controls = new THREE.OrbitControls(camera, canvas);
     controls.enableDamping = false;
     controls.screenSpacePanning = true;
-    controls.addEventListener('change', function () { dirty = true; });
+    controls.addEventListener('change', function () { invalidate(); });
+    setupHover();
     setView(state.view);
+  }
+
+  /* hovering a cable or a tower names it, with its tension or its tip's deflection now */
+  var hover = null;
+  function setupHover() {
+    var ray = new THREE.Raycaster(), ndc = new THREE.Vector2(), tip = $('tooltip');
+    canvas.addEventListener('mousemove', function (ev) {
+      var r = canvas.getBoundingClientRect();
+      ndc.set((ev.clientX - r.left) / r.width * 2 - 1, -((ev.clientY - r.top) / r.height) * 2 + 1);
+      hover = { x: ev.clientX - r.left, y: ev.clientY - r.top };
+      ray.setFromCamera(ndc, camera);
+      var targets = [];
+      cablesG.forEach(function (c, i) { (c.slack ? c.dashed : c.solid).userData.pick = { cable: i }; targets.push(c.slack ? c.dashed : c.solid); });
+      towersG.forEach(function (g, j) { g.segs.forEach(function (m) { m.userData.pick = { tower: j }; targets.push(m); }); });
+      var hit = ray.intersectObjects(targets, false)[0];
+      hover.pick = hit ? hit.object.userData.pick : null;
+      showTooltip();
+    });
+    canvas.addEventListener('mouseleave', function () { hover = null; tip.hidden = true; });
+  }
+  function showTooltip() {
+    var tip = $('tooltip');
+    if (!hover || !hover.pick) { tip.hidden = true; return; }
+    var p = hover.pick, text;
+    if (p.cable !== undefined) {
+      var c = cablesG[p.cable];
+      text = c.def.name + ' (' + c.def.role + '): ' + fmt(c.tension, 1) + ' N' + (c.slack ? ', slack' : '');
+    } else {
+      var g = towersG[p.tower], n = g.def.samples.length - 1, o = g.def.offset;
+      var d = Math.hypot(val(F.deflection, 2 * D.nSamples, 2 * (o + n), U.deflection), val(F.deflection, 2 * D.nSamples, 2 * (o + n) + 1, U.deflection));
+      text = g.def.name + ': top deflected ' + fmt(1e3 * d, 2) + ' mm';
+    }
+    tip.textContent = text;
+    tip.style.left = (hover.x + 14) + 'px';
+    tip.style.top = (hover.y + 10) + 'px';
+    tip.hidden = false;
   }
 
   /* puts the camera on direction v from the scene's centre, as close as it can be with every corner of
@@ -479,7 +516,7 @@
     camera.position.copy(center).addScaledVector(d, need);
     camera.lookAt(center);
     controls.update();
-    dirty = true;
+    invalidate();
   }
 
   /* ---- one instant ---- */
@@ -581,7 +618,7 @@
       insetCam.updateProjectionMatrix();
     }
     layoutPlots();
-    dirty = true;
+    invalidate();
   }
 
   function render() {
@@ -835,14 +872,14 @@
   var slider = $('time'), playBtn = $('play');
   function setTime(t) {
     state.t = clamp(t, TSTART, TEND);
-    dirty = true;
+    invalidate();
   }
   function setPlaying(p) {
     state.playing = p;
     if (p && state.t >= TEND) state.t = TSTART;
     playBtn.innerHTML = p ? '&#10074;&#10074;' : '&#9654;';
     last = performance.now();
-    dirty = true;
+    invalidate();
   }
   function setupControls() {
     slider.addEventListener('input', function () { setTime(TSTART + slider.value / 10000 * duration); });
@@ -859,14 +896,14 @@
     var de = $('defl'), er = $('errs');
     de.value = String(state.defl);
     er.value = String(state.err);
-    de.addEventListener('input', function () { var v = parseFloat(de.value); if (v >= 0) { state.defl = v; dirty = true; } });
+    de.addEventListener('input', function () { var v = parseFloat(de.value); if (v >= 0) { state.defl = v; invalidate(); } });
     er.addEventListener('input', function () {
       var v = parseFloat(er.value);
-      if (v >= 0) { state.err = v; if (renderer) fillTravelled(); updateLegendScales(); dirty = true; }
+      if (v >= 0) { state.err = v; if (renderer) fillTravelled(); updateLegendScales(); invalidate(); }
     });
     var co = $('color');
     co.value = state.color;
-    co.addEventListener('change', function () { state.color = co.value; buildLegend(); dirty = true; });
+    co.addEventListener('change', function () { state.color = co.value; buildLegend(); invalidate(); });
     var vw = $('view');
     vw.value = state.view;
     vw.addEventListener('change', function () { state.view = vw.value; if (renderer) setView(state.view); });
@@ -883,7 +920,7 @@
     /* the plots' cells change size when the table below them fills or the window changes */
     if (window.ResizeObserver) {
       var ro = new ResizeObserver(function () {
-        if (plots.some(function (p) { return p.cv.clientWidth !== p.w || p.cv.clientHeight !== p.h; })) { layoutPlots(); dirty = true; }
+        if (plots.some(function (p) { return p.cv.clientWidth !== p.w || p.cv.clientHeight !== p.h; })) { layoutPlots(); invalidate(); }
       });
       plots.forEach(function (p) { ro.observe(p.cv.parentNode); });
     }
@@ -924,9 +961,14 @@
     st.setAttribute('data-draws', String(draws));
   }
 
-  /* ---- the loop ---- */
-  var last = performance.now();
+  /* ---- the loop: a frame is asked for only while playing or after a change (an idle page costs nothing) ---- */
+  var last = performance.now(), pending = false;
+  function invalidate() {
+    dirty = true;
+    if (!pending) { pending = true; requestAnimationFrame(frame); }
+  }
   function frame(now) {
+    pending = false;
     if (state.playing) {
       var dt = Math.min((now - last) / 1000, 0.1);
       state.t += dt * state.speed;
@@ -935,7 +977,7 @@
     }
     last = now;
     if (dirty) draw();
-    requestAnimationFrame(frame);
+    if (state.playing) invalidate();
   }
   var draws = 0;
   function draw() {
@@ -946,6 +988,7 @@
     drawPlots();
     updateNow();
     updateHud();
+    if (hover) showTooltip();
     publishStatus();
   }
 
@@ -972,7 +1015,7 @@
     st.setAttribute('data-load-ms', String(Math.round(performance.now()))); /* since the navigation started */
     st.setAttribute('data-webgl', renderer ? '1' : '0');
     st.setAttribute('data-state', errors.length ? 'error' : 'ready');
-    requestAnimationFrame(frame);
+    if (state.playing) invalidate();
   }
   try { start(); } catch (e) { report((e && e.stack) || e); }
 })();
