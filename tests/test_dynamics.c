@@ -1,6 +1,6 @@
 /* test_dynamics.c — the equations of motion (eq. 5-6 with gyroscopic terms, eq. 18 damper).
  *
- *  (a) energy: the paper robot without any dissipation (eta = 0, no media damping, rigid towers,
+ *  (a) energy: the square test robot without any dissipation (eta = 0, no media damping, rigid towers,
  *      no damper) keeps kinetic + gravity + cable potential energy to 1e-6 of the oscillation's
  *      energy; driven by cdpr_sim (DP45, hold trajectory, displaced initial state, rtol 1e-10 /
  *      atol 1e-12) for 10 s with the paper's cables and for 100 s with 100x softer ones; the cable
@@ -93,12 +93,12 @@ static void print_issue(void *user, const char *path, const char *message)
     print_error("%s: %s\n", path, message);
 }
 
-/* One energy run: the paper robot with its cables' E scaled by E_scale, released from the target
+/* One energy run: the square test robot with its cables' E scaled by E_scale, released from the target
  * pose displaced by disp times (0.5, -0.3, 0.8) mm and (0.2, -0.1, 0.3) mrad, for duration s. */
 static void energy_run(double E_scale, double disp, double duration)
 {
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     for (int i = 0; i < 8; ++i) {
         r.cables[i].eta = 0.0;
         r.cables[i].E *= E_scale;
@@ -159,7 +159,7 @@ static void energy_run(double E_scale, double disp, double duration)
     cdpr_model_destroy(m);
 }
 
-/* The paper robot itself: its fastest mode is ~15 Hz, so 10 s are ~150 periods (100 s would cost
+/* The square test robot itself: its fastest mode is ~15 Hz, so 10 s are ~150 periods (100 s would cost
  * 2 million right-hand sides, too slow for a unit test under sanitizers). */
 static void test_energy_conserved_paper(void **state)
 {

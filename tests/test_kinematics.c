@@ -78,11 +78,11 @@ static void test_small_robot_hand(void **state)
     cdpr_model_destroy(m);
 }
 
-static void test_paper_robot_hand(void **state)
+static void test_square_robot_hand(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     /* At (0, 0, 4), no rotation; c = 0.4 / sqrt 2 = 0.28284271247461906, 10 - c = 9.717157287525382.
      *  upper_j: a = (+-10, +-10, 15), b = (+-c, +-c, 0.25): l = (+-(10 - c), +-(10 - c), 15 - 4 - 0.25 = 10.75)
@@ -159,7 +159,7 @@ static void test_structure_matrix_finite_difference(void **state)
     cdpr_rng rng;
     cdpr_rng_seed(&rng, 20240611, 1);
     test_robot rp, rs;
-    test_paper_robot(&rp, 1);
+    test_square_robot(&rp, 1);
     test_small_robot(&rs, 1);
     cdpr_model *mp = test_build(&rp), *ms = test_build(&rs);
     double worst = 0.0;
@@ -185,7 +185,7 @@ static void test_plant_wrench_is_JT_f(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     r.def.platform.com = cdpr_v3(0.03, -0.02, 0.05);
     cdpr_model *m = test_build(&r);
     cdpr_pose pose = {cdpr_v3(0.7, -1.1, 4.5), {0.05, -0.08, 0.3}};
@@ -224,7 +224,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_small_robot_hand),
-        cmocka_unit_test(test_paper_robot_hand),
+        cmocka_unit_test(test_square_robot_hand),
         cmocka_unit_test(test_structure_matrix_finite_difference),
         cmocka_unit_test(test_plant_wrench_is_JT_f),
     };

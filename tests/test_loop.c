@@ -1,5 +1,5 @@
 /* test_loop.c — the assembled system: yaw stiffness against its analytic value, the damper of eq. 18
- * inside the 6-DOF plant against the closed form, and the closed loop of III.C-D on the paper robot. */
+ * inside the 6-DOF plant against the closed form, and the closed loop of III.C-D on the square test robot. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,7 +16,7 @@ static void print_issue(void *u, const char *path, const char *msg)
     print_message("issue: %s: %s\n", path, msg);
 }
 
-/* The paper robot with rigid towers, pre-tensioned at (0, 0, 4): tensions, rest lengths, equilibrium. */
+/* The square test robot with rigid towers, pre-tensioned at (0, 0, 4): tensions, rest lengths, equilibrium. */
 typedef struct held {
     test_robot r;
     cdpr_model *m;
@@ -27,7 +27,7 @@ typedef struct held {
 
 static void hold_paper(held *h, int damper)
 {
-    test_paper_robot(&h->r, 1);
+    test_square_robot(&h->r, 1);
     if (damper) {
         h->r.def.damper = cdpr_default_damper_def();
         h->r.def.damper.enabled = 1;

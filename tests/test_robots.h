@@ -2,9 +2,13 @@
  * helpers the tests use to compute reference values independently of the library.
  *
  * Robots:
- *  - the paper robot (section IV): four 15 m steel towers at (+-10, +-10, 0), a 350 kg cylindrical
- *    platform (r 0.4 m, h 0.5 m), eight 12 mm Dyneema cables; cables 0..3 are upper1..4 (from the
- *    tower tops to distal z = +0.25), cables 4..7 are lower1..4 (from 3.75 m to distal z = -0.25);
+ *  - the square test robot: the paper's towers, platform and ropes in an earlier layout, NOT the
+ *    robot of examples/paper.yaml: four 15 m steel towers at (+-10, +-10, 0) of a thinner section
+ *    (0.5 m x 10 mm instead of 0.6 m x 12 mm), a 350 kg cylindrical platform (r 0.4 m, h 0.5 m),
+ *    eight 12 mm Dyneema cables; cables 0..3 are upper1..4 (from the tower tops to the TOP rim,
+ *    distal z = +0.25), cables 4..7 are lower1..4 (from 3.75 m, not 4.25 m, to the BOTTOM rim,
+ *    z = -0.25). The physics tests compare it with values computed by hand, which do not need the
+ *    paper's tuning; tests of the paper robot itself load examples/paper.yaml (embedded);
  *  - a small robot: three 3 m towers around the origin holding a near point-like 10 kg platform;
  *  - a pendulum: one cable from a fixed point straight above the centre of mass.
  * A test_robot owns the arrays its def points to: initialise it in place (never copy it by value).
@@ -35,8 +39,8 @@ static inline void test_robot_link(test_robot *r)
     r->def.cables = r->cables;
 }
 
-/* The paper robot; rigid = 1 makes every tower rigid. */
-static inline void test_paper_robot(test_robot *r, int rigid)
+/* The square test robot (above); rigid = 1 makes every tower rigid. */
+static inline void test_square_robot(test_robot *r, int rigid)
 {
     memset(r, 0, sizeof *r);
     r->def = cdpr_default_robot_def();

@@ -1,4 +1,4 @@
-/* test_sim.c — the simulation engine on the paper robot holding (0, 0, 4).
+/* test_sim.c — the simulation engine on the square test robot holding (0, 0, 4).
  *
  *  - released slightly off its static equilibrium, the damped robot (cable viscosity of eq. 4 and
  *    media damping of eq. 5) comes to rest there: the static residual (cdpr_static_residual) of the
@@ -49,7 +49,7 @@ static cdpr_sim_def base_def(void)
 static int setup(void **state)
 {
     fixture *f = calloc(1, sizeof *f);
-    test_paper_robot(&f->robot, 0); /* flexible towers */
+    test_square_robot(&f->robot, 0); /* flexible towers */
     /* Media damping (eq. 5's D). The cables' viscosity alone leaves two modes nearly undamped at this
      * pose: a sway-rocking mode (x with pitch, y with roll) during which the cable lengths barely
      * change, and, with the towers in series with the cables, the vertical mode (zeta ~ 1 %). */

@@ -1,5 +1,5 @@
 /* test_statics.c — tension distribution, pre-tensioned rest lengths and static equilibrium on the
- * paper robot.
+ * square test robot.
  *
  * References: the symmetric closed form of the distribution at (0, 0, 4); the wrench balance
  * W T = -m g summed by hand from the geometry; the linear cable law inverted by hand; the target
@@ -37,7 +37,7 @@ static void test_distribution_closed_form(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_pose pose = {cdpr_v3(0, 0, 4), {0, 0, 0}};
     double T[8];
@@ -68,7 +68,7 @@ static void test_distribution_balances_weight(void **state)
     double worst = 0.0;
     for (int c = 0; c < 2; ++c) {
         test_robot r;
-        test_paper_robot(&r, 1);
+        test_square_robot(&r, 1);
         r.def.platform.com = coms[c];
         cdpr_model *m = test_build(&r);
         double weight = 350.0 * 9.81;
@@ -88,7 +88,7 @@ static void test_distribution_balances_weight(void **state)
     /* a yawed platform cannot be held without an external moment: at the centre every cable's yaw
      * moment has the restoring sign, so no positive tensions cancel it */
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_pose yawed = {cdpr_v3(0, 0, 4), {0, 0, 0.01}};
     double T[8];
@@ -100,7 +100,7 @@ static void test_rest_lengths_for_tensions(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_pose pose = {cdpr_v3(1.0, -2.0, 6.0), {0, 0, 0}};
     double T[8], l0[8], len[8];
@@ -119,7 +119,7 @@ static void test_rest_lengths_for_tensions(void **state)
     cdpr_model_destroy(m);
 }
 
-/* Rest lengths that hold the paper robot at (0, 0, 4) if the towers were rigid. */
+/* Rest lengths that hold the square test robot at (0, 0, 4) if the towers were rigid. */
 static void pretensioned_rest_lengths(const cdpr_model *m, double *l0)
 {
     cdpr_pose target = {cdpr_v3(0, 0, 4), {0, 0, 0}};
@@ -132,7 +132,7 @@ static void test_equilibrium_rigid_towers(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_plant_work *w = cdpr_plant_work_create(m);
     double l0[8];
@@ -161,8 +161,8 @@ static void test_equilibrium_flexible_towers_sags(void **state)
 {
     (void)state;
     test_robot r, rr;
-    test_paper_robot(&r, 0);
-    test_paper_robot(&rr, 1);
+    test_square_robot(&r, 0);
+    test_square_robot(&rr, 1);
     cdpr_model *m = test_build(&r), *mr = test_build(&rr);
     cdpr_plant_work *w = cdpr_plant_work_create(m);
     double l0[8];

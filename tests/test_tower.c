@@ -241,7 +241,7 @@ static void test_two_cables_projected(void **state)
     two_cable_case(CDPR_TOWER_PROJECTED);
 }
 
-/* The paper robot at (0, 0, 4): each tower carries upper_j (top, 15 m) and lower_j (3.75 m).
+/* The square test robot at (0, 0, 4): each tower carries upper_j (top, 15 m) and lower_j (3.75 m).
  * tip_j = C(15, 15) T_u h_u + C(15, 3.75) T_l h_l, both pulls along the tower's diagonal. */
 /* 3x3 determinant of rows (a, b, c). */
 static double det3(const double a[3], const double b[3], const double c[3])
@@ -366,11 +366,11 @@ static void test_too_many_cables_on_a_far_tower(void **state)
     free(towers);
 }
 
-static void test_paper_robot_towers(void **state)
+static void test_square_robot_towers(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     cdpr_model *m = test_build(&r);
     cdpr_plant_work *w = cdpr_plant_work_create(m);
     cdpr_pose pose = {cdpr_v3(0, 0, 4), {0, 0, 0}};
@@ -399,7 +399,7 @@ static void test_paper_robot_towers(void **state)
             worst_c = fmax(worst_c, fabs(w->tension[i] - cdpr_cable_force(&m->cables[i].law, l0[i],
                                                                            len[i] - l0[i] - w->elongation[i], 0.0)));
     }
-    print_message("paper robot: tip %.4e m, upper/lower tension %.3f / %.3f N; worst relative error %.2g, "
+    print_message("square test robot: tip %.4e m, upper/lower tension %.3f / %.3f N; worst relative error %.2g, "
                   "consistency %.2g N\n", cdpr_v3_norm(w->tower_tip[0]), w->tension[0], w->tension[4], worst, worst_c);
     assert_true(worst < 1e-9);
     assert_true(worst_c < 1e-9);
@@ -415,7 +415,7 @@ int main(void)
         cmocka_unit_test(test_consistent_near_full_activation),
         cmocka_unit_test(test_two_cables_paper),
         cmocka_unit_test(test_two_cables_projected),
-        cmocka_unit_test(test_paper_robot_towers),
+        cmocka_unit_test(test_square_robot_towers),
         cmocka_unit_test(test_three_cables_paper),
         cmocka_unit_test(test_three_cables_projected),
         cmocka_unit_test(test_too_many_cables_on_a_far_tower),
