@@ -106,7 +106,7 @@ trajectory:
   phase: 0                  # start at the centre of the figure-eight
   laps: 1                   # one figure-eight
   max_speed: 0.15           # paper
-  max_accel: 0.05           # gentle: about 3 s to reach 0.15 m/s
+  max_accel: 0.05           # gentle: 2V/A = 6 s to reach 0.15 m/s
   hold_start: 2             # settle at the start before moving
   hold_end: 5               # watch the residual oscillation after arriving
 
@@ -137,7 +137,7 @@ damper:
   enabled: true             # section III.F: the final configuration carries the damper
   inertia: 4                # paper: J_d
   mass: 50                  # paper: m_d
-  stiffness: 391.417        # Den Hartog for this robot's yaw mode (cdpr tune-damper: 11.3 rad/s); the paper's 3.0728 suits a 1.0 rad/s mode
+  stiffness: 391.417        # Den Hartog for the yaw mode before the damper is mounted (cdpr tune-damper --set damper.enabled=false; docs/paper.md); the paper's 3.0728 suits a 1.0 rad/s mode
   damping: 17.1337          # Den Hartog optimum (zeta 0.19) for the same mode; the paper's 0.6171 is zeta 0.077 at 1.0 rad/s
   transverse_inertia: 2.1666666666666665  # 50*(3*0.16+0.04)/12: a 0.2 m tall solid cylinder of radius 0.4
 

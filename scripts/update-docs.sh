@@ -1,0 +1,216 @@
+#!/usr/bin/env bash
+# update-docs.sh [--check] [--cdpr BIN] DIR — the numbers and figures of the docs, from the tool.
+#
+# DIR is the output of `cdpr paper` (e.g. `build/cdpr paper --no-run-plots -o out/paper`). The script
+# rewrites, in README.md and docs/*.md:
+#   - the blocks between `<!-- begin generated: NAME ... -->` and `<!-- end generated: NAME -->`
+#     (results tables from DIR/results.md, the tune-damper table from `cdpr tune-damper --json`);
+#   - the numbers written as `<!--gen:KEY-->VALUE<!--/gen-->` in the prose (keys below);
+# and copies DIR/fig01.png ... fig11.png to docs/figures/. With --check it changes nothing, prints
+# what differs and exits 1 if anything does (tests/cli_docs.sh runs it on a fresh `cdpr paper`).
+#
+# Keys (3 significant digits unless said): rms:RUN:COL and max:RUN:COL (COL ex ey ez eroll epitch
+# eyaw est, and for max also tmin tmax defl: the RMS and largest-values tables of results.md),
+# eff:N:COL (row N of its effects table), td:bare:omega_p|stiffness|damping (`cdpr tune-damper
+# --set damper.enabled=false`: the robot before its damper is mounted) and td:default:... (`cdpr
+# tune-damper`: the default scenario, which carries the damper's 50 kg), omega_p with 2 decimals,
+# stiffness 1, damping 2; yaml:stiffness and yaml:damping (examples/paper.yaml's damper);
+# traj:duration, traj:motion, traj:cruise (s, 1 decimal) and traj:ramp (2V/A, s) of its trajectory.
+#
+# Typical use after a change of the physics:
+#   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+check=0
+cdpr=$root/build/cdpr
+dir=
+while [ $# -gt 0 ]; do
+    case "$1" in
+    --check) check=1 ;;
+    --cdpr) cdpr=$2; shift ;;
+    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "update-docs.sh: unknown option '$1'" >&2; exit 2 ;;
+    *) [ -z "$dir" ] || { echo "update-docs.sh: one directory only" >&2; exit 2; }; dir=$1 ;;
+    esac
+    shift
+done
+[ -n "$dir" ] || { echo "usage: update-docs.sh [--check] [--cdpr BIN] DIR (the output of cdpr paper)" >&2; exit 2; }
+[ -f "$dir/results.md" ] || { echo "update-docs.sh: $dir/results.md: not found (run cdpr paper -o $dir)" >&2; exit 2; }
+[ -x "$cdpr" ] || { echo "update-docs.sh: $cdpr: not an executable (give --cdpr BIN)" >&2; exit 2; }
+grep -q '^## Errors of each run' "$dir/results.md" || { echo "update-docs.sh: $dir/results.md: no error table" >&2; exit 2; }
+if grep -q 'INTERRUPTED' "$dir/results.md" || grep -q '^| [a-z_]* | .* | \(failed\|skipped\|interrupted\|not made\) |$' "$dir/results.md"; then
+    echo "update-docs.sh: $dir/results.md is not a complete reproduction (a run failed or was interrupted)" >&2
+    exit 2
+fi
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# ---- values: KEY<TAB>VALUE lines ----
+awk -F'|' '
+function trim(s) { gsub(/^[ \t]+|[ \t]+$/, "", s); return s }
+function colkey(h) {
+    if (h ~ /(^| )e_x( |$)/) return "ex"; if (h ~ /(^| )e_y( |$)/) return "ey"; if (h ~ /(^| )e_z( |$)/) return "ez"
+    if (h ~ /(^| )e_roll( |$)/) return "eroll"; if (h ~ /(^| )e_pitch( |$)/) return "epitch"; if (h ~ /(^| )e_yaw( |$)/) return "eyaw"
+    if (h ~ /estimator/) return "est"; if (h ~ /tension/) return "tension"; if (h ~ /deflection/) return "defl"
+    return ""
+}
+# 3 significant digits, trailing zeros kept (0.160), never fewer than the integer digits (1666)
+function g3(v,    a, s) {
+    if (v !~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) return v
+    a = v < 0 ? -v : v
+    if (a >= 99.95) s = sprintf("%.0f", v); else if (a >= 9.995) s = sprintf("%.1f", v); else s = sprintf("%#.3g", v)
+    sub(/\.$/, "", s)
+    return s
+}
+/^## Errors of each run/ { table = "rms"; eff = 0; next }
+/^## Largest values/ { table = "max"; eff = 0; next }
+/^## Effects/ { table = "eff"; eff = 0; next }
+/^## / { table = ""; next }
+table != "" && /^\| / {
+    if ($2 ~ /^ *(run|effect) *$/) { for (i = 3; i < NF; i++) key[i] = colkey(trim($i)); next }
+    if ($2 ~ /^-+$/) next
+    name = trim($2)
+    if (table == "eff") { name = ++eff; first = 4 } else first = 3
+    for (i = first; i < NF; i++) {
+        k = key[i]; v = trim($i)
+        if (k == "") continue
+        if (k == "tension") { split(v, a, / … /); print "max:" name ":tmin\t" g3(a[1]); print "max:" name ":tmax\t" g3(a[2]); continue }
+        print table ":" name ":" k "\t" g3(v)
+    }
+}' "$dir/results.md" >"$tmp/values"
+
+tune() { # LABEL ARGS...: the tune-damper keys
+    local label=$1
+    shift
+    "$cdpr" tune-damper --json "$@" >"$tmp/td.json" || { echo "update-docs.sh: cdpr tune-damper $* failed" >&2; exit 1; }
+    awk -v l="$label" '/^  "(omega_p|stiffness|damping)":/ {
+        k = $1; gsub(/[":]/, "", k); v = $2; sub(/,$/, "", v)
+        printf "td:%s:%s\t%s\n", l, k, sprintf(k == "stiffness" ? "%.1f" : "%.2f", v) }' "$tmp/td.json" >>"$tmp/values"
+}
+tune bare --set damper.enabled=false
+tune default
+for k in stiffness damping; do
+    v=$(sed -n "/^damper:/,/^[a-z]/s/^  $k: *\([-0-9.e+]*\).*/\1/p" "$root/examples/paper.yaml")
+    printf 'yaml:%s\t%s\n' "$k" "$v" >>"$tmp/values"
+done
+# the paper's trajectory: duration from `cdpr check`, cruise time from the profile's ramps 2V/A
+ychk=$("$cdpr" check "$root/examples/paper.yaml" 2>&1) || { echo "update-docs.sh: cdpr check examples/paper.yaml: $ychk" >&2; exit 1; }
+tkey() { sed -n "/^trajectory:/,/^[a-z]/s/^  $1: *\([-0-9.e+]*\).*/\1/p" "$root/examples/paper.yaml"; }
+echo "$ychk" | awk -v V="$(tkey max_speed)" -v A="$(tkey max_accel)" -v h0="$(tkey hold_start)" -v h1="$(tkey hold_end)" '
+    match($0, /[0-9.]+ s of trajectory/) { d = substr($0, RSTART, RLENGTH) + 0
+        printf "traj:duration\t%.1f\ntraj:motion\t%.1f\ntraj:ramp\t%g\ntraj:cruise\t%.1f\n", d, d - h0 - h1, 2 * V / A, d - h0 - h1 - 4 * V / A }' \
+    >>"$tmp/values"
+val() { awk -F'\t' -v k="$1" '$1 == k { print $2; f = 1 } END { if (!f) print "–" }' "$tmp/values"; }
+
+# ---- blocks ----
+{
+    echo "| run | e_x (mm) | e_y (mm) | e_z (mm) | e_roll (°) | e_pitch (°) | e_yaw (°) | estimator error (mm) |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+    while IFS='|' read -r run label; do
+        printf '| %s |' "$label"
+        for c in ex ey ez eroll epitch eyaw est; do printf ' %s |' "$(val "rms:$run:$c")"; done
+        echo
+    done <<'EOF'
+open_loop|no compensation
+compensated|compensated (III.D)
+wind_open_loop|wind, no compensation
+wind_unfiltered|wind, compensation on raw signals
+wind_filtered|wind, filtered compensation (III.E)
+damper|+ torsional damper (III.F)
+final|final: + realistic sensor noise (IV)
+EOF
+} >"$tmp/block.readme-results"
+{
+    echo "| run | e_x (mm) | e_y (mm) | e_z (mm) | e_roll (°) | e_pitch (°) | e_yaw (°) | Δh − e_z (mm) | max \|e_z\| (mm) | tensions (N) |"
+    echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    for run in open_loop compensated wind_open_loop wind_unfiltered wind_filtered damper final; do
+        printf '| %s |' "$run"
+        for c in ex ey ez eroll epitch eyaw est; do printf ' %s |' "$(val "rms:$run:$c")"; done
+        printf ' %s | %s … %s |\n' "$(val "max:$run:ez")" "$(val "max:$run:tmin")" "$(val "max:$run:tmax")"
+    done
+} >"$tmp/block.paper-results"
+{
+    echo "| effect (RMS ratio, > 1: the second run is better) | e_x | e_y | e_z | e_roll | e_pitch | e_yaw |"
+    echo "|---|---:|---:|---:|---:|---:|---:|"
+    n=0
+    while IFS='|' read -r what; do
+        n=$((n + 1))
+        printf '| %s |' "$what"
+        for c in ex ey ez eroll epitch eyaw; do printf ' %s |' "$(val "eff:$n:$c")"; done
+        echo
+    done <<'EOF'
+compensation: open_loop / compensated
+compensation under wind: wind_open_loop / wind_filtered
+filter under wind: wind_unfiltered / wind_filtered
+damper: wind_filtered / damper
+EOF
+} >"$tmp/block.paper-effects"
+{
+    echo "| configuration | command | yaw mode ω_p (rad/s) | c_d (N·m/rad) | b_d (N·m·s/rad) |"
+    echo "|---|---|---:|---:|---:|"
+    printf '| the robot before its damper is mounted (examples/paper.yaml uses these: %s, %s) | `cdpr tune-damper --set damper.enabled=false` | %s | %s | %s |\n' \
+        "$(val yaml:stiffness)" "$(val yaml:damping)" "$(val td:bare:omega_p)" "$(val td:bare:stiffness)" "$(val td:bare:damping)"
+    printf '| the default scenario: the platform carries the damper'"'"'s 50 kg | `cdpr tune-damper` | %s | %s | %s |\n' \
+        "$(val td:default:omega_p)" "$(val td:default:stiffness)" "$(val td:default:damping)"
+} >"$tmp/block.tune-damper"
+
+# ---- rewrite the docs (into $tmp/new/, then compare or copy) ----
+status=0
+docs=("$root/README.md" "$root"/docs/*.md)
+for doc in "${docs[@]}"; do
+    rel=${doc#"$root"/}
+    mkdir -p "$tmp/new/$(dirname "$rel")"
+    awk -v tmp="$tmp" -v rel="$rel" '
+    BEGIN { while ((getline line < (tmp "/values")) > 0) { split(line, a, "\t"); v[a[1]] = a[2] } }
+    function inline(s,    out, i, j, k, rest) {
+        out = ""
+        while ((i = index(s, "<!--gen:")) > 0) {
+            rest = substr(s, i + 8); j = index(rest, "-->"); k = index(rest, "<!--/gen-->")
+            if (j == 0 || k == 0 || k < j) break
+            key = substr(rest, 1, j - 1)
+            if (!(key in v)) { printf "update-docs.sh: %s: unknown key %s\n", rel, key > "/dev/stderr"; bad = 1 }
+            out = out substr(s, 1, i - 1) "<!--gen:" key "-->" (key in v ? v[key] : substr(rest, j + 3, k - j - 3)) "<!--/gen-->"
+            s = substr(rest, k + 11)
+        }
+        return out s
+    }
+    skipping { if ($0 ~ "^<!-- end generated: " name " -->") { print; skipping = 0 }; next }
+    /^<!-- begin generated: [a-z-]+ / {
+        print; name = $4; f = tmp "/block." name
+        if ((getline line < f) <= 0) { printf "update-docs.sh: %s: unknown block %s\n", rel, name > "/dev/stderr"; bad = 1 }
+        else { print line; while ((getline line < f) > 0) print line }
+        close(f); skipping = 1; next
+    }
+    { print inline($0) }
+    END { if (skipping) { printf "update-docs.sh: %s: block %s not closed\n", rel, name > "/dev/stderr"; bad = 1 } exit bad }
+    ' "$doc" >"$tmp/new/$rel" || status=1
+    if ! cmp -s "$doc" "$tmp/new/$rel"; then
+        if [ $check -eq 1 ]; then
+            echo "update-docs.sh: $rel differs from what the tool gives:"
+            diff -u "$doc" "$tmp/new/$rel" | sed -n '3,$p' | grep '^[-+]' | head -40 || true
+            status=1
+        else
+            cp "$tmp/new/$rel" "$doc"
+            echo "updated $rel"
+        fi
+    fi
+done
+
+# examples/paper.yaml's damper must be the Den Hartog optimum it claims to be (the first row above)
+if [ "$(val yaml:stiffness | awk '{ printf "%.1f", $1 }')" != "$(val td:bare:stiffness)" ] ||
+   [ "$(val yaml:damping | awk '{ printf "%.2f", $1 }')" != "$(val td:bare:damping)" ]; then
+    echo "update-docs.sh: examples/paper.yaml's damper ($(val yaml:stiffness), $(val yaml:damping)) is not the Den Hartog" \
+         "optimum $(val td:bare:stiffness), $(val td:bare:damping) of \`cdpr tune-damper --set damper.enabled=false\`:" \
+         "re-tune it (this script does not change the scenario)"
+    status=1
+fi
+
+# ---- figures ----
+for k in 01 02 03 04 05 06 07 08 09 10 11; do
+    src=$dir/fig$k.png
+    [ -s "$src" ] || { echo "update-docs.sh: $src missing (was the paper run complete?)"; status=1; continue; }
+    [ $check -eq 1 ] && continue
+    cmp -s "$src" "$root/docs/figures/fig$k.png" || { cp "$src" "$root/docs/figures/fig$k.png"; echo "updated docs/figures/fig$k.png"; }
+done
+exit $status
