@@ -128,7 +128,7 @@ static void test_every_method_balances(void **state)
 {
     (void)state;
     test_robot a, b, c;
-    test_paper_robot(&a, 1);
+    test_square_robot(&a, 1);
     for (int i = 0; i < 8; ++i) a.cables[i].f_max = 20000.0;
     test_hexagon_robot(&b, 1);
     test_octagon_robot(&c, 1);
@@ -336,7 +336,7 @@ static void test_bad_definitions(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1); /* force_max 0: no upper bound */
+    test_square_robot(&r, 1); /* force_max 0: no upper bound */
     cdpr_model *m = test_build(&r);
     cdpr_distribution_def dd = cdpr_default_distribution_def();
     cdpr_distribution *d = NULL;

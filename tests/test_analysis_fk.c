@@ -90,7 +90,7 @@ static void test_round_trip_paper(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     cdpr_model *m = test_build(&r);
     round_trips(m, 7.0, 1.0, 12.0, 0.1, 150, 1);
     cdpr_model_destroy(m);
@@ -124,7 +124,7 @@ static void test_paper_singular_at_zero_rotation(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     cdpr_model *m = test_build(&r);
     cdpr_pose p = {cdpr_v3(1.5, -2.0, 5.0), {0, 0, 0}};
     double L[8], W[48];
