@@ -98,7 +98,7 @@ done
 ychk=$("$cdpr" check "$root/examples/paper.yaml" 2>&1) || { echo "update-docs.sh: cdpr check examples/paper.yaml: $ychk" >&2; exit 1; }
 tkey() { sed -n "/^trajectory:/,/^[a-z]/s/^  $1: *\([-0-9.e+]*\).*/\1/p" "$root/examples/paper.yaml"; }
 echo "$ychk" | awk -v V="$(tkey max_speed)" -v A="$(tkey max_accel)" -v h0="$(tkey hold_start)" -v h1="$(tkey hold_end)" '
-    match($0, /[0-9.]+ s of trajectory/) { d = substr($0, RSTART, RLENGTH) + 0
+    match($0, /[0-9.]+ s (of trajectory|to simulate)/) { d = substr($0, RSTART, RLENGTH) + 0
         printf "traj:duration\t%.1f\ntraj:motion\t%.1f\ntraj:ramp\t%g\ntraj:cruise\t%.1f\n", d, d - h0 - h1, 2 * V / A, d - h0 - h1 - 4 * V / A }' \
     >>"$tmp/values"
 val() { awk -F'\t' -v k="$1" '$1 == k { print $2; f = 1 } END { if (!f) print "–" }' "$tmp/values"; }

@@ -54,7 +54,7 @@ args=()
 for s in $sets; do args+=(--set "$s"); done
 "$CDPR" run "$SRC/examples/robot-only.yaml" "${args[@]}" -o "$T/ro_path" --quiet >/dev/null 2>"$T/ro.err" ||
     { cat "$T/ro.err"; fail "robot-only.yaml on the paper's path exited $?"; }
-want=$(sed -n 's/.*valid: .*, \([0-9.]*\) s of trajectory.*/\1/p' < <("$CDPR" check "$SRC/examples/paper.yaml" 2>&1))
+want=$("$CDPR" check "$SRC/examples/paper.yaml" 2>&1 | grep -o -E '[0-9.]+ s (of trajectory|to simulate)' | awk '{ print $1 }')
 got=$(tail -1 "$T/ro_path/timeseries.csv" | cut -d, -f1)
 awk -v a="$got" -v b="$want" 'BEGIN { exit !(a - b < 0.05 && b - a < 0.05) }' || fail "robot-only path lasts $got s, the paper's $want s"
 awk '/"tensions"/ { t = 1 } t && /"min":/ { v = $0; sub(/.*"min": */, "", v); sub(/,.*/, "", v); if (v + 0 <= 0) bad = 1 }
