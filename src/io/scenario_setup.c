@@ -32,7 +32,7 @@ typedef struct setup {
     cdpr_diag_fn diag;
     void *user;
     int count;
-    char (*seen)[IO_PATH_MAX]; /* keys already reported: one problem per key */
+    char (*seen)[IO_PATH_MAX]; /* keys already reported, with a hash of the message: no problem twice */
     int n_seen, cap_seen;
 } setup;
 
@@ -45,8 +45,13 @@ static void emit(setup *s, const char *path, const char *message)
     else if (strcmp(q, "robot.damper") == 0) snprintf(q, sizeof q, "damper");
     else if (strncmp(q, "trajectory.rpy", 14) == 0) snprintf(q, sizeof q, "trajectory.orientation%s", path + 14);
     io_marks_user_path(s->sc->marks, q, p);
+    /* the same problem at the same key (every cable that inherits a default) is said once */
+    unsigned long h = 5381;
+    for (const char *c = message; *c; ++c) h = h * 33u + (unsigned char)*c;
+    char key[IO_PATH_MAX];
+    snprintf(key, sizeof key, "%.200s#%lx", p, h);
     for (int i = 0; i < s->n_seen; ++i)
-        if (strcmp(s->seen[i], p) == 0) return;
+        if (strcmp(s->seen[i], key) == 0) return;
     if (s->n_seen == s->cap_seen) {
         int cap = s->cap_seen ? 2 * s->cap_seen : 16;
         void *grown = realloc(s->seen, (size_t)cap * sizeof *s->seen);
@@ -55,7 +60,7 @@ static void emit(setup *s, const char *path, const char *message)
             s->cap_seen = cap;
         }
     }
-    if (s->n_seen < s->cap_seen) snprintf(s->seen[s->n_seen++], IO_PATH_MAX, "%s", p);
+    if (s->n_seen < s->cap_seen) snprintf(s->seen[s->n_seen++], IO_PATH_MAX, "%s", key);
     const char *file = NULL;
     int line = 0, col = 0;
     cdpr_scenario_locate_in(s->sc, q, &file, &line, &col);
@@ -226,7 +231,8 @@ static void check_time_scales(setup *s, const cdpr_model *m, cdpr_pose pose, con
     double K = 0, C = 0, KR = 0, CR = 0;
     for (int i = 0; i < n; ++i) {
         const cdpr_cable *cb = &m->cables[i];
-        double L = fmax(len[i], 1e-6);
+        if (!(len[i] > 1e-6)) continue; /* a cable of no length is reported as such */
+        double L = len[i];
         cdpr_vec3 r = cdpr_m3_mul_v(R, cb->distal_c);
         double r2 = cdpr_v3_dot(r, r);
         k[i] = cb->def.E * cb->def.area / L;   /* axial stiffness (eq. 4), N/m */
@@ -238,6 +244,8 @@ static void check_time_scales(setup *s, const cdpr_model *m, cdpr_pose pose, con
     const cdpr_mat3 *Ji = &m->inertia_inv;
     double inv_J = Ji->m[0] + Ji->m[4] + Ji->m[8]; /* >= the largest eigenvalue of J^-1 */
     double J = 1.0 / inv_J, mass = m->mass;
+    char done[8][IO_PATH_MAX]; /* one time scale per key: the first (fastest kind) says enough */
+    int n_done = 0;
     /* each time scale: its rate (1/s) and what it is; the upper bounds on the rates make the check strict by
      * at most a factor 3 */
     for (int q = 0; q < 8; ++q) {
@@ -297,6 +305,10 @@ static void check_time_scales(setup *s, const cdpr_model *m, cdpr_pose pose, con
         }
         double tau = 1.0 / rate;
         if (!(rate > 0.0) || tau >= SETUP_MIN_TIME_SCALE) continue;
+        int again = 0;
+        for (int d = 0; d < n_done; ++d) again |= strcmp(done[d], b.path) == 0;
+        if (again) continue;
+        snprintf(done[n_done++], IO_PATH_MAX, "%s", b.path);
         char t[64];
         if (tau > 0.0 && isfinite(tau)) snprintf(t, sizeof t, "%.3g s", tau);
         else snprintf(t, sizeof t, "less than 1e-300 s");
@@ -373,7 +385,7 @@ static const char *duration_key(const cdpr_scenario *sc, const cdpr_trajectory *
 /* A time for a message: a number, or "more than 1e308 s" when it overflowed. */
 static void time_text(double t, char *out, size_t size)
 {
-    if (isfinite(t)) snprintf(out, size, "%.4g s", t);
+    if (isfinite(t)) snprintf(out, size, "%.7g s", t);
     else snprintf(out, size, "more than 1e308 s");
 }
 
@@ -407,6 +419,7 @@ static int check_run_length(setup *s, const cdpr_trajectory *traj)
 
 /* ---- the closed loop ---- */
 
+/* The closed loop's needs (the estimator of III.C and the lifting of III.D), all reported at once. */
 static void check_closed_loop(setup *s, const cdpr_model *m)
 {
     const cdpr_scenario *sc = s->sc;
@@ -462,15 +475,26 @@ cdpr_status cdpr_scenario_setup(const cdpr_scenario *sc, int with_sim, cdpr_scen
         cdpr_cable_vectors(m, pose, NULL, len);
         check_towers(&s, m);
         check_cable_lengths(&s, m, pose, len);
+        int degenerate = s.count; /* cables without a direction: the statics would divide by zero */
         check_time_scales(&s, m, pose, len);
         check_initial_state(&s, m, out->traj, len);
-        check_run_length(&s, out->traj);
+        int too_long = check_run_length(&s, out->traj);
+        int before_loop = s.count;
         check_closed_loop(&s, m);
+        int no_loop = s.count > before_loop;
         free(len);
-        if (s.count == 0) {
+        /* The simulation's own set-up (the rest-length table along the trajectory, the wind record, the start)
+         * finds the rest: run it too, so that independent problems come together, unless the geometry is
+         * degenerate or the run too long for its tables (it would only repeat those); a closed loop the robot cannot
+ * run is left out of it. A key reported above is
+         * not reported again. */
+        if (!degenerate && !too_long) {
             cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+            if (no_loop) mods.control_enabled = 0, mods.no_observer = 1; /* the rest is checked in open loop */
+            int before = s.count;
             st = cdpr_sim_create_with(m, out->traj, &sc->simulation, &sc->output, &mods, &out->sim, on_issue, &s);
-            if (st != CDPR_OK && s.count == 0) report(&s, "simulation", "the simulation could not be set up: %s", cdpr_status_string(st));
+            if (st != CDPR_OK && s.count == before && before == 0)
+                report(&s, "simulation", "the simulation could not be set up: %s", cdpr_status_string(st));
         }
     }
     free(s.seen);
