@@ -2,7 +2,7 @@ file(GLOB CDPR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench
 foreach(src ${CDPR_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  # benchmarks use only the public headers, like any program built on the library
   target_compile_options(${name} PRIVATE ${CDPR_WARNINGS})
   target_compile_definitions(${name} PRIVATE CDPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE cdpr m)

@@ -11,8 +11,9 @@
 #include "cdpr/plant.h"
 #include "cdpr/scenario.h"
 #include "cdpr/sim.h"
-#include "sim/sim_internal.h"
-#include "sim/sim_loop.h"
+#include "cdpr/control.h"
+#include "cdpr/estimator.h"
+#include "cdpr/filter.h"
 
 static double now(void)
 {
@@ -77,8 +78,11 @@ static int run(const char *const *sets, int n_sets, run_fig *fig, double *state_
 }
 
 /* One estimator + filter + controller step (what a robot controller runs per sample), timed on the
- * inputs of a real closed-loop sample 10 s into the paper run. */
-static double loop_step_cost(int repeats)
+ * measurements of a real closed-loop sample 10 s into the paper run. The chain is built from the
+ * scenario's definitions through the public API, as a robot controller would build it. Returns the
+ * cost of one step (estimator on given shifts) and, in *full, of the whole input model
+ * (cdpr_estimator_estimate: shift prediction, estimate, refinement) plus filters and controller. */
+static double loop_step_cost(int repeats, double *full)
 {
     const char *sets[] = {"simulation.duration=10"};
     const char *text = cdpr_paper_scenario_yaml();
@@ -95,34 +99,52 @@ static double loop_step_cost(int repeats)
     double *row = malloc(sizeof(double) * (size_t)cdpr_sim_columns(s, NULL));
     while (cdpr_sim_next_row(s, row) == CDPR_OK) {
     }
-    cdpr_sim_loop *L = s->loop;
-    /* the readings of one sample, then the embeddable chain on them */
-    cdpr_plant_inputs in;
-    cdpr_sim_inputs_at(s, s->t, &in);
-    cdpr_plant_forces(m, s->work, &in, s->y);
-    cdpr_pose p = cdpr_plant_pose(m, s->y);
-    double rise[CDPR_SENSORS_MAX_CABLES];
-    for (int i = 0; i < m->n_cables; ++i) rise[i] = L->rise[i];
-    cdpr_est_input ei = {s->work->tension, in.rest_length, rise, L->shift, {p.rpy[0], p.rpy[1], p.rpy[2]}, p.p};
+    /* the last sample's measurements, and the embeddable chain built from the scenario */
+    const cdpr_signals *sig = cdpr_sim_signals_const(s);
+    cdpr_sensor_readings rd = sig->readings;
+    cdpr_traj_sample ts;
+    cdpr_trajectory_eval(tr, cdpr_sim_time(s), &ts);
+    cdpr_estimator_def ed = sc.control.estimator;
+    ed.model = m;
+    cdpr_estimator est;
+    cdpr_filter fz, fb[CDPR_CTRL_MAX_UPPER];
+    cdpr_controller_def cd = sc.control.controller;
+    cd.model = m;
+    cd.dt = cd.sync.dt = cd.separate.dt = 1.0 / sc.simulation.sample_rate;
+    cdpr_controller ctrl;
+    if (cdpr_estimator_init(&est, &ed, err, sizeof err) != CDPR_OK ||
+        cdpr_filter_init(&fz, &sc.filter.vertical, sc.simulation.sample_rate, err, sizeof err) != CDPR_OK ||
+        cdpr_controller_init(&ctrl, &cd, err, sizeof err) != CDPR_OK)
+        return -1;
+    for (int u = 0; u < ctrl.n_upper; ++u) cdpr_filter_init(&fb[u], &sc.filter.attitude, sc.simulation.sample_rate, err, sizeof err);
+    double shift[CDPR_EST_MAX_CABLES];
+    cdpr_est_measurement meas = {rd.tension, cdpr_sim_rest_lengths(s), rd.rise, {rd.rpy[0], rd.rpy[1], rd.rpy[2]}, ts.p,
+                                 {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
     cdpr_est_output eo;
+    cdpr_estimator_estimate(&est, &meas, &eo, shift);
+    cdpr_est_input ei = {rd.tension, meas.rest_length, rd.rise, shift, {rd.rpy[0], rd.rpy[1], rd.rpy[2]}, ts.p};
     cdpr_ctrl_output co;
-    double best = 1e9, acc = 0.0;
+    double best = 1e9, best_full = 1e9, acc = 0.0;
     long N = 200000;
-    for (int r = 0; r < repeats; ++r) {
-        double t0 = now();
-        for (long k = 0; k < N; ++k) {
-            cdpr_estimator_step(&L->est, &ei, &eo);
-            double ez = cdpr_filter_step(&L->fz, eo.ez);
-            double dzf[CDPR_CTRL_MAX_CABLES] = {0};
-            for (int u = 0; u < L->n_upper; ++u) dzf[L->upper[u]] = cdpr_filter_step(&L->fb[u], eo.dz_b[L->upper[u]]);
-            cdpr_ctrl_input ci = {ez, dzf, eo.valid};
-            cdpr_controller_step(&L->ctrl, &ci, &co);
-            acc += co.correction[0];
+    for (int r = 0; r < repeats; ++r)
+        for (int variant = 0; variant < 2; ++variant) {
+            double t0 = now();
+            for (long k = 0; k < N; ++k) {
+                if (variant == 0) cdpr_estimator_step(&est, &ei, &eo);
+                else cdpr_estimator_estimate(&est, &meas, &eo, NULL);
+                double ez = cdpr_filter_step(&fz, eo.ez);
+                double dzf[CDPR_CTRL_MAX_CABLES] = {0};
+                for (int u = 0; u < ctrl.n_upper; ++u) dzf[ctrl.upper[u]] = cdpr_filter_step(&fb[u], eo.dz_b[ctrl.upper[u]]);
+                cdpr_ctrl_input ci = {ez, dzf, eo.valid};
+                cdpr_controller_step(&ctrl, &ci, &co);
+                acc += co.correction[0];
+            }
+            double per = (now() - t0) / (double)N;
+            if (variant == 0 && per < best) best = per;
+            if (variant == 1 && per < best_full) best_full = per;
         }
-        double per = (now() - t0) / (double)N;
-        if (per < best) best = per;
-    }
     if (acc == 12345.678) printf("%g", acc); /* keep the loop */
+    *full = best_full;
     free(row);
     cdpr_sim_destroy(s);
     cdpr_trajectory_destroy(tr);
@@ -217,7 +239,7 @@ int main(int argc, char **argv)
         double per = (now() - t0) / (double)N;
         if (per < best_rhs) best_rhs = per;
     }
-    double loop_us = 1e6 * loop_step_cost(repeats);
+    double full_s = 0.0, loop_us = 1e6 * loop_step_cost(repeats, &full_s);
     printf("best of %d interleaved repeats; machine: bench/results/README.md\n", repeats);
     printf("rhs_eval_us            %.3f   (8 cables, 4 flexible towers, %d tower Newton iterations; target <= 0.3)\n", 1e6 * best_rhs,
            w->tower_iterations);
@@ -234,6 +256,8 @@ int main(int argc, char **argv)
     printf("full_config_rtf        %.0f   (plus wind pulsations and the damper: %.3f s)\n", d.sim_t / d.wall, d.wall);
     printf("wind_damper_overhead   %+.1f %%   (full / closed loop - 1; target <= +20 %% with the filter's cost below)\n", 100.0 * (d.wall / c.wall - 1.0));
     printf("estimator_controller_step_us %.3f   (estimator + filter blocks + both PID processes, one sample; target <= 1)\n", loop_us);
+    printf("estimate_controller_step_us  %.3f   (the same with the whole input model: shift prediction, estimate, refinement)\n",
+           1e6 * full_s);
     if (acc == 12345.678) printf("%g\n", acc);
     cdpr_plant_work_destroy(w);
     cdpr_model_destroy(m);

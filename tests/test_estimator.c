@@ -11,6 +11,9 @@
 #include "cdpr/model.h"
 #include "cdpr/scenario.h"
 #include "cdpr/sensors.h"
+#include "cdpr/kinematics.h"
+#include "cdpr/plant.h"
+#include "test_robots.h"
 
 #define NC_MAX 16
 
@@ -379,44 +382,81 @@ static void test_cable_law_round_trip(void **state)
     assert_near(cdpr_lower_segment_length(&law, 13.4, -3.0, 0.0), 13.4, 0.0);
 }
 
-static void test_tower_compliance(void **state)
+/* The towers' bending as the estimator predicts it: on the paper robot with bending towers, hold the
+ * platform at a pose with every cable stretched and let the plant solve cables and towers together
+ * (cdpr_plant_forces). From the plant's tensions the estimator's prediction of each lower anchor's
+ * shift must equal (1) a hand superposition of eq. 7, C(z_i, z_j) T_j (h_j . q_i) over the cables of
+ * the tower, q_i the paper rule's unit horizontal direction, and (2) the elongation the plant itself
+ * used, to rounding (one copy of the formula). The full input model (cdpr_estimator_estimate) then
+ * recovers the platform's height, 1 cm below its target, from the tensions, rest lengths and levels to
+ * a micrometre after its refinement (twenty times better than without it); without the prediction (the
+ * paper's fixed lower anchors) the error is millimetres. */
+static void test_anchor_shift_prediction(void **state)
 {
     (void)state;
-    cdpr_model *m = paper_like(20, 20, 4.0, 1.0, 1.0);
-    cdpr_estimator_def d = cdpr_default_estimator_def();
-    d.model = m;
-    d.sign_k = 1e7;
-    /* lower cable i = 4+k on the tower of upper cable k: self 2e-7 m/N, from the upper pull 1e-6 m/N */
-    for (int k = 0; k < 4; ++k) {
-        d.compliance[4 + k][4 + k] = 2e-7;
-        d.compliance[4 + k][k] = 1e-6;
+    test_robot r;
+    test_paper_robot(&r, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose pose = {cdpr_v3(1.2, -0.7, 3.99), {0, 0, 0}};
+    double L[8], l0[8], y[CDPR_NY];
+    cdpr_cable_vectors(m, pose, NULL, L);
+    for (int i = 0; i < 8; ++i) l0[i] = L[i] - (i < 4 ? 2.5e-3 : 1.2e-3);
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    cdpr_estimator e = make_est(m, CDPR_EST_AUTO);
+    double shift[8];
+    cdpr_estimator_predict_shifts(&e, pose.p, pose.rpy, w->tension, shift);
+    cdpr_vec3 l[8];
+    cdpr_cable_vectors(m, pose, l, NULL);
+    double worst_hand = 0.0, worst_plant = 0.0, EI = m->towers[0].EI;
+    for (int i = 4; i < 8; ++i) {
+        int j = i - 4; /* the upper cable on the same tower */
+        double zi = 3.75, zj = 15.0;
+        double hix = -l[i].x / L[i], hiy = -l[i].y / L[i], hjx = -l[j].x / L[j], hjy = -l[j].y / L[j];
+        double qn = hypot(hix, hiy), qx = hix / qn, qy = hiy / qn;
+        double C_ii = zi * zi * zi / (3.0 * EI), C_ij = zi * zi * (3.0 * zj - zi) / (6.0 * EI);
+        double hand = C_ii * w->tension[i] * (hix * qx + hiy * qy) + C_ij * w->tension[j] * (hjx * qx + hjy * qy);
+        worst_hand = fmax(worst_hand, fabs(shift[i] - hand) / hand);
+        worst_plant = fmax(worst_plant, fabs(shift[i] - w->elongation[i]) / hand);
+        assert_near(shift[j], 0.0, 0.0); /* upper cables get no entry */
     }
-    cdpr_estimator e;
-    assert_int_equal(cdpr_estimator_init(&e, &d, NULL, 0), CDPR_OK);
-    exact_case c;
-    cdpr_vec3 p = cdpr_v3(1.0, -0.5, -0.015);
-    make_exact(m, cdpr_v3(0, 0, 4.0), p, 1500.0, &c);
-    /* the truth: the anchor moved toward the platform by e, so the rope spans L - e */
-    for (int k = 0; k < 4; ++k) c.tension[k] = 2500.0;
-    for (int k = 0; k < 4; ++k) {
-        int i = 4 + k;
-        cdpr_vec3 l = cdpr_v3_sub(m->cables[i].proximal, cdpr_v3_add(cdpr_v3(1.0, -0.5, 3.985), m->cables[i].def.distal));
-        double ecomp = 2e-7 * 1500.0 + 1e-6 * 2500.0;
-        c.rest[i] = cdpr_cable_rest_length_for_force(&m->cables[i].law, cdpr_v3_norm(l) - ecomp, 1500.0);
-    }
+    assert_true(worst_hand < 1e-12);
+    assert_true(worst_plant < 1e-15);
+    /* the measurement a robot controller has: tensions, rest lengths, levels on the deflected cables */
+    double rise[8];
+    for (int i = 0; i < 8; ++i) rise[i] = cdpr_rise_angle(cdpr_plant_deformed_cable_vector(w, i));
+    cdpr_est_measurement meas = {w->tension, l0, rise, {0, 0, 0}, cdpr_v3(pose.p.x, pose.p.y, 4.0), {0, 0, 0}};
     cdpr_est_output o;
-    cdpr_estimator_step(&e, &c.in, &o);
-    assert_near(o.ez, p.z, 1e-9);
-    /* without the compliance the 2.8 mm of anchor shift shows up as a large error */
-    cdpr_estimator e0 = make_est(m, CDPR_EST_AUTO);
-    cdpr_estimator_step(&e0, &c.in, &o);
-    assert_true(fabs(o.ez - p.z) > 1e-3);
-    /* the same shift given per sample instead */
-    double shift[8] = {0};
-    for (int k = 4; k < 8; ++k) shift[k] = 2e-7 * 1500.0 + 1e-6 * 2500.0;
-    c.in.anchor_shift = shift;
-    cdpr_estimator_step(&e0, &c.in, &o);
-    assert_near(o.ez, p.z, 1e-9);
+    double used[8];
+    cdpr_estimator_estimate(&e, &meas, &o, used);
+    double err_full = fabs(o.ez - (pose.p.z - 4.0));
+    assert_true(o.valid);
+    assert_rel(used[4], shift[4], 1e-5); /* the refined shifts are those near the true pose */
+    /* the refinement is one step of a contraction: predicted along the target's directions (1 cm off)
+     * the error is dh/dl* ~ 1300 times the shift's error; along the estimated pose's, far smaller */
+    cdpr_estimator_def d = e.def;
+    d.model = m;
+    d.refine = 0;
+    cdpr_estimator e1;
+    assert_int_equal(cdpr_estimator_init(&e1, &d, NULL, 0), CDPR_OK);
+    cdpr_estimator_estimate(&e1, &meas, &o, NULL);
+    double err_once = fabs(o.ez - (pose.p.z - 4.0));
+    assert_true(err_full < 1e-6);
+    assert_true(err_full < 0.05 * err_once);
+    /* the paper's assumption: lower anchors that do not move */
+    d.refine = 1;
+    d.predict_shifts = 0;
+    cdpr_estimator e0;
+    assert_int_equal(cdpr_estimator_init(&e0, &d, NULL, 0), CDPR_OK);
+    cdpr_estimator_estimate(&e0, &meas, &o, NULL);
+    double err_fixed = fabs(o.ez - (pose.p.z - 4.0));
+    assert_true(err_fixed > 1e-3);
+    print_message("shift prediction: hand eq. 7 %.2g, plant %.2g (relative); |ez error| %.3g m predicted and refined, "
+                  "%.3g m predicted at the target only, %.3g m with fixed anchors (shifts %.3g..%.3g m)\n", worst_hand,
+                  worst_plant, err_full, err_once, err_fixed, shift[4], shift[6]);
+    cdpr_plant_work_destroy(w);
     cdpr_model_destroy(m);
 }
 
@@ -534,7 +574,7 @@ static void test_sensitivity(void **state)
 
 /* ---- the paper's robot (examples/paper.yaml, embedded) ---- */
 
-static void test_paper_robot(void **state)
+static void test_paper_robot_estimate(void **state)
 {
     (void)state;
     cdpr_scenario sc;
@@ -602,11 +642,11 @@ int main(void)
         cmocka_unit_test(test_smooth_sign),
         cmocka_unit_test(test_distal_height_error),
         cmocka_unit_test(test_cable_law_round_trip),
-        cmocka_unit_test(test_tower_compliance),
+        cmocka_unit_test(test_anchor_shift_prediction),
         cmocka_unit_test(test_validity_flags),
         cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_sensitivity),
-        cmocka_unit_test(test_paper_robot),
+        cmocka_unit_test(test_paper_robot_estimate),
         cmocka_unit_test(test_step_is_pure),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,6 +2,12 @@
  * force sensors and levels of the lower cables and the platform's attitude sensor (section III.C).
  *
  * Per sample:
+ *  0. The input model (cdpr_estimator_estimate, what the simulation runs and a robot controller can):
+ *     the displacement e_i of each lower cable's proximal anchor toward the platform is predicted from
+ *     the measured tensions of every cable on its tower, eq. 7 superposed with the model's coupling
+ *     rule, along the cable directions at the target pose (cdpr_estimator_predict_shifts); steps 1-4
+ *     run; then (refine) the shifts are predicted again along the directions of the estimated pose and
+ *     steps 1-4 run once more: dh/dl* ~ L/h turns a 0.3 um shift error into 0.3 mm of height.
  *  1. l*_i = l0_i + dl(f_i) + e_i for each lower cable: commanded rest length, static stretch that
  *     carries the measured tension (inverse of eq. 3-4, activation included), and the predicted
  *     displacement e_i of its proximal anchor toward the platform (tower deflection, eq. 7). l*_i is
@@ -20,8 +26,9 @@
  * target); dz_b > 0 when the anchor is above its target height.
  *
  * The target orientation is zero (the paper's assumption III.D). The estimator copies what it
- * needs from the model at init: the step reads no model, allocates nothing and is a pure function
- * of the estimator and the input (no memory between samples; filter the outputs elsewhere).
+ * needs from the model at init (anchors, cable laws, the towers' influence coefficients): the step
+ * reads no model, allocates nothing and is a pure function of the estimator and the input (no memory
+ * between samples; filter the outputs elsewhere).
  * Per-cable arrays of the input and output are indexed by MODEL cable index.
  */
 #ifndef CDPR_ESTIMATOR_H
@@ -78,12 +85,11 @@ typedef struct cdpr_estimator_def {
     int lower[CDPR_EST_MAX_LOWER]; /**< their model cable indices when n_lower > 0 (FRUSTUM: any order) */
     int n_upper;             /**< upper cables for dz_b; 0 = every CDPR_ROLE_UPPER cable of the model */
     int upper[CDPR_EST_MAX_UPPER]; /**< their model cable indices when n_upper > 0 */
-    /** m/N, compliance[i][j]: displacement of lower cable i's proximal anchor toward its distal anchor per N
-     *  of the measured tension of cable j (model indices; tower deflection, eq. 7). j = i: the cable's own
-     *  pull, a^3 / (3 EI) ~ 1.3e-7 for the anchor 4.25 m up the paper's 15 m tower (EI = 1.9e8 N m^2);
-     *  j = an upper cable on the same tower, a^2 (3 H - a) / (6 EI) times its horizontal direction cosine,
-     *  ~ 4.9e-7. All 0 (default) = rigid towers. */
-    double compliance[CDPR_EST_MAX_CABLES][CDPR_EST_MAX_CABLES];
+    int predict_shifts;      /**< 1 = predict the lower anchors' shift from the measured tensions (eq. 7, the
+                                  model's towers and coupling rule); 0 = the paper's assumption that they do
+                                  not move; default 1 (no effect on rigid towers) */
+    int refine;              /**< 1 = predict the shifts again along the estimated pose and estimate once more
+                                  (cdpr_estimator_estimate); default 1 */
     cdpr_est_method method;  /**< default CDPR_EST_AUTO */
     double sign_k;           /**< 1/rad, k of eq. 13; default 1e4: on the paper robot sigma = 0.90 at a 1 mm drop
                                   (alpha = 2.9e-4 rad), 0.9997 at 3 mm; 4 levels of 0.01 deg noise give alpha noise 3.5e-4 rad */
@@ -99,11 +105,11 @@ typedef struct cdpr_estimator_def {
 /** One sample's measurements and commands. Arrays have model->n_cables entries, indexed by model
  *  cable; only the lower cables' entries are read. */
 typedef struct cdpr_est_input {
-    const double *tension;      /**< N, measured tensions (load cells); cables with a nonzero compliance entry are read too */
+    const double *tension;      /**< N, measured tensions (load cells) */
     const double *rest_length;  /**< m, commanded rest lengths l0 */
     const double *rise;         /**< rad, measured rise angles (levels); NULL = none (sigma = 1) */
-    const double *anchor_shift; /**< m, extra predicted displacement of each lower proximal anchor toward the
-                                     platform (e.g. from the other cables on its tower); NULL = 0 */
+    const double *anchor_shift; /**< m, predicted displacement of each lower proximal anchor toward the
+                                     platform (tower deflection; cdpr_estimator_predict_shifts); NULL = 0 */
     double rpy[3];              /**< rad, measured roll, pitch, yaw (gyroscope / IMU) */
     cdpr_vec3 target;           /**< m, target position of the platform origin, world frame */
 } cdpr_est_input;
@@ -138,7 +144,13 @@ typedef struct cdpr_estimator {
     cdpr_vec3 a[CDPR_EST_MAX_LOWER];        /**< m, undeformed proximal anchors (world) */
     cdpr_vec3 b[CDPR_EST_MAX_LOWER];        /**< m, distal anchors (platform frame) */
     cdpr_cable_law law[CDPR_EST_MAX_LOWER]; /**< cable laws */
-    double compliance[CDPR_EST_MAX_LOWER][CDPR_EST_MAX_CABLES]; /**< m/N, rows of def.compliance */
+    cdpr_tower_coupling coupling;           /**< the model's rule for tower bending as cable elongation */
+    cdpr_vec3 a_all[CDPR_EST_MAX_CABLES];   /**< m, proximal anchors of every cable (world) */
+    cdpr_vec3 b_all[CDPR_EST_MAX_CABLES];   /**< m, distal anchors of every cable (platform frame) */
+    int tw_n[CDPR_EST_MAX_LOWER];           /**< cables on each lower cable's tower (0: rigid or fixed anchor) */
+    int tw_self[CDPR_EST_MAX_LOWER];        /**< the lower cable's position in that list */
+    int tw_cable[CDPR_EST_MAX_LOWER][CDPR_MAX_CABLES_PER_TOWER]; /**< their model indices */
+    double tw_C[CDPR_EST_MAX_LOWER][CDPR_MAX_CABLES_PER_TOWER];  /**< m/N, influence of each on the lower anchor */
     int n_upper;                            /**< upper cables */
     int upper[CDPR_EST_MAX_UPPER];          /**< their model indices */
     cdpr_vec3 bu[CDPR_EST_MAX_UPPER];       /**< m, their distal anchors (platform frame) */
@@ -149,7 +161,7 @@ typedef struct cdpr_estimator {
 } cdpr_estimator;
 
 /** Defaults: AUTO, eq. 13 k = 1e4 /rad and c = 0, tilt_max 0.5 deg, coplanar_tol 1 cm,
- *  inconsistency_max 5 cm, 30 iterations, rigid towers, all lower/upper cables of the model. */
+ *  inconsistency_max 5 cm, 30 iterations, shifts predicted and refined, all lower/upper cables. */
 CDPR_API cdpr_estimator_def cdpr_default_estimator_def(void);
 
 /** Builds the estimator from def and its model; CDPR_ERR_INPUT (message in err) when the def or
@@ -157,8 +169,32 @@ CDPR_API cdpr_estimator_def cdpr_default_estimator_def(void);
 CDPR_API cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *def, char *err,
                                          size_t err_size);
 
-/** Estimates one sample; pure (est is not modified) and allocation-free. */
+/** Estimates one sample from in (the shifts given); pure (est is not modified) and allocation-free. */
 CDPR_API void cdpr_estimator_step(const cdpr_estimator *est, const cdpr_est_input *in, cdpr_est_output *out);
+
+/** One sample's measurements and commands: what a robot controller has. */
+typedef struct cdpr_est_measurement {
+    const double *tension;     /**< N, measured tension of every cable (load cells; n_cables entries) */
+    const double *rest_length; /**< m, commanded rest length of every cable */
+    const double *rise;        /**< rad, measured rise angles (levels); NULL = none (sigma = 1) */
+    double rpy[3];             /**< rad, measured roll, pitch, yaw (gyroscope / IMU) */
+    cdpr_vec3 target;          /**< m, target position of the platform origin (world) */
+    double target_rpy[3];      /**< rad, target attitude (sets the cable directions of the shift prediction) */
+} cdpr_est_measurement;
+
+/** The displacement (m) of each lower cable's proximal anchor toward the platform that the towers'
+ *  bending gives when the cables pull with the measured tensions (N, every cable) along their
+ *  directions at pose: eq. 7 superposed over the cables of each tower, with the model's coupling rule
+ *  (the code the plant runs). shift has n_cables entries; non-lower entries are 0. Allocation-free. */
+CDPR_API void cdpr_estimator_predict_shifts(const cdpr_estimator *est, cdpr_vec3 position, const double rpy[3],
+                                            const double *tension, double *shift);
+
+/** The estimator as the simulation runs it (the header's step 0): shifts predicted at the target (when
+ *  def.predict_shifts), estimated, and (def.refine, when the first estimate is valid) predicted again
+ *  at the estimated height and estimated once more. shift (n_cables entries, may be NULL) receives the
+ *  shifts of the final estimate. Allocation-free. */
+CDPR_API void cdpr_estimator_estimate(const cdpr_estimator *est, const cdpr_est_measurement *in, cdpr_est_output *out,
+                                      double *shift);
 
 /** Sensitivity of ez to the measured lower tensions at the operating point in: central finite
  *  differences of step df (N; <= 0 means 1 N) through cdpr_estimator_step. Writes d(ez)/d(f_i) (m/N)

@@ -23,6 +23,13 @@ typedef struct cdpr_pose {
     double rpy[3]; /**< rad, roll, pitch, yaw */
 } cdpr_pose;
 
+/** Eq. 1 for one cable: l = a - R b - r, from the distal anchor b (platform frame) of a platform at
+ *  position r with rotation R to the proximal anchor a (world). */
+static inline cdpr_vec3 cdpr_cable_vector(cdpr_vec3 a, cdpr_vec3 b, cdpr_mat3 R, cdpr_vec3 r)
+{
+    return cdpr_v3_sub(cdpr_v3_sub(a, cdpr_m3_mul_v(R, b)), r);
+}
+
 /** Cable vectors l_i (eq. 1) and lengths |l_i| at a pose; l and length have n_cables entries (either may be NULL). */
 CDPR_API void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 *l, double *length);
 

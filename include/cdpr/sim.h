@@ -1,10 +1,20 @@
 /* cdpr/sim.h — the simulation engine: one robot model, one trajectory, one mutable state.
  *
- * A simulation integrates the plant (cdpr/plant.h) with SUNDIALS ARKODE between sample instants.
- * Controller-set inputs change only at the sample instants (sampled data); the open-loop commanded
- * rest lengths follow the target pose and are smooth in time. The run starts at rest in static
- * equilibrium under the initial rest lengths unless an initial state is given.
- * Rows of output (named columns, SI units) are produced at the output rate.
+ * A simulation integrates the plant (cdpr/plant.h) between sample instants with the chosen method
+ * (the built-in Dormand-Prince 5(4) by default; ARKODE's ERK and SDIRK and CVODE's BDF from SUNDIALS).
+ * Everything beyond the plant — sensors, estimator, filters, controllers, disturbances, a user's own
+ * code — is a block (cdpr/block.h) the engine calls at each sample, in the right-hand side (loads) and
+ * at each output row. Controller-set inputs change only at the sample instants (sampled data); the
+ * open-loop commanded rest lengths follow the target pose and are smooth in time. The run starts at
+ * rest in static equilibrium under the initial rest lengths unless an initial state is given.
+ *
+ * The caller drives it: by output rows (cdpr_sim_next_row: named columns, SI units, at the output
+ * rate), by one sample period (cdpr_sim_step) or to a time (cdpr_sim_advance_to); after any of them
+ * the plant's quantities at the current state are in cdpr_sim_plant. The run state — time, plant
+ * state, every block's state, random streams, held values, the integrator's memory, counters — is
+ * saved and restored as bytes (cdpr_sim_save / cdpr_sim_restore; bit-exact continuation with the
+ * built-in method) and cdpr_sim_reset returns to the start without rebuilding anything.
+ * Threads: a simulation is used by one thread at a time; any number may share one model.
  */
 #ifndef CDPR_SIM_H
 #define CDPR_SIM_H
@@ -12,6 +22,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cdpr/block.h"
 #include "cdpr/export.h"
 #include "cdpr/kinematics.h"
 #include "cdpr/model.h"
@@ -114,13 +125,15 @@ typedef struct cdpr_sim_modules {
     const cdpr_wind_def *wind;             /**< wind pulsations on the platform (paper III.E) */
     const cdpr_sensors_def *sensors;       /**< load cells, levels, IMU (III.C); NULL = defaults; n_cables and dt are set by the sim */
     int sensors_ideal;                     /**< 1 = noise-free, bias-free, unquantised sensors */
-    const cdpr_estimator_def *estimator;   /**< eq. 8-17 settings; NULL = defaults; model and compliance set by the sim */
+    const cdpr_estimator_def *estimator;   /**< eq. 8-17 settings; NULL = defaults; the model set by the sim */
     const cdpr_controller_def *controller; /**< the two PID processes (III.D); NULL = defaults; model and dt set by the sim */
     int control_enabled;                   /**< 1 = closed loop at the sample rate; 0 = the estimator only observes, at the output rate */
     int no_observer;                       /**< 1 = in open loop, do not run the estimator at all (ez_est, dzb<i> stay 0) */
     const cdpr_winch_def *winch;           /**< winch model of each upper cable; NULL = defaults */
     const cdpr_filter_def *filter_vertical; /**< two-channel block on ez before process (a) (III.E); NULL = pass-through */
     const cdpr_filter_def *filter_attitude; /**< two-channel block on each dz_b before process (b); NULL = pass-through */
+    int n_blocks;                          /**< the caller's own blocks, after the built-in ones */
+    const cdpr_block *blocks;              /**< n_blocks blocks; the simulation destroys them (ops->destroy) */
 } cdpr_sim_modules;
 
 /** Builds a simulation: the commanded rest-length table along the trajectory, the initial static
@@ -129,7 +142,11 @@ typedef struct cdpr_sim_modules {
  *  are reported through fn with a field path and make it return CDPR_ERR_INPUT. */
 CDPR_API cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
                                      const cdpr_output_def *out, cdpr_sim **sim, cdpr_issue_fn fn, void *user);
-/** Same as cdpr_sim_create, with the optional modules (mods may be NULL). */
+/** Same as cdpr_sim_create, with the optional modules and the caller's blocks (mods may be NULL). The
+ *  built-in blocks, in the order of their columns: estimator (ez_est, dzb<i>), sensors, filter,
+ *  controller (cable<i>_correction), wind (wind_fx, wind_fy, wind_fz, wind_mz), torsion (damper_angle,
+ *  damper_rate, yaw_torque, yaw_torque_filtered, damper_torque); then the caller's. From this call on
+ *  the simulation owns the caller's block instances, also when it fails. */
 CDPR_API cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
                                           const cdpr_output_def *out, const cdpr_sim_modules *mods, cdpr_sim **sim,
                                           cdpr_issue_fn fn, void *user);
@@ -141,17 +158,70 @@ CDPR_API int cdpr_sim_columns(const cdpr_sim *sim, const char *const **names);
 CDPR_API long cdpr_sim_row_count(const cdpr_sim *sim);
 /** Simulated duration (s). */
 CDPR_API double cdpr_sim_duration(const cdpr_sim *sim);
-/** Advances to the next output instant and fills row (cdpr_sim_columns entries). Returns CDPR_OK,
- *  CDPR_ERR_RANGE when all rows are done, or CDPR_ERR_NONFINITE / CDPR_ERR_SOLVER on failure (see
- *  cdpr_sim_error). Allocates nothing. */
+/** Advances to the next output instant not before the current time and fills row (cdpr_sim_columns
+ *  entries); rows the caller stepped past are skipped. Returns CDPR_OK, CDPR_ERR_RANGE when all rows
+ *  are done, or CDPR_ERR_NONFINITE / CDPR_ERR_SOLVER on failure (see cdpr_sim_error). Allocates nothing. */
 CDPR_API cdpr_status cdpr_sim_next_row(cdpr_sim *sim, double *row);
+/** Advances by one sample period, to the next instant k / sample_rate (the last step ends at the
+ *  duration). Returns CDPR_OK, CDPR_ERR_RANGE at the end of the run, or a failure. Allocates nothing. */
+CDPR_API cdpr_status cdpr_sim_step(cdpr_sim *sim);
+/** Advances to time t (s; not before the current time, at most the duration), sampling on the way.
+ *  Returns CDPR_OK, CDPR_ERR_RANGE for a t out of range, or a failure. Allocates nothing. */
+CDPR_API cdpr_status cdpr_sim_advance_to(cdpr_sim *sim, double t);
+/** The simulated time (s) of the current state. */
+CDPR_API double cdpr_sim_time(const cdpr_sim *sim);
+/** The pose of the platform origin now. */
+CDPR_API cdpr_pose cdpr_sim_pose(const cdpr_sim *sim);
+/** The plant's quantities at the current state (tensions, lengths, tower deflections, wrench), as
+ *  evaluated after the last step or row; owned by the simulation, valid until it advances. */
+CDPR_API const cdpr_plant_work *cdpr_sim_plant(const cdpr_sim *sim);
+/** Writes the plant's state (CDPR_NY entries, cdpr/plant.h) at the current time, e.g. a disturbance, and
+ *  restarts the integrator. CDPR_ERR_INPUT for a non-finite entry. */
+CDPR_API cdpr_status cdpr_sim_set_state(cdpr_sim *sim, const double *y);
+
+/** Bytes of the run state (constant for a simulation). */
+CDPR_API size_t cdpr_sim_state_size(const cdpr_sim *sim);
+/** Writes the run state into buf (size bytes, at least cdpr_sim_state_size). CDPR_ERR_RANGE if too small. */
+CDPR_API cdpr_status cdpr_sim_save(const cdpr_sim *sim, void *buf, size_t size);
+/** Restores a state saved from this simulation or one built identically (same model, trajectory,
+ *  settings and blocks). Continuing then gives the bytes the saved run would have given (the built-in
+ *  method; a SUNDIALS method restarts at the restored state). CDPR_ERR_INPUT for a foreign buffer. */
+CDPR_API cdpr_status cdpr_sim_restore(cdpr_sim *sim, const void *buf, size_t size);
+/** Returns to the state right after cdpr_sim_create (the initial equilibrium), without rebuilding. */
+CDPR_API cdpr_status cdpr_sim_reset(cdpr_sim *sim);
+
+/** What the stages of a sample hand each other (cdpr/block.h); a block may read and write it. */
+CDPR_API cdpr_signals *cdpr_sim_signals(cdpr_sim *sim);
+/** The same, read-only. */
+CDPR_API const cdpr_signals *cdpr_sim_signals_const(const cdpr_sim *sim);
+/** The model, trajectory and settings of the simulation. */
+CDPR_API const cdpr_model *cdpr_sim_model(const cdpr_sim *sim);
+/** The trajectory of the simulation. */
+CDPR_API const cdpr_trajectory *cdpr_sim_trajectory(const cdpr_sim *sim);
+/** The numerical settings of the simulation. */
+CDPR_API const cdpr_sim_def *cdpr_sim_get_def(const cdpr_sim *sim);
+/** The output settings of the simulation. */
+CDPR_API const cdpr_output_def *cdpr_sim_get_output_def(const cdpr_sim *sim);
+/** s, the period the blocks are sampled at: 1 / sample_rate when a block closes the loop, else one row. */
+CDPR_API double cdpr_sim_sample_period(const cdpr_sim *sim);
+/** 1 when a block closes the loop (the blocks are sampled at the sample rate). */
+CDPR_API int cdpr_sim_closes_loop(const cdpr_sim *sim);
+/** The blocks of the simulation (built-in first), their number, and block k's first output column. */
+CDPR_API int cdpr_sim_block_count(const cdpr_sim *sim);
+/** Block k (0-based), or NULL. */
+CDPR_API const cdpr_block *cdpr_sim_block(const cdpr_sim *sim, int k);
+/** The first output column of block k, or -1. */
+CDPR_API int cdpr_sim_block_column(const cdpr_sim *sim, int k);
+/** Every block's continuous load at (t, y): in's force and moment (about the centre of mass, world)
+ *  and cable-drag fields; the rest lengths are left NULL. */
+CDPR_API void cdpr_sim_external_load(const cdpr_sim *sim, double t, const double *y, cdpr_plant_inputs *in);
 /** The last error as "t = ... s: what" (empty when none). */
 CDPR_API const char *cdpr_sim_error(const cdpr_sim *sim);
 /** Counters so far. */
 CDPR_API cdpr_sim_stats cdpr_sim_get_stats(const cdpr_sim *sim);
 /** The current state vector (CDPR_NY entries, see cdpr/plant.h). */
 CDPR_API const double *cdpr_sim_state(const cdpr_sim *sim);
-/** The rest lengths in force now (n_cables entries). */
+/** The rest lengths in force at the current state (n_cables entries: commanded plus corrections). */
 CDPR_API const double *cdpr_sim_rest_lengths(const cdpr_sim *sim);
 /** The estimator's sensitivity at the start, m of height per N of force error (root sum of squares
  *  over the lower load cells, by a finite difference through the estimator); NAN if not computed. */

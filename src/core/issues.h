@@ -1,10 +1,12 @@
-/* issues.h — collecting validation problems as (dotted field path, message) (private).
+/* issues.h — collecting validation problems as (dotted field path, message) (private to the libraries;
+ * exported from cdpr-core because cdpr-sim and cdpr-io report through it too).
  * The validators of the model, the trajectory and the simulation settings share it. */
 #ifndef CDPR_ISSUES_H
 #define CDPR_ISSUES_H
 
 #include <stddef.h>
 
+#include "cdpr/export.h"
 #include "cdpr/model.h"
 #include "cdpr/status.h"
 
@@ -16,7 +18,7 @@ typedef struct cdpr_issue_sink {
 } cdpr_issue_sink;
 
 /* Reports one problem at prefix.field with a printf-style message. */
-void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+CDPR_API void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 /* Keeps the first problem reported as "path: message" in buf (an cdpr_issue_fn's user data). */
 typedef struct cdpr_issue_first {
@@ -24,9 +26,9 @@ typedef struct cdpr_issue_first {
     size_t size;
     int seen; /* problems reported */
 } cdpr_issue_first;
-void cdpr_issue_keep_first(void *user, const char *path, const char *message);
+CDPR_API void cdpr_issue_keep_first(void *user, const char *path, const char *message);
 
 /* Formats a message into err (if given) and returns CDPR_ERR_INPUT: the modules' create/validate errors. */
-cdpr_status cdpr_input_error(char *err, size_t err_size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+CDPR_API cdpr_status cdpr_input_error(char *err, size_t err_size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 #endif

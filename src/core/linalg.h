@@ -2,8 +2,9 @@
  * pivoting, the 2x2 case in closed form. Inline, because the plant's tower solve calls it for every
  * tower at every right-hand-side evaluation.
  *
- * One singularity rule: the system is singular when a pivot is at most CDPR_SINGULAR_TOL times the
- * largest |A_ij| (for 2x2, the equivalent |det| <= tol * max|A_ij| * |first pivot|). */
+ * One singularity rule, relative to the size of the entries: the system is singular when a pivot is at
+ * most CDPR_SINGULAR_TOL times the largest |A_ij|; for 2x2, when |det| is at most CDPR_SINGULAR_TOL
+ * times |a00 a11| + |a01 a10| (the same test on the size of the determinant's terms, without a scan). */
 #ifndef CDPR_LINALG_H
 #define CDPR_LINALG_H
 
@@ -15,25 +16,29 @@
  * doubles apart. Returns 0, or -1 when A is singular by the rule above (A and b then unspecified). */
 static inline int cdpr_dense_solve_strided(int n, double *A, int lda, double *b)
 {
-    double scale = 0.0;
-    for (int r = 0; r < n; ++r)
-        for (int c = 0; c < n; ++c) scale = fmax(scale, fabs(A[r * lda + c]));
-    if (!(scale > 0.0)) return -1;
-    const double tol = CDPR_SINGULAR_TOL * scale;
     if (n == 1) {
+        if (!(fabs(A[0]) > 0.0)) return -1;
         b[0] /= A[0];
         return 0;
     }
     if (n == 2) { /* Cramer's rule: the common tower of an upper and a lower cable */
         double a00 = A[0], a01 = A[1], a10 = A[lda], a11 = A[lda + 1];
-        double det = a00 * a11 - a01 * a10, p1 = fmax(fabs(a00), fabs(a10));
-        if (!(p1 > tol) || !(fabs(det) > tol * p1)) return -1;
+        double det = a00 * a11 - a01 * a10;
+        if (!(fabs(det) > CDPR_SINGULAR_TOL * (fabs(a00 * a11) + fabs(a01 * a10)))) return -1;
         double x0 = (b[0] * a11 - a01 * b[1]) / det;
         double x1 = (a00 * b[1] - a10 * b[0]) / det;
         b[0] = x0;
         b[1] = x1;
         return 0;
     }
+    double scale = 0.0;
+    for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) {
+            double a = fabs(A[r * lda + c]);
+            if (a > scale) scale = a;
+        }
+    if (!(scale > 0.0)) return -1;
+    const double tol = CDPR_SINGULAR_TOL * scale;
     for (int col = 0; col < n; ++col) {
         int piv = col;
         for (int r = col + 1; r < n; ++r)

@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cdpr/kinematics.h"
+#include "core/tower.h"
 #include "estimation/est_internal.h"
 
 #define DEG CDPR_DEG
@@ -24,6 +26,8 @@ cdpr_estimator_def cdpr_default_estimator_def(void)
     d.max_iterations = 30;
     d.step_tol = 1e-12;
     d.invalid_mask = CDPR_EST_INVALID_DEFAULT;
+    d.predict_shifts = 1;
+    d.refine = 1;
     return d;
 }
 
@@ -102,6 +106,22 @@ static int frustum_layout(cdpr_estimator *e)
     return 1;
 }
 
+/* The tower of lower cable k: its cables and their influence on the lower cable's anchor (eq. 7). */
+static void tower_of_lower(cdpr_estimator *e, const cdpr_model *m, int k)
+{
+    int i = e->lower[k], t = m->cables[i].def.tower;
+    e->tw_n[k] = 0;
+    if (t < 0 || !isfinite(m->towers[t].EI)) return;
+    const cdpr_tower *tw = &m->towers[t];
+    for (int a = 0; a < tw->n_cables; ++a)
+        if (tw->cables[a] == i) e->tw_self[k] = a;
+    for (int b = 0; b < tw->n_cables; ++b) {
+        e->tw_cable[k][b] = tw->cables[b];
+        e->tw_C[k][b] = tw->influence[e->tw_self[k] * CDPR_MAX_CABLES_PER_TOWER + b];
+    }
+    e->tw_n[k] = tw->n_cables;
+}
+
 cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *def, char *err, size_t err_size)
 {
     if (!est || !def) return fail(err, err_size, "estimator: NULL argument");
@@ -123,16 +143,17 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
     est->n_upper = cable_list(m, CDPR_ROLE_UPPER, def->n_upper, def->upper, CDPR_EST_MAX_UPPER, est->upper);
     if (est->n_upper < 0) return fail(err, err_size, "estimator.upper: at most 16 distinct valid cable indices");
     double wmin = HUGE_VAL, wmax = -HUGE_VAL;
+    est->coupling = m->tower_coupling;
+    for (int i = 0; i < m->n_cables; ++i) {
+        est->a_all[i] = m->cables[i].proximal;
+        est->b_all[i] = m->cables[i].def.distal;
+    }
     for (int k = 0; k < est->n_lower; ++k) {
         const cdpr_cable *c = &m->cables[est->lower[k]];
         est->a[k] = c->proximal;
         est->b[k] = c->def.distal;
         est->law[k] = c->law;
-        for (int j = 0; j < m->n_cables; ++j) {
-            double cij = def->compliance[est->lower[k]][j];
-            if (!isfinite(cij)) return fail(err, err_size, "estimator.compliance: must be finite");
-            est->compliance[k][j] = cij;
-        }
+        tower_of_lower(est, m, k);
         double w = est->a[k].z - est->b[k].z;
         wmin = fmin(wmin, w);
         wmax = fmax(wmax, w);
@@ -156,8 +177,6 @@ static int inputs_finite(const cdpr_estimator *e, const cdpr_est_input *in)
         if (!isfinite(in->tension[i]) || !isfinite(in->rest_length[i])) return 0;
         if (in->rise && !isfinite(in->rise[i])) return 0;
         if (in->anchor_shift && !isfinite(in->anchor_shift[i])) return 0;
-        for (int j = 0; j < e->n_cables; ++j)
-            if (e->compliance[k][j] != 0.0 && !isfinite(in->tension[j])) return 0;
     }
     return 1;
 }
@@ -170,8 +189,6 @@ static void segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, d
         double f = in->tension[i];
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
         double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
-        for (int j = 0; j < e->n_cables; ++j)
-            if (e->compliance[k][j] != 0.0) shift += e->compliance[k][j] * in->tension[j];
         L[k] = cdpr_lower_segment_length(&e->law[k], in->rest_length[i], f, shift);
         out->lstar[i] = L[k];
     }
@@ -286,4 +303,44 @@ double cdpr_estimator_sensitivity(const cdpr_estimator *e, const cdpr_est_input 
         ss += g * g;
     }
     return sqrt(ss);
+}
+
+void cdpr_estimator_predict_shifts(const cdpr_estimator *e, cdpr_vec3 position, const double rpy[3],
+                                   const double *tension, double *shift)
+{
+    for (int i = 0; i < e->n_cables; ++i) shift[i] = 0.0;
+    cdpr_mat3 R = cdpr_m3_from_rpy(rpy[0], rpy[1], rpy[2]);
+    enum { K = CDPR_MAX_CABLES_PER_TOWER };
+    for (int k = 0; k < e->n_lower; ++k) {
+        int n = e->tw_n[k];
+        if (n == 0) continue;
+        double hx[K], hy[K], G[K], sum = 0.0;
+        for (int b = 0; b < n; ++b) { /* the horizontal pull of each cable on the tower (core/tower.h) */
+            int j = e->tw_cable[k][b];
+            cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
+            double L = cdpr_v3_norm(l);
+            hx[b] = -l.x / L;
+            hy[b] = -l.y / L;
+        }
+        cdpr_tower_coupling_row(e->coupling, n, e->tw_C[k], hx, hy, e->tw_self[k], G);
+        for (int b = 0; b < n; ++b) sum += G[b] * tension[e->tw_cable[k][b]];
+        shift[e->lower[k]] = sum;
+    }
+}
+
+void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement *in, cdpr_est_output *out,
+                             double *shift_out)
+{
+    double shift[CDPR_EST_MAX_CABLES] = {0};
+    int predict = e->def.predict_shifts && isfinite(in->target.x) && isfinite(in->target.y) && isfinite(in->target.z);
+    if (predict) cdpr_estimator_predict_shifts(e, in->target, in->target_rpy, in->tension, shift);
+    cdpr_est_input ei = {in->tension, in->rest_length, in->rise, shift, {in->rpy[0], in->rpy[1], in->rpy[2]}, in->target};
+    cdpr_estimator_step(e, &ei, out);
+    if (predict && e->def.refine && out->valid) {
+        cdpr_vec3 p = in->target;
+        p.z += out->ez;
+        cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
+        cdpr_estimator_step(e, &ei, out);
+    }
+    if (shift_out) memcpy(shift_out, shift, sizeof(double) * (size_t)e->n_cables);
 }

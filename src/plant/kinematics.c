@@ -6,7 +6,7 @@ void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 *l, d
     cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     for (int i = 0; i < model->n_cables; ++i) {
         const cdpr_cable *c = &model->cables[i];
-        cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(c->proximal, cdpr_m3_mul_v(R, c->def.distal)), pose.p);
+        cdpr_vec3 li = cdpr_cable_vector(c->proximal, c->def.distal, R, pose.p);
         if (l) l[i] = li;
         if (length) length[i] = cdpr_v3_norm(li);
     }

@@ -201,3 +201,46 @@ void cdpr_dopri_stats(const cdpr_dopri *d, long *steps, long *rhs, long *rejecte
     if (rhs) *rhs = d->rhs;
     if (rejected) *rejected = d->rejected;
 }
+
+/* The scalars of the state, then y, f, y_prev, f_prev (n doubles each). */
+typedef struct dopri_scalars {
+    double h, t, t_prev;
+    int have_f, have_prev;
+    long steps, rhs, rejected;
+} dopri_scalars;
+
+size_t cdpr_dopri_state_size(const cdpr_dopri *d) { return sizeof(dopri_scalars) + 4 * sizeof(double) * (size_t)d->n; }
+
+void cdpr_dopri_save(const cdpr_dopri *d, void *buf)
+{
+    dopri_scalars sc = {d->h, d->t, d->t_prev, d->have_f, d->have_prev, d->steps, d->rhs, d->rejected};
+    unsigned char *p = buf;
+    size_t v = sizeof(double) * (size_t)d->n;
+    memcpy(p, &sc, sizeof sc);
+    p += sizeof sc;
+    memcpy(p, d->y, v);
+    memcpy(p + v, d->f, v);
+    memcpy(p + 2 * v, d->y_prev, v);
+    memcpy(p + 3 * v, d->f_prev, v);
+}
+
+void cdpr_dopri_restore(cdpr_dopri *d, const void *buf)
+{
+    dopri_scalars sc;
+    const unsigned char *p = buf;
+    size_t v = sizeof(double) * (size_t)d->n;
+    memcpy(&sc, p, sizeof sc);
+    p += sizeof sc;
+    d->h = sc.h;
+    d->t = sc.t;
+    d->t_prev = sc.t_prev;
+    d->have_f = sc.have_f;
+    d->have_prev = sc.have_prev;
+    d->steps = sc.steps;
+    d->rhs = sc.rhs;
+    d->rejected = sc.rejected;
+    memcpy(d->y, p, v);
+    memcpy(d->f, p + v, v);
+    memcpy(d->y_prev, p + 2 * v, v);
+    memcpy(d->f_prev, p + 3 * v, v);
+}

@@ -16,5 +16,10 @@ int cdpr_dopri_interpolate_to(cdpr_dopri *d, double tout, double *y);
 /* Restarts at (t, y) after an input change; keeps the step size. */
 int cdpr_dopri_reset(cdpr_dopri *d, double t, const double *y);
 void cdpr_dopri_stats(const cdpr_dopri *d, long *steps, long *rhs, long *rejected);
+/* Bytes of the integrator's evolving state (time, step size, the last step's values and derivatives,
+ * counters), and copies of it: restoring gives the same next steps bit for bit. */
+size_t cdpr_dopri_state_size(const cdpr_dopri *d);
+void cdpr_dopri_save(const cdpr_dopri *d, void *buf);
+void cdpr_dopri_restore(cdpr_dopri *d, const void *buf);
 
 #endif

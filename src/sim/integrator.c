@@ -262,3 +262,36 @@ int cdpr_sundials_version(char *buf, size_t n)
     if (SUNDIALSGetVersion(run, (int)sizeof run) != 0) snprintf(run, sizeof run, "unknown");
     return snprintf(buf, n, "%s (headers %s)", run, SUNDIALS_VERSION);
 }
+
+size_t cdpr_integrator_state_size(const cdpr_integrator *it)
+{
+    return it->dp ? cdpr_dopri_state_size(it->dp) : 3 * sizeof(long);
+}
+
+void cdpr_integrator_save(const cdpr_integrator *it, void *buf)
+{
+    if (it->dp) {
+        cdpr_dopri_save(it->dp, buf);
+        return;
+    }
+    long c[3];
+    cdpr_integrator_stats(it, &c[0], &c[1], &c[2]);
+    memcpy(buf, c, sizeof c);
+}
+
+int cdpr_integrator_restore(cdpr_integrator *it, const void *buf, double t, const double *y)
+{
+    if (it->dp) {
+        cdpr_dopri_restore(it->dp, buf);
+        return 0;
+    }
+    long c[3];
+    memcpy(c, buf, sizeof c);
+    int flag = cdpr_integrator_reset(it, t, y);
+    long s, nf, etf;
+    sundials_counters(it, &s, &nf, &etf); /* the totals continue from the saved ones */
+    it->base_steps = c[0] - s;
+    it->base_rhs = c[1] - nf;
+    it->base_fails = c[2] - etf;
+    return flag;
+}

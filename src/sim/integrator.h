@@ -28,6 +28,14 @@ int cdpr_integrator_interpolate_to(cdpr_integrator *it, double tout, double *y);
 int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y);
 /* Counters since creation. */
 void cdpr_integrator_stats(const cdpr_integrator *it, long *steps, long *rhs_evals, long *error_test_fails);
+/* Bytes of the integrator's state saved by cdpr_integrator_save. */
+size_t cdpr_integrator_state_size(const cdpr_integrator *it);
+/* Saves the integrator's state. The built-in method saves everything (a restore continues bit for bit);
+ * the SUNDIALS methods save their counters, and a restore restarts them at (t, y) (the history of a
+ * multistep or the step-size controller's memory is not recoverable through their API). */
+void cdpr_integrator_save(const cdpr_integrator *it, void *buf);
+/* Restores a saved state; (t, y) is the state of the run at the save. Returns 0 or a negative flag. */
+int cdpr_integrator_restore(cdpr_integrator *it, const void *buf, double t, const double *y);
 /* Human-readable message for a failure flag. */
 const char *cdpr_integrator_flag_name(const cdpr_integrator *it, int flag);
 

@@ -1,7 +1,16 @@
-/* sim_internal.h — the mutable state of a simulation (private to src/sim). */
+/* sim_internal.h — the simulation's private layout (src/sim only).
+ *
+ * What a simulation owns, in three parts:
+ *   set-up      read-only after cdpr_sim_create: the model, trajectory and settings, the rest-length
+ *               table, the blocks' instances, the column names;
+ *   run state   everything that evolves (struct sim_run and the arrays listed in state.c): exactly what
+ *               cdpr_sim_save copies, so a restored run continues bit for bit;
+ *   scratch     the right-hand side's and the current state's plant evaluations, overwritten freely.
+ */
 #ifndef CDPR_SIM_INTERNAL_H
 #define CDPR_SIM_INTERNAL_H
 
+#include "cdpr/block.h"
 #include "cdpr/plant.h"
 #include "cdpr/sim.h"
 #include "sim/integrator.h"
@@ -26,33 +35,69 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *model,
 void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate);
 void cdpr_rest_table_free(cdpr_rest_table *tab);
 
+/* The scalar part of the run state (saved as one struct). */
+typedef struct sim_run {
+    double t;            /* s, time of y */
+    double y[CDPR_NY];   /* the plant's state */
+    long sample_index;   /* the next sample instant is sample_index * sample_dt */
+    long row_index;      /* the next output row */
+    cdpr_sim_stats stats; /* counters (t, steps, rhs_evals, error_test_fails, tower_failures filled on demand) */
+    int failed;          /* 1 after a numerical failure: the run cannot continue */
+} sim_run;
+
 struct cdpr_sim {
+    /* set-up */
     const cdpr_model *model;
     const cdpr_trajectory *traj;
     cdpr_sim_def def;
     cdpr_output_def out;
     double duration;
     cdpr_rest_table table;
-    double *correction;  /* controller rest-length change per cable, piecewise constant */
-    double *held_l0;     /* open-loop rest lengths held at the last sample (sampled_inputs) */
-    double *l0_now;      /* scratch: rest lengths in force at the last evaluation */
-    double *l0_rate_now; /* scratch: their rates */
-    cdpr_plant_work *work;
-    cdpr_integrator *integ;
-    cdpr_wind *wind; /* NULL = no wind */
-    struct cdpr_sim_loop *loop; /* sense/estimate/control; NULL = nothing to observe */
-    double y[CDPR_NY];
-    double t;
-    int sampled; /* 1 when the loop must stop at every sample instant */
-    long sample_index, row_index, n_rows;
+    int n_blocks;
+    cdpr_block *blocks;  /* built-in blocks first, then the user's: the order of the columns */
+    int *block_cols;     /* first output column of each block */
+    int *sample_order;   /* the blocks sorted by stage (stable): the order of a sample */
+    int n_loads, *loads; /* the blocks with a continuous load (called in the right-hand side) */
+    int closes_loop;     /* a block closes the loop: blocks are sampled at the sample rate */
+    int sampled;         /* the integrator stops at every sample instant (closes_loop or sampled_inputs) */
+    double sample_dt;    /* s, the blocks' sample period: 1 / sample_rate, or 1 / output rate when they only observe */
+    long n_rows;
     int n_cols;
     const char **names;
-    char *names_buf;
-    cdpr_sim_stats stats;
+    char (*names_buf)[CDPR_COLUMN_NAME_MAX];
+    /* run state (state.c lists every part) */
+    sim_run run;
+    cdpr_signals sig;    /* sig.correction points to the run's corrections */
+    double *held_l0;     /* open-loop rest lengths held at the last sample (sampled_inputs) */
+    cdpr_integrator *integ;
+    unsigned char *initial; /* the saved state right after set-up (cdpr_sim_reset) */
+    size_t state_bytes;
+    /* scratch */
+    double *l0_rhs, *l0_rate_rhs;   /* rest lengths of the right-hand side's evaluation */
+    double *l0_data, *l0_rate_data; /* rest lengths in force at the current state */
+    double *correction_before;      /* the corrections before a sample */
+    cdpr_plant_work *work;          /* the right-hand side's evaluations */
+    cdpr_plant_work *data;          /* the plant at the current state (cdpr_sim_plant) */
     char err[256];
 };
 
-/* Fills the plant inputs in force at time t (rest lengths with corrections and rates, loads). */
-void cdpr_sim_inputs_at(cdpr_sim *s, double t, cdpr_plant_inputs *in);
+/* The plant inputs in force at time t (rest lengths with corrections, their rates, every block's load at
+ * state y), using the rest-length arrays l0 / l0_rate. No allocation. */
+void cdpr_sim_fill_inputs(const cdpr_sim *s, double t, const double *y, double *l0, double *l0_rate,
+                          cdpr_plant_inputs *in);
+/* Evaluates the plant at the current state into s->data (inputs at the state's time, or at t). */
+void cdpr_sim_evaluate_data(cdpr_sim *s);
+void cdpr_sim_evaluate_data_at(cdpr_sim *s, double t);
+/* The sample phase at the current time: the plant at the current state, then every block's sample in
+ * stage order. */
+void cdpr_sim_sample_now(cdpr_sim *s);
+/* The built-in blocks of a run (sim_blocks.c): appends them to *blocks (capacity given) and returns their
+ * number, or -1 after reporting a problem through fn. */
+int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_block *blocks, int capacity,
+                            cdpr_issue_fn fn, void *user);
+/* Reports a module's "field: message" error as section.field (the whole text under section otherwise); returns 1. */
+int cdpr_sim_module_error(cdpr_issue_fn fn, void *user, const char *section, const char *err);
+/* State serialisation (state.c). */
+size_t cdpr_sim_compute_state_size(const cdpr_sim *s);
 
 #endif

@@ -1,0 +1,267 @@
+/* engine.c — the loop of a simulation and the calls that drive it.
+ *
+ * Advancing to a time is a short list of phases:
+ *   for each sample instant up to it (sampled runs):  integrate -> sample (held inputs; blocks in
+ *                                                     stage order) -> restart if an input jumped
+ *   integrate to the time.
+ * An output row adds: the plant at the state -> (observing blocks sample, when none closes the loop)
+ * -> record (the engine's columns, then each block's).
+ * The engine only integrates, dispatches and records: what a sample does is the blocks' business.
+ */
+#include "sim/sim_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* ---- failures ---- */
+
+/* The first non-finite entry of the state, by name, or NULL when all are finite. */
+static const char *nonfinite_entry(const double *y)
+{
+    static const char *const names[CDPR_NY] = {
+        "centre-of-mass x", "centre-of-mass y", "centre-of-mass z", "attitude quaternion w", "attitude quaternion x",
+        "attitude quaternion y", "attitude quaternion z", "velocity x", "velocity y", "velocity z",
+        "angular velocity x", "angular velocity y", "angular velocity z", "damper angle", "damper rate"};
+    for (int k = 0; k < CDPR_NY; ++k)
+        if (!isfinite(y[k])) return names[k];
+    return NULL;
+}
+
+static cdpr_status fail(cdpr_sim *s, cdpr_status st, const char *what)
+{
+    snprintf(s->err, sizeof s->err, "t = %.6f s: %s", s->run.t, what);
+    s->run.failed = 1;
+    return st;
+}
+
+/* ---- phases ---- */
+
+/* Integrates to t: exactly (never stepping past) in a sampled run, else with free steps and dense output. */
+static cdpr_status integrate_to(cdpr_sim *s, double t)
+{
+    if (t <= s->run.t) return CDPR_OK;
+    double *y = s->run.y;
+    int flag = s->sampled ? cdpr_integrator_advance_to(s->integ, t, y) : cdpr_integrator_interpolate_to(s->integ, t, y);
+    if (flag < 0) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "the integrator failed (%s) before t = %.6f s", cdpr_integrator_flag_name(s->integ, flag), t);
+        return fail(s, CDPR_ERR_SOLVER, msg);
+    }
+    s->run.t = t;
+    const char *bad = nonfinite_entry(y);
+    if (bad) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "the platform's %s is not finite", bad);
+        return fail(s, CDPR_ERR_NONFINITE, msg);
+    }
+    return CDPR_OK;
+}
+
+static void dispatch_samples(cdpr_sim *s)
+{
+    for (int k = 0; k < s->n_blocks; ++k) {
+        const cdpr_block *b = &s->blocks[s->sample_order[k]];
+        if (b->ops->sample) b->ops->sample(b->self, s, s->run.t);
+    }
+}
+
+void cdpr_sim_sample_now(cdpr_sim *s)
+{
+    cdpr_sim_evaluate_data(s);
+    dispatch_samples(s);
+}
+
+/* One sample instant of a sampled run: hold the open-loop rest lengths, let the blocks sample when one
+ * closes the loop, restart the integrator if an input jumped. */
+static cdpr_status sample_phase(cdpr_sim *s)
+{
+    int n = s->model->n_cables, changed = 0;
+    if (s->def.sampled_inputs) {
+        cdpr_rest_table_eval(&s->table, s->run.t, s->l0_data, NULL);
+        for (int i = 0; i < n; ++i) {
+            if (s->l0_data[i] != s->held_l0[i]) changed = 1;
+            s->held_l0[i] = s->l0_data[i];
+        }
+    }
+    if (s->closes_loop) {
+        /* the corrections before the sample, to see whether any changed */
+        double *before = s->correction_before;
+        memcpy(before, s->sig.correction, sizeof(double) * (size_t)n);
+        cdpr_sim_sample_now(s);
+        for (int i = 0; i < n; ++i) changed |= before[i] != s->sig.correction[i];
+    }
+    s->run.stats.samples++;
+    if (changed) {
+        if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
+        s->run.stats.resets++;
+    }
+    return CDPR_OK;
+}
+
+static double sample_time(const cdpr_sim *s, long k) { return (double)k * (1.0 / s->def.sample_rate); }
+
+static double row_time(const cdpr_sim *s, long r) { return (double)r / s->out.rate; }
+
+static cdpr_status advance(cdpr_sim *s, double t_target)
+{
+    if (s->run.failed) return CDPR_ERR_SOLVER;
+    if (!s->sampled) return integrate_to(s, t_target);
+    double dt = 1.0 / s->def.sample_rate;
+    for (;;) {
+        double ts = sample_time(s, s->run.sample_index);
+        if (ts > t_target + 1e-9 * dt) break;
+        cdpr_status st = integrate_to(s, ts);
+        if (st == CDPR_OK) st = sample_phase(s);
+        if (st != CDPR_OK) return st;
+        s->run.sample_index++;
+    }
+    return integrate_to(s, t_target);
+}
+
+/* The row at time t: the engine's columns, then each block's. s->data holds the plant at the state. */
+static void record(cdpr_sim *s, double t, double *row)
+{
+    const cdpr_model *m = s->model;
+    const cdpr_plant_work *w = s->data;
+    cdpr_pose p = cdpr_plant_pose(m, s->run.y);
+    cdpr_traj_sample ts;
+    cdpr_trajectory_eval(s->traj, t, &ts);
+    int c = 0;
+    row[c++] = t;
+    row[c++] = p.p.x; row[c++] = p.p.y; row[c++] = p.p.z;
+    row[c++] = p.rpy[0]; row[c++] = p.rpy[1]; row[c++] = p.rpy[2];
+    row[c++] = ts.p.x; row[c++] = ts.p.y; row[c++] = ts.p.z;
+    row[c++] = ts.rpy[0]; row[c++] = ts.rpy[1]; row[c++] = ts.rpy[2];
+    row[c++] = p.p.x - ts.p.x; row[c++] = p.p.y - ts.p.y; row[c++] = p.p.z - ts.p.z;
+    for (int k = 0; k < 3; ++k) row[c++] = cdpr_wrap_angle(p.rpy[k] - ts.rpy[k]);
+    for (int i = 0; i < m->n_cables; ++i) {
+        row[c++] = s->l0_data[i];
+        row[c++] = s->l0_data[i] + w->stretch[i];
+        row[c++] = w->tension[i];
+    }
+    for (int j = 0; j < m->n_towers; ++j) row[c++] = cdpr_v3_norm(w->tower_tip[j]);
+    for (int b = 0; b < s->n_blocks; ++b) {
+        const cdpr_block *bl = &s->blocks[b];
+        if (bl->ops->record) bl->ops->record(bl->self, s, t, row + s->block_cols[b]);
+    }
+}
+
+/* The first row not before the current time (rows the caller stepped past are skipped). */
+static void skip_passed_rows(cdpr_sim *s)
+{
+    while (s->run.row_index < s->n_rows && row_time(s, s->run.row_index) < s->run.t) s->run.row_index++;
+}
+
+/* ---- the calls that drive a run ---- */
+
+cdpr_status cdpr_sim_next_row(cdpr_sim *s, double *row)
+{
+    if (s->run.failed) return CDPR_ERR_SOLVER;
+    skip_passed_rows(s);
+    if (s->run.row_index >= s->n_rows) return CDPR_ERR_RANGE;
+    double t = row_time(s, s->run.row_index);
+    cdpr_status st = advance(s, t);
+    if (st != CDPR_OK) return st;
+    /* inputs at the row's time (a sample instant may lie an ulp after it: see sample_time) */
+    cdpr_sim_evaluate_data_at(s, t);
+    if (!s->closes_loop) dispatch_samples(s); /* the blocks observe once per row */
+    record(s, t, row);
+    s->run.row_index++;
+    return CDPR_OK;
+}
+
+cdpr_status cdpr_sim_advance_to(cdpr_sim *s, double t)
+{
+    if (s->run.failed) return CDPR_ERR_SOLVER;
+    if (!(t >= s->run.t) || !(t <= s->duration)) return CDPR_ERR_RANGE;
+    cdpr_status st = advance(s, t);
+    if (st != CDPR_OK) return st;
+    cdpr_sim_evaluate_data(s);
+    skip_passed_rows(s);
+    return CDPR_OK;
+}
+
+cdpr_status cdpr_sim_step(cdpr_sim *s)
+{
+    if (s->run.failed) return CDPR_ERR_SOLVER;
+    double t;
+    if (s->sampled) {
+        t = sample_time(s, s->run.sample_index);
+    } else { /* the next instant of the sample grid after now */
+        long k = (long)floor(s->run.t * s->def.sample_rate * (1.0 + 1e-12)) + 1;
+        t = sample_time(s, k);
+    }
+    if (t > s->duration) {
+        if (s->run.t >= s->duration) return CDPR_ERR_RANGE;
+        t = s->duration;
+    }
+    return cdpr_sim_advance_to(s, t);
+}
+
+cdpr_status cdpr_sim_set_state(cdpr_sim *s, const double *y)
+{
+    for (int k = 0; k < CDPR_NY; ++k)
+        if (!isfinite(y[k])) return CDPR_ERR_INPUT;
+    memcpy(s->run.y, y, sizeof s->run.y);
+    if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
+    s->run.stats.resets++;
+    s->run.failed = 0;
+    cdpr_sim_evaluate_data(s);
+    return CDPR_OK;
+}
+
+/* ---- reading a run ---- */
+
+int cdpr_sim_columns(const cdpr_sim *s, const char *const **names)
+{
+    if (names) *names = s->names;
+    return s->n_cols;
+}
+
+long cdpr_sim_row_count(const cdpr_sim *s) { return s->n_rows; }
+double cdpr_sim_duration(const cdpr_sim *s) { return s->duration; }
+double cdpr_sim_time(const cdpr_sim *s) { return s->run.t; }
+const char *cdpr_sim_error(const cdpr_sim *s) { return s->err; }
+const double *cdpr_sim_state(const cdpr_sim *s) { return s->run.y; }
+cdpr_pose cdpr_sim_pose(const cdpr_sim *s) { return cdpr_plant_pose(s->model, s->run.y); }
+const double *cdpr_sim_rest_lengths(const cdpr_sim *s) { return s->l0_data; }
+const cdpr_plant_work *cdpr_sim_plant(const cdpr_sim *s) { return s->data; }
+cdpr_signals *cdpr_sim_signals(cdpr_sim *s) { return &s->sig; }
+const cdpr_signals *cdpr_sim_signals_const(const cdpr_sim *s) { return &s->sig; }
+const cdpr_model *cdpr_sim_model(const cdpr_sim *s) { return s->model; }
+const cdpr_trajectory *cdpr_sim_trajectory(const cdpr_sim *s) { return s->traj; }
+const cdpr_sim_def *cdpr_sim_get_def(const cdpr_sim *s) { return &s->def; }
+const cdpr_output_def *cdpr_sim_get_output_def(const cdpr_sim *s) { return &s->out; }
+double cdpr_sim_sample_period(const cdpr_sim *s) { return s->sample_dt; }
+int cdpr_sim_closes_loop(const cdpr_sim *s) { return s->closes_loop; }
+double cdpr_sim_estimator_sensitivity(const cdpr_sim *s) { return s->sig.sensitivity; }
+
+int cdpr_sim_block_count(const cdpr_sim *s) { return s->n_blocks; }
+
+const cdpr_block *cdpr_sim_block(const cdpr_sim *s, int k) { return k >= 0 && k < s->n_blocks ? &s->blocks[k] : NULL; }
+
+int cdpr_sim_block_column(const cdpr_sim *s, int k) { return k >= 0 && k < s->n_blocks ? s->block_cols[k] : -1; }
+
+void cdpr_sim_external_load(const cdpr_sim *s, double t, const double *y, cdpr_plant_inputs *in)
+{
+    memset(in, 0, sizeof *in);
+    for (int k = 0; k < s->n_loads; ++k) {
+        const cdpr_block *b = &s->blocks[s->loads[k]];
+        b->ops->load(b->self, s, t, y, in);
+    }
+}
+
+cdpr_sim_stats cdpr_sim_get_stats(const cdpr_sim *s)
+{
+    cdpr_sim_stats st = s->run.stats;
+    st.t = s->run.t;
+    cdpr_integrator_stats(s->integ, &st.steps, &st.rhs_evals, &st.error_test_fails);
+    st.tower_failures = s->work->tower_failures + s->data->tower_failures;
+    return st;
+}
+
+void cdpr_sim_commanded_rest_lengths(const cdpr_sim *s, double t, double *l0, double *l0_rate)
+{
+    cdpr_rest_table_eval(&s->table, t, l0, l0_rate);
+}
