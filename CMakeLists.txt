@@ -136,6 +136,7 @@ target_link_libraries(cdpr_cli PRIVATE cdpr)
 
 if(CDPR_BUILD_TESTS)
   enable_testing()
+  add_subdirectory(examples/embed)
   add_subdirectory(tests)
 endif()
 if(CDPR_BUILD_BENCH)

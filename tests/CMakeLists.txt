@@ -18,3 +18,7 @@ foreach(sh ${CDPR_CLI_TESTS})
   get_filename_component(name ${sh} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${sh} $<TARGET_FILE:cdpr_cli> ${PROJECT_SOURCE_DIR})
 endforeach()
+# The programs of examples/embed, run with asserted results (their exit status).
+add_test(NAME embed_custom_controller COMMAND custom_controller 60)
+add_test(NAME embed_estimator_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embed_estimator_only.sh
+  $<TARGET_FILE:cdpr_cli> $<TARGET_FILE:estimator_only>)

@@ -41,7 +41,9 @@ enum {
     CDPR_COLUMNS_ESTIMATOR = 1u << 4, /**< ez_est, dzb<i> */
     CDPR_COLUMNS_WIND = 1u << 5,      /**< wind_fx wind_fy wind_fz wind_mz */
     CDPR_COLUMNS_DAMPER = 1u << 6,    /**< damper_angle damper_rate damper_torque yaw_torque yaw_torque_filtered */
-    CDPR_COLUMNS_N_GROUPS = 7         /**< number of groups */
+    CDPR_COLUMNS_MEASUREMENTS = 1u << 7, /**< meas_tension<i> meas_rise<i> meas_roll meas_pitch meas_yaw (when
+                                              output.measurements is on) */
+    CDPR_COLUMNS_N_GROUPS = 8         /**< number of groups */
 };
 
 /** The group bit of an output column by its name; 0 for t and for a column of no group. */

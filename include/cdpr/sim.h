@@ -83,6 +83,7 @@ typedef struct cdpr_output_def {
     unsigned columns; /**< column groups written (CDPR_COLUMNS_* of cdpr/report.h); 0 = all (default) */
     int format;       /**< file format of the time series (cdpr_series_format of cdpr/report.h); default 0 = CSV */
     int every;        /**< write one row in `every` (summaries still use every row); default 1 */
+    int measurements; /**< 1 = the sensors block records its readings as columns (meas_*); default 0 */
 } cdpr_output_def;
 
 /** Defaults of cdpr_sim_def. */

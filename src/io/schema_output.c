@@ -10,7 +10,7 @@
 /* `columns`: one group name or a list of them; "all" alone means every column. */
 static void bind_columns(io_binder *b, const ynode *node, const char *path, void *base, const schema_field *f)
 {
-    char names[160] = "all";
+    char names[200] = "all";
     for (int k = 0; k < CDPR_COLUMNS_N_GROUPS; ++k) {
         strcat(names, ", ");
         strcat(names, cdpr_column_group_name(k));
@@ -79,7 +79,8 @@ static void write_columns(io_writer *w, const schema_field *f, const void *base)
 }
 
 static const schema_custom columns_custom = {.type_doc = "group name or list of them: `all` \\| `pose` \\| `errors` "
-                                                         "\\| `cables` \\| `towers` \\| `estimator` \\| `wind` \\| `damper`",
+                                                         "\\| `cables` \\| `towers` \\| `estimator` \\| `wind` \\| `damper` "
+                                                         "\\| `measurements`",
                                              .bind = bind_columns, .write = write_columns, .default_doc = "`all`"};
 
 static const schema_enum_value format_values[] = {
@@ -99,8 +100,11 @@ static const schema_field output_fields[] = {
      .aux = &format_enum},
     {.key = "every", .type = ST_INT, .offset = offsetof(cdpr_output_def, every), .unit = "rows",
      .doc = "write one row in this many (the summary statistics still use every row)"},
+    {.key = "measurements", .type = ST_BOOL, .offset = offsetof(cdpr_output_def, measurements), .unit = "",
+     .doc = "also record what the sensors measured at each row (meas_tension<i>, meas_rise<i>, meas_roll, meas_pitch, "
+            "meas_yaw: the estimator's inputs, e.g. to feed an estimator from a recorded run)"},
 };
-static const schema_table output_table = {output_fields, 5, NULL, NULL};
+static const schema_table output_table = {output_fields, 6, NULL, NULL};
 
 static void output_defaults(cdpr_scenario *sc) { sc->output = cdpr_default_output_def(); }
 

@@ -17,7 +17,7 @@
 /* ---- column groups ---- */
 
 static const char *const group_names[CDPR_COLUMNS_N_GROUPS] = {"pose",      "errors", "cables", "towers",
-                                                               "estimator", "wind",   "damper"};
+                                                               "estimator", "wind",   "damper", "measurements"};
 
 static int starts_with(const char *s, const char *prefix) { return strncmp(s, prefix, strlen(prefix)) == 0; }
 
@@ -38,6 +38,7 @@ unsigned cdpr_column_group(const char *name)
 {
     static const char *const pose[] = {"x", "y", "z", "roll", "pitch", "yaw", NULL};
     static const char *const errors[] = {"ex", "ey", "ez", "eroll", "epitch", "eyaw", NULL};
+    if (starts_with(name, "meas_")) return CDPR_COLUMNS_MEASUREMENTS;
     if (one_of(name, pose) || ends_with(name, "_ref")) return CDPR_COLUMNS_POSE;
     if (one_of(name, errors)) return CDPR_COLUMNS_ERRORS;
     if (starts_with(name, "cable")) return CDPR_COLUMNS_CABLES;

@@ -63,9 +63,39 @@ static void sensors_sample(void *self, cdpr_sim *sim, double t)
 static size_t sensors_state_size(const void *self) { (void)self; return sizeof(cdpr_sensors); }
 static void *sensors_state(void *self) { return &((sensors_block *)self)->s; }
 
+/* With output.measurements: what the sensors read at the last sample (the estimator's inputs). */
+static int sensors_columns(const void *self, const cdpr_sim *sim, char (*names)[CDPR_COLUMN_NAME_MAX])
+{
+    (void)self;
+    int n = cdpr_sim_model(sim)->n_cables;
+    if (!cdpr_sim_get_output_def(sim)->measurements) return 0;
+    if (names) {
+        for (int i = 0; i < n; ++i) snprintf(names[i], CDPR_COLUMN_NAME_MAX, "meas_tension%d", i + 1);
+        for (int i = 0; i < n; ++i) snprintf(names[n + i], CDPR_COLUMN_NAME_MAX, "meas_rise%d", i + 1);
+        snprintf(names[2 * n], CDPR_COLUMN_NAME_MAX, "meas_roll");
+        snprintf(names[2 * n + 1], CDPR_COLUMN_NAME_MAX, "meas_pitch");
+        snprintf(names[2 * n + 2], CDPR_COLUMN_NAME_MAX, "meas_yaw");
+    }
+    return 2 * n + 3;
+}
+
+static void sensors_record(void *self, const cdpr_sim *sim, double t, double *row)
+{
+    (void)self;
+    (void)t;
+    int n = cdpr_sim_model(sim)->n_cables;
+    if (!cdpr_sim_get_output_def(sim)->measurements) return;
+    const cdpr_sensor_readings *rd = &cdpr_sim_signals_const(sim)->readings;
+    for (int i = 0; i < n; ++i) {
+        row[i] = rd->tension[i];
+        row[n + i] = rd->rise[i];
+    }
+    for (int k = 0; k < 3; ++k) row[2 * n + k] = rd->rpy[k];
+}
+
 static const cdpr_block_ops sensors_ops = {
-    .name = "sensors", .stage = CDPR_STAGE_SENSE, .sample = sensors_sample,
-    .state_size = sensors_state_size, .state = sensors_state, .destroy = free};
+    .name = "sensors", .stage = CDPR_STAGE_SENSE, .sample = sensors_sample, .columns = sensors_columns,
+    .record = sensors_record, .state_size = sensors_state_size, .state = sensors_state, .destroy = free};
 
 static void zero_channel(cdpr_channel_def *c) { c->sigma = c->bias = c->bias_sigma = c->bias_walk = c->resolution = 0.0; }
 
