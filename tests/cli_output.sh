@@ -113,7 +113,7 @@ bad() { # EXPECTED-MESSAGE ARGS...
     grep -qF -- "$want" "$T/err" || fail "$*: message is '$(head -1 "$T/err")', expected '$want'"
     [ -e "$T/bad/summary.json" ] && fail "$*: a summary was written"
 }
-bad "--set:1:23: output.columns[2]: unknown column group 'bogus' (allowed: all, pose, errors, cables, towers, estimator, wind, damper)" \
+bad "--set:1:23: output.columns[2]: unknown column group 'bogus' (allowed: all, pose, errors, cables, towers, estimator, wind, damper, measurements)" \
     --set 'output.columns=[pose, bogus]'
 bad "--set:1:16: output.columns: an empty list writes no column" --set 'output.columns=[]'
 bad "output.columns: 'all' already holds every group: give it alone" --set 'output.columns=[all, pose]'
