@@ -382,7 +382,7 @@ static void test_cable_law_round_trip(void **state)
     assert_near(cdpr_lower_segment_length(&law, 13.4, -3.0, 0.0), 13.4, 0.0);
 }
 
-/* The towers' bending as the estimator predicts it: on the paper robot with bending towers, hold the
+/* The towers' bending as the estimator predicts it: on the square test robot with bending towers, hold the
  * platform at a pose with every cable stretched and let the plant solve cables and towers together
  * (cdpr_plant_forces). From the plant's tensions the estimator's prediction of each lower anchor's
  * shift must equal (1) a hand superposition of eq. 7, C(z_i, z_j) T_j (h_j . q_i) over the cables of
@@ -395,7 +395,7 @@ static void test_anchor_shift_prediction(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     cdpr_model *m = test_build(&r);
     cdpr_plant_work *w = cdpr_plant_work_create(m);
     cdpr_pose pose = {cdpr_v3(1.2, -0.7, 3.99), {0, 0, 0}};
