@@ -281,6 +281,111 @@ static void test_user_blocks_in_stage_order(void **state)
     world_free(&w);
 }
 
+/* ---- warnings ---- */
+
+static void warner_sample(void *self, cdpr_sim *sim, double t)
+{
+    (void)self;
+    if (t >= 1.0) cdpr_sim_warn(sim, "test_late", 2, 0, t, "sampled after %.1f s", 1.0);
+    if (t >= 2.0 && t < 2.5) cdpr_sim_warn(sim, "test_window", 0, 3, -t, "inside the window");
+}
+
+static const cdpr_block_ops warner_ops = {.name = "warner", .stage = CDPR_STAGE_OBSERVE, .sample = warner_sample};
+
+/* Identical reports become one entry with its count, first and last time and the most extreme value;
+ * warnings are part of the saved state. */
+static void test_warnings_collected(void **state)
+{
+    (void)state;
+    world w;
+    world_load(&w, NULL, 0);
+    cdpr_block b = {&warner_ops, NULL};
+    cdpr_sim *s = make_sim(&w, &b, 1);
+    assert_int_equal(cdpr_sim_advance_to(s, 3.0), CDPR_OK);
+    assert_int_equal(cdpr_sim_warning_count(s), 2);
+    const cdpr_warning *a = cdpr_sim_warning(s, 0), *c = cdpr_sim_warning(s, 1);
+    assert_string_equal(a->code, "test_late");
+    assert_int_equal(a->cable, 2);
+    assert_int_equal(a->count, 2001); /* samples at 1.000, 1.001, ..., 3.000 s */
+    assert_near(a->first_t, 1.0, 1e-12);
+    assert_near(a->last_t, 3.0, 1e-12);
+    assert_near(a->extreme, 3.0, 1e-12);
+    assert_string_equal(a->message, "sampled after 1.0 s");
+    assert_int_equal(c->tower, 3);
+    assert_int_equal(c->count, 500);
+    assert_near(c->extreme, -2.499, 1e-9);
+    assert_null(cdpr_sim_warning(s, 2));
+    size_t size = cdpr_sim_state_size(s);
+    unsigned char *buf = malloc(size);
+    assert_int_equal(cdpr_sim_save(s, buf, size), CDPR_OK);
+    assert_int_equal(cdpr_sim_reset(s), CDPR_OK);
+    assert_int_equal(cdpr_sim_warning_count(s), 0);
+    assert_int_equal(cdpr_sim_restore(s, buf, size), CDPR_OK);
+    assert_int_equal(cdpr_sim_warning(s, 0)->count, 2001);
+    free(buf);
+    cdpr_sim_destroy(s);
+    world_free(&w);
+}
+
+/* ---- a nominal model apart from the plant's ---- */
+
+/* The blocks may believe another robot than the plant integrates (model error): with the nominal model
+ * equal to the plant's the run is unchanged to the bit; with towers believed 5 % stiffer the estimate
+ * changes and nothing else of the open-loop plant does. */
+static void test_nominal_model(void **state)
+{
+    (void)state;
+    const char *open[] = {"control.enabled=false", "wind.enabled=false"};
+    world w;
+    world_load(&w, open, 2);
+    cdpr_sim *ref = make_sim(&w, NULL, 0);
+    int nc = cdpr_sim_columns(ref, NULL);
+    long nr = cdpr_sim_row_count(ref);
+    double *a = malloc(sizeof(double) * (size_t)(nr * nc)), *b = malloc(sizeof(double) * (size_t)(nr * nc));
+    run_rows(ref, a, nc);
+    /* the same robot, built again, as the nominal model */
+    cdpr_model *same = NULL, *stiffer = NULL;
+    char err[256];
+    assert_int_equal(cdpr_model_create(&w.sc.robot, &same, err, sizeof err), CDPR_OK);
+    cdpr_sim_modules mods = cdpr_scenario_modules(&w.sc);
+    mods.nominal = same;
+    cdpr_sim *s = NULL;
+    assert_int_equal(cdpr_sim_create_with(w.model, w.traj, &w.sc.simulation, &w.sc.output, &mods, &s, issue, NULL), CDPR_OK);
+    run_rows(s, b, nc);
+    assert_memory_equal(a, b, sizeof(double) * (size_t)(nr * nc));
+    cdpr_sim_destroy(s);
+    /* towers believed 5 % stiffer: ez_est moves, the plant's columns do not */
+    cdpr_robot_def def = w.sc.robot;
+    cdpr_tower_def towers[16];
+    for (int j = 0; j < def.n_towers; ++j) {
+        towers[j] = def.towers[j];
+        towers[j].E *= 1.05;
+    }
+    def.towers = towers;
+    assert_int_equal(cdpr_model_create(&def, &stiffer, err, sizeof err), CDPR_OK);
+    mods.nominal = stiffer;
+    assert_int_equal(cdpr_sim_create_with(w.model, w.traj, &w.sc.simulation, &w.sc.output, &mods, &s, issue, NULL), CDPR_OK);
+    run_rows(s, b, nc);
+    const char *const *names;
+    cdpr_sim_columns(s, &names);
+    double d_est = 0.0, d_z = 0.0;
+    for (int c = 0; c < nc; ++c)
+        for (long k = 0; k < nr; ++k) {
+            double d = fabs(a[k * nc + c] - b[k * nc + c]);
+            if (strcmp(names[c], "ez_est") == 0) d_est = fmax(d_est, d);
+            else if (strcmp(names[c], "z") == 0) d_z = fmax(d_z, d);
+        }
+    assert_true(d_est > 1e-4); /* dh/dl* ~ 1300: a 5 % compliance error is millimetres of estimate */
+    assert_near(d_z, 0.0, 0.0);
+    print_message("nominal model: towers believed 5 %% stiffer move ez_est by up to %.3g m, the plant not at all\n", d_est);
+    cdpr_sim_destroy(s);
+    cdpr_model_destroy(same);
+    cdpr_model_destroy(stiffer);
+    free(a);
+    free(b);
+    world_free(&w);
+}
+
 /* ---- no allocation inside a step ---- */
 
 static void test_no_allocation_in_steps(void **state)
@@ -320,6 +425,8 @@ int main(void)
         cmocka_unit_test(test_save_restore_continues_bit_for_bit),
         cmocka_unit_test(test_step_and_plant),
         cmocka_unit_test(test_user_blocks_in_stage_order),
+        cmocka_unit_test(test_warnings_collected),
+        cmocka_unit_test(test_nominal_model),
         cmocka_unit_test(test_no_allocation_in_steps),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -133,6 +133,9 @@ typedef struct cdpr_sim_modules {
     const cdpr_winch_def *winch;           /**< winch model of each upper cable; NULL = defaults */
     const cdpr_filter_def *filter_vertical; /**< two-channel block on ez before process (a) (III.E); NULL = pass-through */
     const cdpr_filter_def *filter_attitude; /**< two-channel block on each dz_b before process (b); NULL = pass-through */
+    const cdpr_model *nominal;             /**< the model the blocks believe (estimator, controller): the robot as
+                                                designed, while the plant integrates the true one given to create;
+                                                NULL = the same model. Same cables, towers and roles required. */
     int n_blocks;                          /**< the caller's own blocks, after the built-in ones */
     const cdpr_block *blocks;              /**< n_blocks blocks; the simulation destroys them (ops->destroy) */
 } cdpr_sim_modules;
@@ -191,12 +194,44 @@ CDPR_API cdpr_status cdpr_sim_restore(cdpr_sim *sim, const void *buf, size_t siz
 /** Returns to the state right after cdpr_sim_create (the initial equilibrium), without rebuilding. */
 CDPR_API cdpr_status cdpr_sim_reset(cdpr_sim *sim);
 
+/** One kind of thing that went wrong in a run (a slack cable, an invalid estimate, a saturated
+ *  controller...), collected by the engine from any block or check: identical reports (same code,
+ *  cable and tower) are counted into one entry. Warnings are part of the run state (saved, restored). */
+typedef struct cdpr_warning {
+    char code[32];      /**< stable identifier, lower case with underscores, e.g. "cable_slack" */
+    int cable;          /**< 1-based cable it concerns, 0 = none */
+    int tower;          /**< 1-based tower it concerns, 0 = none */
+    double first_t;     /**< s, first occurrence */
+    double last_t;      /**< s, last occurrence */
+    long count;         /**< occurrences (samples or rows, as the reporter counts them) */
+    double extreme;     /**< the most extreme value reported (its unit is the message's) */
+    char message[160];  /**< what happened, written at the first report */
+} cdpr_warning;
+
+/** Most distinct warnings a run keeps; further distinct ones only count (cdpr_sim_warnings_dropped). */
+#define CDPR_SIM_MAX_WARNINGS 64
+
+/** Reports a warning at the current time: code (stable, < 32 characters), the cable and tower it concerns
+ *  (1-based, 0 = none), a value whose extreme is kept (larger |value| wins; NAN = none) and a printf-style
+ *  message, formatted at the first report only. Allocation-free; callable from any block's sample or
+ *  record (not from a load, which must stay pure). */
+CDPR_API void cdpr_sim_warn(cdpr_sim *sim, const char *code, int cable, int tower, double value, const char *fmt, ...)
+    __attribute__((format(printf, 6, 7)));
+/** Number of distinct warnings so far. */
+CDPR_API int cdpr_sim_warning_count(const cdpr_sim *sim);
+/** Warning k (0-based, in order of first occurrence), or NULL. */
+CDPR_API const cdpr_warning *cdpr_sim_warning(const cdpr_sim *sim, int k);
+/** Reports of distinct warnings beyond CDPR_SIM_MAX_WARNINGS (counted, not kept). */
+CDPR_API long cdpr_sim_warnings_dropped(const cdpr_sim *sim);
+
 /** What the stages of a sample hand each other (cdpr/block.h); a block may read and write it. */
 CDPR_API cdpr_signals *cdpr_sim_signals(cdpr_sim *sim);
 /** The same, read-only. */
 CDPR_API const cdpr_signals *cdpr_sim_signals_const(const cdpr_sim *sim);
 /** The model, trajectory and settings of the simulation. */
 CDPR_API const cdpr_model *cdpr_sim_model(const cdpr_sim *sim);
+/** The model the blocks believe (cdpr_sim_modules.nominal, else the plant's). */
+CDPR_API const cdpr_model *cdpr_sim_nominal_model(const cdpr_sim *sim);
 /** The trajectory of the simulation. */
 CDPR_API const cdpr_trajectory *cdpr_sim_trajectory(const cdpr_sim *sim);
 /** The numerical settings of the simulation. */

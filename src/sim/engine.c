@@ -11,6 +11,7 @@
 #include "sim/sim_internal.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -230,6 +231,7 @@ const cdpr_plant_work *cdpr_sim_plant(const cdpr_sim *s) { return s->data; }
 cdpr_signals *cdpr_sim_signals(cdpr_sim *s) { return &s->sig; }
 const cdpr_signals *cdpr_sim_signals_const(const cdpr_sim *s) { return &s->sig; }
 const cdpr_model *cdpr_sim_model(const cdpr_sim *s) { return s->model; }
+const cdpr_model *cdpr_sim_nominal_model(const cdpr_sim *s) { return s->nominal; }
 const cdpr_trajectory *cdpr_sim_trajectory(const cdpr_sim *s) { return s->traj; }
 const cdpr_sim_def *cdpr_sim_get_def(const cdpr_sim *s) { return &s->def; }
 const cdpr_output_def *cdpr_sim_get_output_def(const cdpr_sim *s) { return &s->out; }
@@ -265,3 +267,43 @@ void cdpr_sim_commanded_rest_lengths(const cdpr_sim *s, double t, double *l0, do
 {
     cdpr_rest_table_eval(&s->table, t, l0, l0_rate);
 }
+
+/* ---- warnings ---- */
+
+void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double value, const char *fmt, ...)
+{
+    sim_run *r = &s->run;
+    for (int k = 0; k < r->n_warnings; ++k) {
+        cdpr_warning *w = &r->warnings[k];
+        if (w->cable == cable && w->tower == tower && strncmp(w->code, code, sizeof w->code - 1) == 0) {
+            w->count++;
+            w->last_t = r->t;
+            if (isfinite(value) && !(fabs(w->extreme) >= fabs(value))) w->extreme = value;
+            return;
+        }
+    }
+    if (r->n_warnings == CDPR_SIM_MAX_WARNINGS) {
+        r->warnings_dropped++;
+        return;
+    }
+    cdpr_warning *w = &r->warnings[r->n_warnings++];
+    snprintf(w->code, sizeof w->code, "%s", code);
+    w->cable = cable;
+    w->tower = tower;
+    w->first_t = w->last_t = r->t;
+    w->count = 1;
+    w->extreme = isfinite(value) ? value : (double)NAN;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    va_end(ap);
+}
+
+int cdpr_sim_warning_count(const cdpr_sim *s) { return s->run.n_warnings; }
+
+const cdpr_warning *cdpr_sim_warning(const cdpr_sim *s, int k)
+{
+    return k >= 0 && k < s->run.n_warnings ? &s->run.warnings[k] : NULL;
+}
+
+long cdpr_sim_warnings_dropped(const cdpr_sim *s) { return s->run.warnings_dropped; }

@@ -271,9 +271,20 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_issue_report(&sink, "output.rate", "must be a positive rate in Hz, at most 1e6");
         return CDPR_ERR_INPUT;
     }
+    const cdpr_model *nominal = mods && mods->nominal ? mods->nominal : model;
+    if (nominal->n_cables != model->n_cables || nominal->n_towers != model->n_towers) {
+        cdpr_issue_report(&sink, "model_error", "the nominal model must have the plant's cables and towers");
+        return CDPR_ERR_INPUT;
+    }
+    for (int i = 0; i < model->n_cables; ++i)
+        if (nominal->cables[i].def.role != model->cables[i].def.role || nominal->cables[i].def.tower != model->cables[i].def.tower) {
+            cdpr_issue_report(&sink, "model_error", "cable %d has another role or tower in the nominal model", i + 1);
+            return CDPR_ERR_INPUT;
+        }
     cdpr_sim *s = calloc(1, sizeof *s);
     if (!s) return CDPR_ERR_NOMEM;
     s->model = model;
+    s->nominal = nominal;
     s->traj = traj;
     s->def = *def;
     s->out = *out;

@@ -375,7 +375,7 @@ static int add(cdpr_block *blocks, int *n, int capacity, const cdpr_block_ops *o
 static int loop_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_block *blocks, int *n, int cap,
                        cdpr_issue_fn fn, void *user)
 {
-    const cdpr_model *m = s->model;
+    const cdpr_model *m = s->nominal; /* the estimator and the controller know the robot as designed */
     int control = mods && mods->control_enabled;
     estimator_block *eb = calloc(1, sizeof *eb + sizeof(int) * (size_t)m->n_cables);
     if (!eb) return -1;

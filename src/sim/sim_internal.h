@@ -43,11 +43,15 @@ typedef struct sim_run {
     long row_index;      /* the next output row */
     cdpr_sim_stats stats; /* counters (t, steps, rhs_evals, error_test_fails, tower_failures filled on demand) */
     int failed;          /* 1 after a numerical failure: the run cannot continue */
+    int n_warnings;      /* distinct warnings kept */
+    long warnings_dropped;
+    cdpr_warning warnings[CDPR_SIM_MAX_WARNINGS];
 } sim_run;
 
 struct cdpr_sim {
     /* set-up */
-    const cdpr_model *model;
+    const cdpr_model *model;   /* the plant's (true) model */
+    const cdpr_model *nominal; /* the model the blocks believe */
     const cdpr_trajectory *traj;
     cdpr_sim_def def;
     cdpr_output_def out;
