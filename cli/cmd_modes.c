@@ -8,7 +8,7 @@
 #include "cli.h"
 #include "report/json.h"
 
-#define PI 3.14159265358979323846
+#define PI CDPR_PI
 
 static void usage(FILE *f)
 {

@@ -11,7 +11,7 @@
 #include "cli.h"
 #include "report/json.h"
 
-#define PI 3.14159265358979323846
+#define PI CDPR_PI
 
 /* ---- helpers shared by fk, statics, modes, workspace, ik ---- */
 

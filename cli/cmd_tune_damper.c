@@ -70,7 +70,7 @@ int cmd_tune_damper(int argc, char **argv)
             cdpr_scenario_free(&sc);
             return CLI_BAD_INPUT;
         }
-        const double d2r = 3.14159265358979323846 / 180.0;
+        const double d2r = CDPR_PI / 180.0;
         pose = (cdpr_pose){cdpr_v3(v[0], v[1], v[2]), {v[3] * d2r, v[4] * d2r, v[5] * d2r}};
     } else {
         cdpr_traj_sample ts;
@@ -111,7 +111,7 @@ int cmd_tune_damper(int argc, char **argv)
         double k = cdpr_condensed_yaw_stiffness(K), kd = K[35];
         double wp = k > 0 ? sqrt(k / Jzz) : (double)NAN;
         int ym = cdpr_linearisation_mode_of(&lin, 5);
-        double w_mode = ym >= 0 ? 2 * 3.14159265358979323846 * lin.modes[ym].frequency_hz : (double)NAN;
+        double w_mode = ym >= 0 ? 2 * CDPR_PI * lin.modes[ym].frequency_hz : (double)NAN;
         cdpr_den_hartog dh = cdpr_den_hartog_tuning(Jzz, Jd, wp);
         double wp_paper = cdpr_den_hartog_platform_frequency(Jzz, PAPER_JD, PAPER_CD);
         double zeta_paper = cdpr_damper_damping_ratio(PAPER_JD, PAPER_BD, wp_paper);
@@ -158,7 +158,7 @@ int cmd_tune_damper(int argc, char **argv)
         } else {
             printf("pose (equilibrium): x %.4f m, y %.4f m, z %.4f m\n", eq.p.x, eq.p.y, eq.p.z);
             printf("yaw stiffness: %.4g N*m/rad condensed (other coordinates free), %.4g N*m/rad with them held\n", k, kd);
-            printf("platform J_zz: %.4g kg*m^2 -> yaw natural frequency w_p = %.4f rad/s (%.4f Hz)\n", Jzz, wp, wp / (2 * 3.14159265358979323846));
+            printf("platform J_zz: %.4g kg*m^2 -> yaw natural frequency w_p = %.4f rad/s (%.4f Hz)\n", Jzz, wp, wp / (2 * CDPR_PI));
             printf("yaw mode of the linearised robot (cdpr modes, every coordinate moving): %.4f rad/s\n", w_mode);
             printf("\nDen Hartog damper for J_d = %g kg*m^2 (mu = %.4f):\n", Jd, dh.mass_ratio);
             printf("  frequency ratio f = %.4f, damping ratio zeta = %.4f\n", dh.freq_ratio, dh.damping_ratio);

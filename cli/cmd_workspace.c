@@ -12,7 +12,7 @@
 #include "plot.h"
 #include "report/json.h"
 
-#define PI 3.14159265358979323846
+#define PI CDPR_PI
 #define MAX_POSES 10000000L
 #define MAX_SLICES 8
 

@@ -1050,7 +1050,7 @@ plot_run_status plot_run_gnuplot(const char *dir, const char *name, int formats,
 
 /* ==== curve sets ==== */
 
-#define RAD2DEG (180.0 / 3.14159265358979323846)
+#define RAD2DEG (180.0 / CDPR_PI)
 
 const plot_component *plot_error_component(int k)
 {

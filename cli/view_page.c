@@ -124,7 +124,7 @@ static void write_plots(FILE *f, const view_data *d)
     static const char *const keys[VIEW_N_SERIES] = {"ez", "eroll", "epitch", "eyaw"};
     static const char *const labels[VIEW_N_SERIES] = {"e_z", "e_roll", "e_pitch", "e_yaw"};
     static const char *const units[VIEW_N_SERIES] = {"mm", "deg", "deg", "deg"};
-    const double deg = 180.0 / 3.14159265358979323846;
+    const double deg = 180.0 / CDPR_PI;
     const double scale[VIEW_N_SERIES] = {1e3, deg, deg, deg};
     fprintf(f, ",\n\"plots\":{\"n\":%d,\"series\":[", d->n_buckets);
     int first = 1;

@@ -162,7 +162,7 @@ cdpr_status cdpr_interference_create(const cdpr_model *m, const cdpr_vec3 *body,
     itf->model = m;
     itf->n = n;
     itf->clearance = clearance;
-    for (int i = 0; i < n; ++i) itf->radius[i] = sqrt(fmax(m->cables[i].def.area, 0.0) / 3.14159265358979323846);
+    for (int i = 0; i < n; ++i) itf->radius[i] = 0.5 * cdpr_cable_diameter(fmax(m->cables[i].def.area, 0.0));
     /* pairs that share no anchor point */
     for (int i = 0; i < n; ++i)
         for (int j = i + 1; j < n; ++j) {

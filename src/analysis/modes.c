@@ -89,8 +89,8 @@ static void shape_of(const cdpr_model *m, const cdpr_linearisation *lin, const d
         xi[i] = cimag(x[i]);
     }
     memset(md, 0, sizeof *md);
-    md->frequency_hz = p.wn / (2.0 * 3.14159265358979323846);
-    md->damped_frequency_hz = p.over || p.rigid ? 0.0 : fabs(p.im) / (2.0 * 3.14159265358979323846);
+    md->frequency_hz = p.wn / (2.0 * CDPR_PI);
+    md->damped_frequency_hz = p.over || p.rigid ? 0.0 : fabs(p.im) / (2.0 * CDPR_PI);
     md->damping_ratio = p.rigid ? (double)NAN : p.zeta;
     md->rigid_body = p.rigid;
     md->overdamped = p.over;

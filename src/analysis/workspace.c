@@ -167,7 +167,7 @@ static void ext_about_com(const cdpr_model *m, cdpr_pose p, const double w[6], c
 
 static double wrap(double a)
 {
-    const double pi = 3.14159265358979323846;
+    const double pi = CDPR_PI;
     while (a > pi) a -= 2.0 * pi;
     while (a <= -pi) a += 2.0 * pi;
     return a;

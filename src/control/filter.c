@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#define FILTER_PI 3.14159265358979323846
+#define FILTER_PI CDPR_PI
 
 /* ---- design ---- */
 

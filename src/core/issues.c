@@ -4,12 +4,26 @@
 #include <stdarg.h>
 #include <stdio.h>
 
+void cdpr_format_message_v(char *buf, size_t size, const char *fmt, va_list ap)
+{
+    if (!buf || size == 0) return;
+    if (vsnprintf(buf, size, fmt, ap) < 0) buf[0] = '\0';
+}
+
+void cdpr_format_message(char *buf, size_t size, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    cdpr_format_message_v(buf, size, fmt, ap);
+    va_end(ap);
+}
+
 void cdpr_issue_report(cdpr_issue_sink *s, const char *field, const char *fmt, ...)
 {
     char path[256], msg[256];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    cdpr_format_message_v(msg, sizeof msg, fmt, ap);
     va_end(ap);
     if (s->prefix && s->prefix[0])
         snprintf(path, sizeof path, "%s.%s", s->prefix, field);
@@ -30,7 +44,7 @@ cdpr_status cdpr_input_error(char *err, size_t err_size, const char *fmt, ...)
     if (err && err_size > 0) {
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(err, err_size, fmt, ap);
+        cdpr_format_message_v(err, err_size, fmt, ap);
         va_end(ap);
     }
     return CDPR_ERR_INPUT;

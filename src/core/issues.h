@@ -4,11 +4,17 @@
 #ifndef CDPR_ISSUES_H
 #define CDPR_ISSUES_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 #include "cdpr/export.h"
 #include "cdpr/model.h"
 #include "cdpr/status.h"
+
+/* The libraries' one message formatter: printf-style into buf (always terminated, truncated to size).
+ * Every reporter below, the loader's diagnostics and the engine's warnings format through it. */
+CDPR_API void cdpr_format_message_v(char *buf, size_t size, const char *fmt, va_list ap);
+CDPR_API void cdpr_format_message(char *buf, size_t size, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 typedef struct cdpr_issue_sink {
     cdpr_issue_fn fn;   /* receives each problem (may be NULL: only count) */

@@ -12,7 +12,7 @@
 
 #include "cdpr/random.h"
 
-#define WIND_PI 3.14159265358979323846
+#define WIND_PI CDPR_PI
 /* Sub-stream of cdpr_rng used for the wind, so the same seed elsewhere gives unrelated numbers. */
 #define WIND_RNG_STREAM 0x57494e44ULL /* "WIND" */
 

@@ -1,4 +1,5 @@
 /* io_diag.c — collected diagnostics, source marks and field-path helpers of the scenario loader. */
+#include "core/issues.h"
 #include "io/io_diag.h"
 
 #include <stdarg.h>
@@ -26,7 +27,7 @@ void io_diag_add(io_diags *d, int origin, int line, int col, const char *path, c
     char msg[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    cdpr_format_message_v(msg, sizeof msg, fmt, ap);
     va_end(ap);
     io_diag *g = &d->items[d->n];
     g->origin = origin;

@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/issues.h"
 #include "cdpr/control.h"
 #include "cdpr/estimator.h"
 #include "cdpr/kinematics.h"
@@ -74,7 +75,7 @@ static void report(setup *s, const char *path, const char *fmt, ...)
     char msg[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    cdpr_format_message_v(msg, sizeof msg, fmt, ap);
     va_end(ap);
     emit(s, path, msg);
 }

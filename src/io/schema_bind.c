@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/issues.h"
 #include "io/schema.h"
 
 void io_path_key(char *out, const char *parent, const char *key)
@@ -44,7 +45,7 @@ void io_error(io_binder *b, const ynode *at, const char *path, const char *fmt, 
     char msg[512];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(msg, sizeof msg, fmt, ap);
+    cdpr_format_message_v(msg, sizeof msg, fmt, ap);
     va_end(ap);
     if (at)
         io_diag_add(b->diags, at->origin, at->line, at->col, path, "%s", msg);

@@ -340,7 +340,7 @@ static void bind_diameter(io_binder *b, const ynode *node, const char *path, voi
         io_error(b, node, path, "must be positive, in m (got %g)", d);
         return;
     }
-    c->area = 0.25 * 3.14159265358979323846 * d * d;
+    c->area = 0.25 * CDPR_PI * d * d;
     if (!(c->area > 0.0)) {
         io_error(b, node, path, "%g m is too thin: the cross-section pi d^2 / 4 is 0 in double precision", d);
         return;

@@ -25,7 +25,7 @@
 
 #include "plan/traj_path.h"
 
-#define PI 3.14159265358979323846
+#define PI CDPR_PI
 
 struct cdpr_trajectory {
     cdpr_trajectory_def def; /* a copy; waypoints is NULL (the caller owns them) */

@@ -10,6 +10,8 @@
  */
 #include "sim/sim_internal.h"
 
+#include "core/issues.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -295,7 +297,7 @@ void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double v
     w->extreme = isfinite(value) ? value : (double)NAN;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(w->message, sizeof w->message, fmt, ap);
+    cdpr_format_message_v(w->message, sizeof w->message, fmt, ap);
     va_end(ap);
 }
 
