@@ -81,13 +81,6 @@ typedef struct ws_totals {
     cdpr_ws_measure m_rigid, m_compliant, m_estimator, m_clear;
 } ws_totals;
 
-static double signed_field(int inside, double value)
-{
-    /* the field whose sign is the class: the margin where it is finite, +-1 otherwise */
-    if (!isfinite(value)) return inside ? 1.0 : -1.0;
-    if (inside) return value > 1e-12 ? value : 1e-12;
-    return value < -1e-12 ? value : -1e-12;
-}
 
 static void csv_num(FILE *f, double v)
 {
@@ -160,8 +153,8 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
             }
             if (comp) tot->err_max = fmax(tot->err_max, fabs(p->error[2]));
             if (est) tot->sens_min = fmin(tot->sens_min, p->sensitivity);
-            field[k] = signed_field(feas, p->capacity_margin);
-            field[nl + k] = signed_field(comp, p->compliant_margin);
+            field[k] = feas ? 1.0 : -1.0;
+            field[nl + k] = comp ? 1.0 : -1.0;
             field[2 * nl + k] = est ? 1.0 : -1.0;
             field[3 * nl + k] = clr ? 1.0 : -1.0;
             fprintf(csv, "%.10g,%.10g,%.10g,%d", p->target.p.x, p->target.p.y, p->target.p.z, feas);
@@ -228,8 +221,7 @@ static void json_measure(cdpr_json *j, const char *key, const cdpr_ws_measure *m
     }
     cdpr_json_begin_object(j);
     cdpr_json_key_int(j, "points", count);
-    cdpr_json_key_number(j, "volume_voxel", m->volume_voxel);
-    cdpr_json_key_number(j, "volume", m->volume);
+    cdpr_json_key_number(j, "volume", m->volume_voxel);
     cdpr_json_key_number(j, "surface", m->surface);
     cdpr_json_key_bool(j, "touches_box", m->touches_box);
     cdpr_json_end_object(j);
@@ -599,16 +591,16 @@ int cmd_workspace(int argc, char **argv)
     }
     if (rc == CLI_OK) {
         printf("%ld poses (%d x %d x %d, step %.4g m) -> %s/workspace.csv, workspace.json\n", tot.n, g.nx, g.ny, g.nz, g.h, o.dir);
-        printf("  rigid (wrench-feasible): %ld poses, %.4g m^3 (voxels %.4g m^3), surface %.4g m^2%s\n", tot.rigid,
-               tot.m_rigid.volume, tot.m_rigid.volume_voxel, tot.m_rigid.surface, tot.m_rigid.touches_box ? " (cut by the box)" : "");
+        printf("  rigid (wrench-feasible): %ld poses, %.4g m^3, surface %.4g m^2%s\n", tot.rigid, tot.m_rigid.volume_voxel,
+               tot.m_rigid.surface, tot.m_rigid.touches_box ? " (cut by the box)" : "");
         if (compliant_on)
             printf("  compliant towers:        %ld poses, %.4g m^3, surface %.4g m^2; largest |z error| %.3f mm\n", tot.compliant,
-                   tot.m_compliant.volume, tot.m_compliant.surface, tot.err_max > -HUGE_VAL ? tot.err_max * 1e3 : 0.0);
+                   tot.m_compliant.volume_voxel, tot.m_compliant.surface, tot.err_max > -HUGE_VAL ? tot.err_max * 1e3 : 0.0);
         if (estimator_on)
             printf("  estimator usable:        %ld poses, %.4g m^3, surface %.4g m^2 (lower cables >= %g N, <= %g mm/N)\n",
-                   tot.estimator, tot.m_estimator.volume, tot.m_estimator.surface, def.taut_tension, def.max_sensitivity * 1e3);
+                   tot.estimator, tot.m_estimator.volume_voxel, tot.m_estimator.surface, def.taut_tension, def.max_sensitivity * 1e3);
         if (clear_on)
-            printf("  interference-free:       %ld poses, %.4g m^3\n", tot.clear, tot.m_clear.volume);
+            printf("  interference-free:       %ld poses, %.4g m^3\n", tot.clear, tot.m_clear.volume_voxel);
     }
     if (rc == CLI_OK && !o.no_plot) {
         if (write_gnuplot(o.dir, slices, ns, &g, compliant_on, estimator_on) != 0) {

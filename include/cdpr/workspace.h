@@ -17,11 +17,11 @@
  * Evaluation is spread over threads (all cores by default); each pose's result depends only on the pose,
  * so the output is the same for any number of threads. The model must outlive the workspace.
  *
- * Volume and surface: cdpr_ws_meter accumulates a scalar field layer by layer (positive inside): voxel
- * volume (count x step^3), and the volume and surface of {field >= 0} by marching tetrahedra (six per
- * cell, linear interpolation), which converge to the region's true volume and area as the step shrinks
- * (with a signed-distance-like field such as the capacity margin; with a +1/-1 indicator the boundary
- * falls at mid-cell and the surface is within a few per cent). Only the part inside the box is measured.
+ * Volume and surface: cdpr_ws_meter accumulates a classification layer by layer (a field, positive
+ * inside): the volume is the count of grid points inside times step^3; the surface comes from Crofton's
+ * formula on the lattice (the boundary crossings along the 13 neighbour directions, weighted by the share
+ * of the sphere each stands for), which converges to the region's area as the step shrinks, within a few
+ * per cent at any orientation of the boundary. Only the part inside the box is measured.
  */
 #ifndef CDPR_WORKSPACE_H
 #define CDPR_WORKSPACE_H
@@ -123,14 +123,13 @@ typedef struct cdpr_ws_meter cdpr_ws_meter;
 typedef struct cdpr_ws_measure {
     long count;          /**< grid points inside (field > 0) */
     double volume_voxel; /**< m^3, count x step^3 */
-    double volume;       /**< m^3, marching tetrahedra */
-    double surface;      /**< m^2, marching tetrahedra (inside the box only) */
+    double surface;      /**< m^2, Crofton's estimate of the boundary's area inside the box */
     int touches_box;     /**< 1 when a point on the box's boundary is inside (the region is cut by the box) */
 } cdpr_ws_measure;
 
 /** A meter for layers of nx x ny points (index ix + nx iy) spaced step (m). NULL when out of memory. */
 CDPR_API cdpr_ws_meter *cdpr_ws_meter_create(int nx, int ny, int nz, double step);
-/** Adds the next layer (z ascending) of field values (> 0 inside; must be finite). */
+/** Adds the next layer (z ascending) of field values (> 0 inside). */
 CDPR_API void cdpr_ws_meter_add(cdpr_ws_meter *mt, const double *field);
 /** The measures of the layers added so far. */
 CDPR_API cdpr_ws_measure cdpr_ws_meter_result(const cdpr_ws_meter *mt);

@@ -234,6 +234,20 @@ int cda_eigenvalues(int n, double *A, double *wr, double *wi)
             its = 0;
             continue;
         }
+        if (lo == hi - 1) {
+            /* a 2 x 2 block: its two eigenvalues in closed form (a repeated eigenvalue, as the x and y modes of
+             * a symmetric robot have, makes the iteration converge only linearly there) */
+            double complex a = H[lo * n + lo], b = H[lo * n + hi], c = H[hi * n + lo], d = H[hi * n + hi];
+            double complex tr = a + d, det = a * d - b * c, disc = csqrt(tr * tr / 4.0 - det);
+            double complex l1 = tr / 2.0 + disc, l2 = tr / 2.0 - disc;
+            wr[lo] = creal(l1);
+            wi[lo] = cimag(l1);
+            wr[hi] = creal(l2);
+            wi[hi] = cimag(l2);
+            hi -= 2;
+            its = 0;
+            continue;
+        }
         if (++its > lim * 3) return -1;
         double complex mu;
         if (its % lim == 11 || its % lim == 21) /* exceptional shift against cycling */

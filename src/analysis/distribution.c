@@ -498,9 +498,9 @@ typedef struct cm_ctx {
     double worst[6]; /* the facet normal of the smallest margin, oriented outward on its violated side */
 } cm_ctx;
 
-static void cm_facet(cm_ctx *cx)
+static inline __attribute__((always_inline)) void cm_facet_r(cm_ctx *cx, const int r)
 {
-    int r = cx->r, m = cx->m;
+    const int m = r - 1;
     unsigned full = (1u << r) - 1u;
     double c[6], cn = 0.0;
     for (int j = 0; j < r; ++j) {
@@ -550,6 +550,19 @@ static void cm_facet(cm_ctx *cx)
     if (v < cx->margin) {
         cx->margin = v;
         for (int j = 0; j < r; ++j) cx->worst[j] = sgn * c[j] / cn;
+    }
+}
+
+/* the facet for the rank at hand, with the rank a constant so that the small loops unroll */
+static void cm_facet(cm_ctx *cx)
+{
+    switch (cx->r) {
+    case 6: cm_facet_r(cx, 6); break;
+    case 5: cm_facet_r(cx, 5); break;
+    case 4: cm_facet_r(cx, 4); break;
+    case 3: cm_facet_r(cx, 3); break;
+    case 2: cm_facet_r(cx, 2); break;
+    default: cm_facet_r(cx, 1); break;
     }
 }
 

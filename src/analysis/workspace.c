@@ -14,6 +14,7 @@
 #include "cdpr/plant.h"
 #include "cdpr/sensors.h"
 #include "cdpr/statics.h"
+#include "core/linalg.h"
 
 #define MAX_THREADS 256
 
@@ -317,14 +318,60 @@ int cdpr_workspace_eval(cdpr_workspace *ws, const cdpr_pose *targets, long n, cd
     return rc;
 }
 
-/* ---- volume and surface by marching tetrahedra ---- */
+/* ---- volume and surface ----
+ *
+ * Volume: the grid points inside times step^3. Surface: Crofton's formula on the lattice. For lines along a
+ * direction d, the boundary crossings per unit of perpendicular area measure the projection
+ * P_d = integral |n . d| dS, and averaged over all directions |n . d| is 1/2, so S = 2 <P_d>. On the grid,
+ * the 13 neighbour directions v (and their opposites) stand for the sphere with the weights of their
+ * Voronoi cells, and P_v = (pairs of neighbours along v on either side of the boundary) step^2 / |v|. For a
+ * plane of any orientation the weighted average of |n . v| is within about 1 % of 1/2 (weights below). */
 
 struct cdpr_ws_meter {
     int nx, ny, nz, layers;
     double h;
     double *base, *prev, *cur; /* base: the allocation; prev and cur swap between its halves */
+    long cross[13];            /* crossings along each direction */
+    double weight[13];         /* the weight of each direction (crofton_weights) */
     cdpr_ws_measure res;
 };
+
+/* the 13 directions: four within a layer, nine to the next layer */
+static const int dirs[13][3] = {{1, 0, 0},  {0, 1, 0},  {1, 1, 0},  {1, -1, 0}, {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
+                                {-1, 0, 1}, {0, 0, 1},  {1, 0, 1},  {-1, 1, 1}, {0, 1, 1},   {1, 1, 1}};
+
+/* The weights of the three kinds of direction (axes, face diagonals, body diagonals): the least-squares fit
+ * of 2 sum_v w_v |n . v^| = 1 over all orientations n of the surface (uniform on the sphere, a midpoint
+ * rule in latitude and longitude). The estimate is then right on average over orientations (a sphere) and
+ * within a few per cent for any one orientation (plane faces along the lattice's diagonals are the worst:
+ * docs/analyses.md gives the figures). */
+static void crofton_weights(double w[13])
+{
+    double u[13][3];
+    int kind[13];
+    for (int d = 0; d < 13; ++d) {
+        double n = sqrt((double)(dirs[d][0] * dirs[d][0] + dirs[d][1] * dirs[d][1] + dirs[d][2] * dirs[d][2]));
+        for (int q = 0; q < 3; ++q) u[d][q] = dirs[d][q] / n;
+        kind[d] = (dirs[d][0] != 0) + (dirs[d][1] != 0) + (dirs[d][2] != 0) - 1;
+    }
+    const int nt = 180, np = 360;
+    const double pi = 3.14159265358979323846;
+    double A[9] = {0}, r[3] = {0};
+    for (int i = 0; i < nt; ++i) {
+        double th = (i + 0.5) * pi / nt, st = sin(th), ct = cos(th);
+        for (int j = 0; j < np; ++j) {
+            double ph = (j + 0.5) * 2.0 * pi / np, n[3] = {st * cos(ph), st * sin(ph), ct};
+            double g[3] = {0, 0, 0}; /* 2 sum over each kind of |n . v^| */
+            for (int d = 0; d < 13; ++d) g[kind[d]] += 2.0 * fabs(n[0] * u[d][0] + n[1] * u[d][1] + n[2] * u[d][2]);
+            for (int a2 = 0; a2 < 3; ++a2) {
+                r[a2] += st * g[a2];
+                for (int b2 = 0; b2 < 3; ++b2) A[3 * a2 + b2] += st * g[a2] * g[b2];
+            }
+        }
+    }
+    cdpr_dense_solve(3, A, r);
+    for (int d = 0; d < 13; ++d) w[d] = r[kind[d]];
+}
 
 cdpr_ws_meter *cdpr_ws_meter_create(int nx, int ny, int nz, double step)
 {
@@ -341,6 +388,7 @@ cdpr_ws_meter *cdpr_ws_meter_create(int nx, int ny, int nz, double step)
     mt->ny = ny;
     mt->nz = nz;
     mt->h = step;
+    crofton_weights(mt->weight);
     return mt;
 }
 
@@ -351,104 +399,40 @@ void cdpr_ws_meter_destroy(cdpr_ws_meter *mt)
     free(mt);
 }
 
-static cdpr_vec3 lerp(cdpr_vec3 a, cdpr_vec3 b, double fa, double fb)
-{
-    double t = fa / (fa - fb);
-    return cdpr_v3_axpy(a, t, cdpr_v3_sub(b, a));
-}
-
-static double tet_volume(cdpr_vec3 a, cdpr_vec3 b, cdpr_vec3 c, cdpr_vec3 d)
-{
-    return fabs(cdpr_v3_dot(cdpr_v3_sub(b, a), cdpr_v3_cross(cdpr_v3_sub(c, a), cdpr_v3_sub(d, a)))) / 6.0;
-}
-
-static double tri_area(cdpr_vec3 a, cdpr_vec3 b, cdpr_vec3 c)
-{
-    return 0.5 * cdpr_v3_norm(cdpr_v3_cross(cdpr_v3_sub(b, a), cdpr_v3_sub(c, a)));
-}
-
-/* the volume of {f >= 0} in a tetrahedron with linear f, and the area of {f = 0} there */
-static void tet_measure(const cdpr_vec3 *p, const double *f, double *vol, double *area)
-{
-    int pos[4], neg[4], np = 0, nn = 0;
-    for (int k = 0; k < 4; ++k) {
-        if (f[k] > 0.0) pos[np++] = k;
-        else neg[nn++] = k;
-    }
-    double V = tet_volume(p[0], p[1], p[2], p[3]);
-    if (np == 0) { *vol = 0.0; *area = 0.0; return; }
-    if (np == 4) { *vol = V; *area = 0.0; return; }
-    if (np == 1 || np == 3) {
-        int apex = np == 1 ? pos[0] : neg[0];
-        const int *others = np == 1 ? neg : pos;
-        cdpr_vec3 e[3];
-        for (int k = 0; k < 3; ++k) e[k] = lerp(p[apex], p[others[k]], f[apex], f[others[k]]);
-        double small = tet_volume(p[apex], e[0], e[1], e[2]);
-        *vol = np == 1 ? small : V - small;
-        *area = tri_area(e[0], e[1], e[2]);
-        return;
-    }
-    /* two and two: a prism with end triangles (p1, a, b) and (p2, c, d) */
-    cdpr_vec3 P1 = p[pos[0]], P2 = p[pos[1]];
-    cdpr_vec3 a = lerp(P1, p[neg[0]], f[pos[0]], f[neg[0]]), b = lerp(P1, p[neg[1]], f[pos[0]], f[neg[1]]);
-    cdpr_vec3 c = lerp(P2, p[neg[0]], f[pos[1]], f[neg[0]]), d = lerp(P2, p[neg[1]], f[pos[1]], f[neg[1]]);
-    *vol = tet_volume(P1, a, b, P2) + tet_volume(a, b, P2, c) + tet_volume(b, P2, c, d);
-    *area = tri_area(a, b, d) + tri_area(a, d, c);
-}
-
 void cdpr_ws_meter_add(cdpr_ws_meter *mt, const double *field)
 {
-    int nx = mt->nx, ny = mt->ny;
+    int nx = mt->nx, ny = mt->ny, z = mt->layers;
     size_t nl = (size_t)nx * (size_t)ny;
     memcpy(mt->cur, field, sizeof(double) * nl);
-    int z = mt->layers;
+    const double *c = mt->cur, *p = mt->prev;
     for (int iy = 0; iy < ny; ++iy)
         for (int ix = 0; ix < nx; ++ix) {
-            if (field[ix + (size_t)nx * iy] > 0.0) {
+            int in = c[ix + (size_t)nx * iy] > 0.0;
+            if (in) {
                 mt->res.count++;
                 if (ix == 0 || iy == 0 || ix == nx - 1 || iy == ny - 1 || z == 0 || z == mt->nz - 1) mt->res.touches_box = 1;
             }
-        }
-    if (z > 0) {
-        /* the cells between the previous and this layer, six tetrahedra each along the diagonal 0-7 */
-        static const int tets[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
-        double h = mt->h;
-        for (int iy = 0; iy + 1 < ny; ++iy)
-            for (int ix = 0; ix + 1 < nx; ++ix) {
-                double fv[8];
-                cdpr_vec3 pv[8];
-                int any_pos = 0, any_neg = 0;
-                for (int c = 0; c < 8; ++c) {
-                    int dx = c & 1, dy = (c >> 1) & 1, dz = (c >> 2) & 1;
-                    const double *L = dz ? mt->cur : mt->prev;
-                    fv[c] = L[(ix + dx) + (size_t)nx * (iy + dy)];
-                    pv[c] = cdpr_v3((ix + dx) * h, (iy + dy) * h, (z - 1 + dz) * h);
-                    if (fv[c] > 0.0) any_pos = 1;
-                    else any_neg = 1;
-                }
-                if (!any_pos) continue;
-                if (!any_neg) {
-                    mt->res.volume += h * h * h;
-                    continue;
-                }
-                for (int t = 0; t < 6; ++t) {
-                    cdpr_vec3 p[4];
-                    double f[4], v, a;
-                    for (int k = 0; k < 4; ++k) {
-                        p[k] = pv[tets[t][k]];
-                        f[k] = fv[tets[t][k]];
-                    }
-                    tet_measure(p, f, &v, &a);
-                    mt->res.volume += v;
-                    mt->res.surface += a;
-                }
+            for (int k = 0; k < 13; ++k) {
+                if (dirs[k][2] == 1 && z == 0) continue;
+                /* the neighbour behind this point along direction k */
+                int jx = ix - dirs[k][0], jy = iy - dirs[k][1];
+                if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
+                const double *L = dirs[k][2] ? p : c;
+                int other = L[jx + (size_t)nx * jy] > 0.0;
+                if (other != in) mt->cross[k]++;
             }
-    }
+        }
     double *t = mt->prev;
     mt->prev = mt->cur;
     mt->cur = t;
     mt->layers++;
-    mt->res.volume_voxel = (double)mt->res.count * mt->h * mt->h * mt->h;
+    double h = mt->h, S = 0.0;
+    for (int k = 0; k < 13; ++k) {
+        double len = sqrt((double)(dirs[k][0] * dirs[k][0] + dirs[k][1] * dirs[k][1] + dirs[k][2] * dirs[k][2]));
+        S += 2.0 * mt->weight[k] * (double)mt->cross[k] * h * h / len;
+    }
+    mt->res.surface = S;
+    mt->res.volume_voxel = (double)mt->res.count * h * h * h;
 }
 
 cdpr_ws_measure cdpr_ws_meter_result(const cdpr_ws_meter *mt) { return mt->res; }

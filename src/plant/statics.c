@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cdpr/distribution.h"
 #include "core/linalg.h"
 
 int cdpr_static_residual(const cdpr_model *m, cdpr_plant_work *w, const double *rest_length, cdpr_vec3 ext_force,
@@ -189,7 +190,10 @@ double cdpr_condensed_yaw_stiffness(const double K[36])
     return k;
 }
 
-int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+/* The cables beyond what the distribution module handles (CDPR_TD_MAX_CABLES): the closest tensions to
+ * T_ref by an active-set pass on the floors (a cable that would fall below its floor is fixed there and
+ * the others solved again). */
+static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;
     double *W = malloc(sizeof(double) * 8 * (size_t)n);
@@ -251,6 +255,32 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
     free(W);
     free(is_free);
     return rc;
+}
+
+int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+{
+    int n = m->n_cables;
+    if (n > CDPR_TD_MAX_CABLES) return tension_distribution_many(m, pose, T_ref, T);
+    /* the QP closest to T_ref with the floors max(f_min, 1 N) and the ceilings f_max (cdpr/distribution.h):
+     * exact, also where J^T is singular or nearly so */
+    double lo[CDPR_TD_MAX_CABLES], hi[CDPR_TD_MAX_CABLES], w[6];
+    for (int i = 0; i < n; ++i) {
+        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
+        hi[i] = m->cables[i].def.f_max > 0.0 ? m->cables[i].def.f_max : (double)INFINITY;
+    }
+    cdpr_distribution_def dd = cdpr_default_distribution_def();
+    dd.method = CDPR_TD_CLOSEST;
+    dd.f_min = lo;
+    dd.f_max = hi;
+    dd.reference = T_ref;
+    cdpr_distribution *d = NULL;
+    char err[160];
+    if (cdpr_distribution_create(m, &dd, &d, err, sizeof err) != CDPR_OK) return -1;
+    cdpr_gravity_wrench(m, pose, w);
+    cdpr_td_result res;
+    cdpr_distribution_solve(d, pose, w, 0, T, &res);
+    cdpr_distribution_destroy(d);
+    return res.status == CDPR_TD_OK ? 0 : -2;
 }
 
 void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const double *T, double *l0)
