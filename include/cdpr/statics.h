@@ -39,7 +39,8 @@ CDPR_API double cdpr_condensed_yaw_stiffness(const double K[36]);
 /** Tension distribution at pose for rigid towers: the tensions closest to T_ref (least squares) within
  *  [max(f_min, 1 N), f_max] whose wrench holds the platform's weight (the CLOSEST method of
  *  cdpr/distribution.h); T has n_cables entries. Returns 0, -2 when no such tensions exist (the cables
- *  cannot hold the platform there; T then holds the closest attempt), -1 when out of memory. */
+ *  cannot hold the platform there; T then shows why: the closest tensions without the ceilings, with a
+ *  cable above its f_max, or failing that with cables held at their floors), -1 when out of memory. */
 CDPR_API int cdpr_tension_distribution(const cdpr_model *model, cdpr_pose pose, const double *T_ref, double *T);
 
 /** Rest lengths at which the cables carry tensions T at pose when the towers are rigid (eq. 3-4 inverted). */

@@ -760,6 +760,19 @@ void cdpr_distribution_solve_matrix(cdpr_distribution *d, const double *W, const
     for (int k = 0; k < 6; ++k) b[k] = -w[k];
     memset(res, 0, sizeof *res);
     res->capacity_margin = (double)NAN;
+    res->limiting_cable = -1;
+    /* a wrench or a geometry that is not finite cannot be held: say so rather than iterate on NaN */
+    int finite = 1;
+    for (int k = 0; k < 6; ++k) finite &= isfinite(w[k]);
+    for (int i = 0; i < 6 * n; ++i) finite &= isfinite(W[i]);
+    if (!finite) {
+        for (int i = 0; i < n; ++i) f[i] = d->mid[i];
+        res->status = CDPR_TD_INFEASIBLE;
+        res->residual = res->min_margin = (double)INFINITY;
+        res->min_margin = -(double)INFINITY;
+        if (want_margin) res->capacity_margin = -(double)INFINITY;
+        return;
+    }
     double H[36];
     gram(n, W, NULL, H);
     res->rank = d->frank = cda_psd_factor(6, H, d->fL, d->fperm, GRAM_RTOL);

@@ -190,9 +190,9 @@ double cdpr_condensed_yaw_stiffness(const double K[36])
     return k;
 }
 
-/* The cables beyond what the distribution module handles (CDPR_TD_MAX_CABLES): the closest tensions to
- * T_ref by an active-set pass on the floors (a cable that would fall below its floor is fixed there and
- * the others solved again). */
+/* The closest tensions to T_ref by an active-set pass on the floors (a cable that would fall below its floor is
+ * fixed there and the others solved again; no ceilings): for more cables than the distribution module handles
+ * (CDPR_TD_MAX_CABLES), and to show why no distribution exists. */
 static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;
@@ -257,17 +257,12 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
     return rc;
 }
 
-int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+/* The closest tensions to T_ref within [lo, hi] (the CLOSEST method of cdpr/distribution.h); 0, -2 when
+ * none exist, -1 when out of memory. */
+static int closest_within(const cdpr_model *m, cdpr_pose pose, const double *T_ref, const double *lo, const double *hi,
+                          double *T)
 {
-    int n = m->n_cables;
-    if (n > CDPR_TD_MAX_CABLES) return tension_distribution_many(m, pose, T_ref, T);
-    /* the QP closest to T_ref with the floors max(f_min, 1 N) and the ceilings f_max (cdpr/distribution.h):
-     * exact, also where J^T is singular or nearly so */
-    double lo[CDPR_TD_MAX_CABLES], hi[CDPR_TD_MAX_CABLES], w[6];
-    for (int i = 0; i < n; ++i) {
-        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
-        hi[i] = m->cables[i].def.f_max > 0.0 ? m->cables[i].def.f_max : (double)INFINITY;
-    }
+    double w[6];
     cdpr_distribution_def dd = cdpr_default_distribution_def();
     dd.method = CDPR_TD_CLOSEST;
     dd.f_min = lo;
@@ -281,6 +276,27 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
     cdpr_distribution_solve(d, pose, w, 0, T, &res);
     cdpr_distribution_destroy(d);
     return res.status == CDPR_TD_OK ? 0 : -2;
+}
+
+int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+{
+    int n = m->n_cables;
+    if (n > CDPR_TD_MAX_CABLES) return tension_distribution_many(m, pose, T_ref, T);
+    /* the exact QP closest to T_ref with the floors max(f_min, 1 N) and the ceilings f_max, also where J^T is
+     * singular or nearly so */
+    double lo[CDPR_TD_MAX_CABLES], hi[CDPR_TD_MAX_CABLES], inf[CDPR_TD_MAX_CABLES];
+    for (int i = 0; i < n; ++i) {
+        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
+        hi[i] = m->cables[i].def.f_max > 0.0 ? m->cables[i].def.f_max : (double)INFINITY;
+        inf[i] = (double)INFINITY;
+    }
+    int rc = closest_within(m, pose, T_ref, lo, hi, T);
+    if (rc != -2) return rc;
+    /* none: leave in T the attempt that shows why (callers name the cable): without the ceilings, a cable
+     * above its f_max; failing that, the active-set pass on the floors, with a cable held at its floor */
+    if (closest_within(m, pose, T_ref, lo, inf, T) == 0) return -2;
+    tension_distribution_many(m, pose, T_ref, T);
+    return -2;
 }
 
 void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const double *T, double *l0)
