@@ -5,6 +5,7 @@
 
 #include "cdpr/fk.h"
 #include "cdpr/random.h"
+#include "cdpr/scenario.h"
 #include "cdpr/statics.h"
 #include "test_analysis_robots.h"
 
@@ -86,13 +87,29 @@ static void round_trips(cdpr_model *m, double half_x, double z0, double z1, doub
     assert_true(worst_r <= 1e-9);
 }
 
+static void diag(void *u, const char *file, int line, int col, const char *path, const char *msg)
+{
+    (void)u;
+    print_error("%s:%d:%d: %s: %s\n", file, line, col, path, msg);
+}
+
+/* the paper robot itself (examples/paper.yaml, embedded) and the square test robot */
 static void test_round_trip_paper(void **state)
 {
     (void)state;
+    cdpr_scenario sc;
+    const char *yaml = cdpr_paper_scenario_yaml();
+    assert_int_equal(cdpr_scenario_load_string("paper", yaml, strlen(yaml), NULL, 0, &sc, diag, NULL), CDPR_OK);
+    cdpr_model *m = NULL;
+    char err[256];
+    assert_int_equal(cdpr_model_create(&sc.robot, &m, err, sizeof err), CDPR_OK);
+    round_trips(m, 7.0, 1.0, 12.0, 0.1, 150, 1);
+    cdpr_model_destroy(m);
+    cdpr_scenario_free(&sc);
     test_robot r;
     test_square_robot(&r, 0);
-    cdpr_model *m = test_build(&r);
-    round_trips(m, 7.0, 1.0, 12.0, 0.1, 150, 1);
+    m = test_build(&r);
+    round_trips(m, 7.0, 1.0, 12.0, 0.1, 150, 4);
     cdpr_model_destroy(m);
 }
 
@@ -116,11 +133,12 @@ static void test_round_trip_octagon(void **state)
     cdpr_model_destroy(m);
 }
 
-/* At zero rotation the paper layout's cable planes all contain one vertical line through
- * p 10 / (10 - c) (c = 0.2828 m, the distal offset): no cable has a moment about it, so J^T has rank 5 and
+/* At zero rotation the paper's layout (here the square test robot's) has cable planes that all contain one
+ * vertical line, through p 10 / (10 - c) (c = 0.2828 m, the distal offset): no cable has a moment about it,
+ * so J^T has rank 5 and
  * the lengths fix the rotation about that line only to second order. FK must say so, not claim
  * uniqueness; the lengths still fit to rounding. */
-static void test_paper_singular_at_zero_rotation(void **state)
+static void test_radial_layout_singular_at_zero_rotation(void **state)
 {
     (void)state;
     test_robot r;
@@ -241,7 +259,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_paper),
         cmocka_unit_test(test_round_trip_hexagon),
         cmocka_unit_test(test_round_trip_octagon),
-        cmocka_unit_test(test_paper_singular_at_zero_rotation),
+        cmocka_unit_test(test_radial_layout_singular_at_zero_rotation),
         cmocka_unit_test(test_inconsistent_lengths),
         cmocka_unit_test(test_elastic_pendulum),
         cmocka_unit_test(test_elastic_equilibrium),

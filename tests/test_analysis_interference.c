@@ -30,7 +30,7 @@ static void test_segment_distance(void **state)
     assert_near(s, 1.0, 1e-15);
 }
 
-/* The test paper robot (lower cables at 3.75 m to the bottom rim, upper cables to the top rim): at the
+/* The square test robot (lower cables at 3.75 m to the bottom rim, upper cables to the top rim): at the
  * centre each tower's two cables lie in one vertical plane, the upper one 0.5 m above the lower one at
  * the platform and rising away: their distance is 0.5 m, the smallest of all pairs. With the rims crossed
  * as in examples/paper.yaml (upper cables to the bottom rim, lower cables at 4.25 m to the top rim) the
@@ -40,7 +40,7 @@ static void test_paper_cable_pairs(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_interference *itf = NULL;
     char err[200];
@@ -137,7 +137,7 @@ static void test_track_along_trajectory(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     cdpr_model *m = test_build(&r);
     cdpr_interference *itf = NULL;
     char err[200];

@@ -86,7 +86,7 @@ static cdpr_vec3 rotation_between(cdpr_pose a, cdpr_pose b)
 static void stiffness_by_equilibria(cdpr_pose target)
 {
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     cdpr_model *m = test_build(&r);
     cdpr_plant_work *w = cdpr_plant_work_create(m);
     double ref[8], T[8], l0[8];
@@ -293,7 +293,7 @@ static void test_damper_degree_of_freedom(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 1);
+    test_square_robot(&r, 1);
     r.def.damper = cdpr_default_damper_def();
     r.def.damper.enabled = 1;
     r.def.damper.stiffness = 400.0;

@@ -4,7 +4,7 @@
  *    [1, 1e6] N: it can be held (at zero wrench) exactly inside the tetrahedron, volume (8/3) s^3 and
  *    surface 8 sqrt(3) s^2 for the corners (+-s, +-s, +-s) with an even number of minus signs;
  *  - the same results on one thread and on several, and the capacity margin's sign agreeing with the
- *    wrench-feasible class on the paper robot. */
+ *    wrench-feasible class on the square test robot. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -116,7 +116,7 @@ static void test_threads_same_bytes(void **state)
 {
     (void)state;
     test_robot r;
-    test_paper_robot(&r, 0);
+    test_square_robot(&r, 0);
     for (int i = 0; i < 8; ++i) r.cables[i].f_max = 20000.0;
     cdpr_model *m = test_build(&r);
     long n = 600;
