@@ -454,7 +454,7 @@ double plot_split_transient(plot_figure *fig)
         wide->x_lo = T0 + ts;
         wide->ylabel[0] = 0;
         char t[sizeof wide->title];
-        snprintf(t, sizeof t, "%s%sfrom t = %g s", wide->title, wide->title[0] ? ", " : "", T0 + ts);
+        snprintf(t, sizeof t, "%.120s%sfrom t = %g s", wide->title, wide->title[0] ? ", " : "", T0 + ts);
         snprintf(wide->title, sizeof wide->title, "%s", t);
     }
     return ts;
