@@ -14,26 +14,30 @@ trap 'rm -rf "$T"' EXIT
 cd "$T" || exit 1
 cp "$SRC/examples/paper.yaml" paper.yaml
 
-now_ms() { echo $(($(date +%s%N) / 1000000)); }
+# A sanitizer build runs several times slower: its limits are five times longer.
+SLOW=1
+grep -q __asan_init "$CDPR" && SLOW=5
 
-# expect RC LIMIT_S NAME REGEX CMD...: exit status RC within LIMIT_S seconds, a line of stderr (or of stdout for
-# RC 0) matching REGEX, and no "nan"/"inf" word anywhere in the output.
+# expect RC LIMIT_S NAME REGEX CMD...: exit status RC within LIMIT_S seconds of processor time (not wall time:
+# the machine may be shared; a command still running after 60 s of wall time is stopped), a line of stderr (or
+# of stdout for RC 0) matching REGEX, and no "nan"/"inf" word anywhere in the output.
 expect() {
-    local want=$1 limit=$2 name=$3 re=$4
+    local want=$1 limit=$(($2 * SLOW)) name=$3 re=$4
     shift 4
     checks=$((checks + 1))
-    local t0 rc ms
-    t0=$(now_ms)
-    timeout $((limit + 20)) "$@" >"$T/out" 2>"$T/err"
+    local rc ms cpu
+    TIMEFORMAT='%U %S'
+    { time timeout $((60 * SLOW)) "$@" >"$T/out" 2>"$T/err"; } 2>"$T/time"
     rc=$?
-    ms=$(($(now_ms) - t0))
+    cpu=$(tail -1 "$T/time")
+    ms=$(awk -v u="${cpu% *}" -v s="${cpu#* }" 'BEGIN { printf "%d", 1000 * (u + s) }')
     [ $rc -eq "$want" ] || { fail "$name: exit status $rc, expected $want"; head -3 "$T/err" | cut -c1-300 | sed 's/^/    /'; }
     if ! grep -qE -- "$re" "$T/out" "$T/err"; then
         fail "$name: no line matching: $re"
         head -3 "$T/err" "$T/out" | cut -c1-300 | sed 's/^/    /'
     fi
     grep -qiwE -- "-?nan|inf|infinity" "$T/out" "$T/err" && fail "$name: a NaN or infinity in: $(grep -iwE -- '-?nan|inf|infinity' "$T/out" "$T/err" | head -1)"
-    [ $ms -le $((limit * 1000)) ] || fail "$name: took $ms ms (limit $limit s)"
+    [ $ms -le $((limit * 1000)) ] || fail "$name: took $ms ms of processor time (limit $limit s)"
 }
 
 # ---- the trajectory ----
