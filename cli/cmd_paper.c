@@ -573,7 +573,7 @@ static int write_robot_script(FILE *f, const void *vctx)
     splot_clause(f, &first, dat, b->upper, SEGMENTS " lw 1.5 lc rgb '#0072B2'", "upper cables");
     splot_clause(f, &first, dat, b->lower, SEGMENTS " lw 1.5 lc rgb '#D55E00'", "lower cables");
     splot_clause(f, &first, dat, b->other, SEGMENTS " lw 1.5 lc rgb '#009E73'", "other cables");
-    splot_clause(f, &first, dat, b->platform, SEGMENTS " lw 3 lc rgb '#000000'", "platform (enlarged below)");
+    splot_clause(f, &first, dat, b->platform, SEGMENTS " lw 3 lc rgb '#000000'", "platform (enlarged at right)");
     splot_clause(f, &first, dat, b->path, "using 1:2:3 with lines lw 2 lc rgb '#CC79A7'", "trajectory");
     fputc('\n', f);
     for (int j = 0; labels && j < m->n_towers; ++j) fprintf(f, "  unset label %d\n", j + 1);
@@ -1012,7 +1012,7 @@ static const char *build_series_figure(const paper_ctx *ctx, const paper_fig_def
                                                single ? "cable tensions (colour: tower; upper cables solid, lower dashed)"
                                                       : "cable tensions: the range of each role and its two extreme cables",
                                                "tension (N)"),
-                                &r0->csv, d0, &cables);
+                                &r0->csv, d0, &cables, -1);
         plot_cables_free(&cables);
         plot_add_deflection_curves(fig, plot_add_panel(fig, "tower deflections (free end)", "deflection (mm)"), &r0->csv, d0);
         break;

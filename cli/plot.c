@@ -1176,11 +1176,12 @@ void plot_add_error_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv,
 static const char *tower_color(int j) { return j < 0 ? "#666666" : plot_color(j); }
 
 void plot_add_tension_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data,
-                             const plot_cables *rc)
+                             const plot_cables *rc, int only_role)
 {
     if (rc->n <= PLOT_MAX_SINGLE && rc->n_towers <= PLOT_MAX_SINGLE_TOWERS) {
         /* one curve per cable: the colour says the tower, the line style the role */
         for (int i = 0; i < rc->n; ++i) {
+            if (only_role >= 0 && rc->role[i] != only_role) continue;
             char col[48];
             snprintf(col, sizeof col, "cable%d_tension", i + 1);
             int anchored = rc->tower[i] >= 0 && rc->tower[i] < PLOT_MAX_SINGLE_TOWERS;
@@ -1197,6 +1198,7 @@ void plot_add_tension_curves(plot_figure *fig, plot_panel *p, const plot_csv *cs
     int *cols = malloc(sizeof *cols * (size_t)(rc->n + 1));
     const char **names = malloc(sizeof *names * (size_t)(rc->n + 1));
     for (int role = 0; cols && names && role < 3; ++role) {
+        if (only_role >= 0 && role != only_role) continue;
         int n = 0;
         for (int i = 0; i < rc->n; ++i) {
             char col[48];
@@ -1287,20 +1289,35 @@ static const char *build_standard(int k, plot_figure *fig, const plot_csv *csv, 
     int damper = plot_has_damper(csv);
     switch (k) {
     case STD_POSITION:
-        plot_figure_init(fig, "position_errors", "Position errors of the platform (actual − target)");
-        plot_add_error_curves(fig, plot_add_panel(fig, "", "error (mm)"), csv, data, 0, 3);
-        break;
     case STD_ORIENTATION:
-        plot_figure_init(fig, "orientation_errors", "Orientation errors of the platform (Tait–Bryan z-y′-x″ angles)");
-        plot_add_error_curves(fig, plot_add_panel(fig, "roll and pitch", "error (°)"), csv, data, 3, 2);
-        plot_add_error_curves(fig, plot_add_panel(fig, "yaw (about the vertical axis)", "error (°)"), csv, data, 5, 1);
+        /* a panel per component: overplotted, a noisy component hid the others, and their scales
+         * differ tenfold or more (e_z against e_x, e_y; yaw against roll, pitch) */
+        plot_figure_init(fig, k == STD_POSITION ? "position_errors" : "orientation_errors",
+                         k == STD_POSITION ? "Position errors of the platform (actual − target)"
+                                           : "Orientation errors of the platform (Tait–Bryan z-y′-x″ angles)");
+        for (int j = 0; j < 3; ++j) {
+            const plot_component *c = plot_error_component(3 * (k == STD_ORIENTATION) + j);
+            char ylabel[64];
+            snprintf(ylabel, sizeof ylabel, "%s (%s)", c->label, c->unit);
+            plot_panel *p = plot_add_panel(fig, "", ylabel);
+            plot_add_error_curves(fig, p, csv, data, 3 * (k == STD_ORIENTATION) + j, 1);
+            if (p) p->key = 0;
+        }
         break;
     case STD_TENSIONS:
+        /* a panel per role (upper, lower, other), the same colours (towers) in each */
         plot_figure_init(fig, "tensions",
                          rc->n <= PLOT_MAX_SINGLE && rc->n_towers <= PLOT_MAX_SINGLE_TOWERS
-                             ? "Cable tensions (colour: tower; upper cables solid, lower dashed)"
+                             ? "Cable tensions (colour: tower)"
                              : "Cable tensions by role: the range of the cables and the two extreme ones");
-        plot_add_tension_curves(fig, plot_add_panel(fig, "", "tension (N)"), csv, data, rc);
+        for (int role = CDPR_ROLE_UPPER, j = 0; j < 3; ++j, role = (role + 1) % 3) {
+            int any = 0;
+            for (int i = 0; i < rc->n; ++i) any |= rc->role[i] == role;
+            if (!any) continue;
+            char title[48];
+            snprintf(title, sizeof title, "%s cables", role_word(role));
+            plot_add_tension_curves(fig, plot_add_panel(fig, title, "tension (N)"), csv, data, rc, role);
+        }
         break;
     case STD_DEFLECTIONS:
         plot_figure_init(fig, "deflections", "Tower deflections (horizontal, at the free end)");

@@ -206,10 +206,11 @@ void plot_cables_free(plot_cables *c);
 /* Curve sets for panels (columns missing from the CSV are left out). Errors: components first ..
  * first + n - 1 of plot_error_component. Tensions and deflections: one curve per cable or tower,
  * coloured by tower (the same colours in both), dashed by role; a band with its extremes beyond
- * PLOT_MAX_SINGLE cables or PLOT_MAX_SINGLE_TOWERS towers. */
+ * PLOT_MAX_SINGLE cables or PLOT_MAX_SINGLE_TOWERS towers. Tensions: only the cables of role only_role
+ * (a cdpr_cable_role), or every cable when it is -1. */
 void plot_add_error_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data, int first, int n);
 void plot_add_tension_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data,
-                             const plot_cables *cables);
+                             const plot_cables *cables, int only_role);
 void plot_add_deflection_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
 void plot_add_estimate_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);
 void plot_add_yaw_angle_curves(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data);

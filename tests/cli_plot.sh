@@ -42,9 +42,9 @@ done
 
 # the scripts read the CSV by column name and convert to the units on their axes
 grep -q 'column("ez")\*1000)' "$P/position_errors.gp" || fail "position_errors.gp: ez not in mm"
-grep -q "set ylabel 'error (mm)'" "$P/position_errors.gp" || fail "position_errors.gp: no mm label"
+grep -q "set ylabel 'e_z (mm)'" "$P/position_errors.gp" || fail "position_errors.gp: no mm label on e_z"
 grep -q 'column("eroll")\*57.29577951308232' "$P/orientation_errors.gp" || fail "orientation_errors.gp: roll not in degrees"
-grep -q "set ylabel 'error (°)'" "$P/orientation_errors.gp" || fail "orientation_errors.gp: no degree label"
+grep -q "set ylabel 'e_{roll} (°)'" "$P/orientation_errors.gp" || fail "orientation_errors.gp: no degree label on roll"
 grep -q "set ylabel 'tension (N)'" "$P/tensions.gp" || fail "tensions.gp: no N label"
 grep -q "set xlabel 'time t (s)'" "$P/tensions.gp" || fail "tensions.gp: no time label"
 # one curve per cable and per tower, counted from the CSV header independently
