@@ -13,6 +13,7 @@ option(CDPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(CDPR_BUILD_TESTS "Build the test suite" ON)
 option(CDPR_BUILD_BENCH "Build the benchmarks" ON)
 option(CDPR_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+set(CDPR_PYTHON /usr/bin/python3 CACHE FILEPATH "the Python the package is installed and tested for")
 
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
@@ -46,13 +47,14 @@ configure_file(${PROJECT_BINARY_DIR}/generated/embedded_paper.c.tmp
 # ---- the libraries: one folder per concern, one library per dependency ----
 # cdpr-core  model, plant, statics, plans, estimation, control, disturbances, analyses: libm only
 # cdpr-sim   the engine (integrators: SUNDIALS) and the reports
-# cdpr-io    the scenario loader (libyaml) and the embedded paper scenario
+# cdpr-io    the scenario loader (libyaml), the embedded paper scenario, and the interface for foreign-function
+#            callers (src/ffi: the Python package)
 # cdpr       everything (an interface over the three)
 # Each is built once as position-independent objects, then as a static library (what the command,
 # tests and benchmarks link) and a shared library with hidden symbols (what is installed for others).
 set(CDPR_CORE_DIRS core plant plan estimation control disturbance analysis)
 set(CDPR_SIM_DIRS sim report)
-set(CDPR_IO_DIRS io)
+set(CDPR_IO_DIRS io ffi)
 function(cdpr_sources out)
   set(files)
   foreach(d ${ARGN})
@@ -160,6 +162,25 @@ foreach(pc cdpr cdpr-core cdpr-sim cdpr-io)
   install(FILES ${PROJECT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endforeach()
 install(FILES examples/paper.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/cdpr/examples)
+# the shared libraries find each other where they are installed (no ldconfig needed for the Python package)
+set_target_properties(cdpr_sim_shared cdpr_io_shared PROPERTIES INSTALL_RPATH "$ORIGIN")
+
+# ---- the Python package (python/cdpr: cffi in ABI mode over libcdpr-io), for Debian's /usr/bin/python3 ----
+if(NOT DEFINED CDPR_PYTHON_SITE AND EXISTS ${CDPR_PYTHON})
+  # Debian's python3 reads /usr/local/lib/python3.X/dist-packages; other Pythons read .../site-packages
+  execute_process(COMMAND ${CDPR_PYTHON} -c
+    "import sys, sysconfig; v = '%d.%d' % sys.version_info[:2]; d = 'dist-packages' if 'dist-packages' in sysconfig.get_path('purelib') else 'site-packages'; print('lib/python' + v + '/' + d)"
+    OUTPUT_VARIABLE CDPR_PYTHON_REL OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE CDPR_PYTHON_RC)
+  if(CDPR_PYTHON_RC EQUAL 0)
+    set(CDPR_PYTHON_SITE ${CMAKE_INSTALL_PREFIX}/${CDPR_PYTHON_REL} CACHE PATH "where the Python package is installed")
+  endif()
+endif()
+if(CDPR_PYTHON_SITE)
+  install(DIRECTORY python/cdpr DESTINATION ${CDPR_PYTHON_SITE} PATTERN __pycache__ EXCLUDE)
+  # where the installed package finds the library (cdpr/_ffi.py reads it)
+  install(CODE "file(WRITE \"\$ENV{DESTDIR}${CDPR_PYTHON_SITE}/cdpr/_install.py\"
+    \"# written by cmake --install: the library this package opens\\nLIBRARY = '${CMAKE_INSTALL_FULL_LIBDIR}/$<TARGET_FILE_NAME:cdpr_io_shared>'\\n\")")
+endif()
 
 # ---- the replay page of `cdpr view` (viewer/, three.js from Debian's libjs-three), embedded in the command ----
 set(CDPR_THREE_DIR /usr/share/javascript/three CACHE PATH "three.js r111 (Debian's libjs-three)")

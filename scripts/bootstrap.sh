@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libsundials-dev libyaml-dev libcmocka-dev gnuplot-nox fonts-dejavu-core
           python3-numpy # numpy: tests/cli_output.sh loads a timeseries.npy
-          libjs-three chromium-headless-shell) # three.js: cdpr view embeds it; the browser: tests/cli_view_browser.sh
+          libjs-three chromium-headless-shell # three.js: cdpr view embeds it; the browser: tests/cli_view_browser.sh
+          python3-cffi python3-pytest python3-matplotlib) # the Python package (python/, docs/python.md) and its tests
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -26,3 +27,11 @@ werror=OFF
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCDPR_WERROR=$werror ${CDPR_CMAKE_ARGS:-} >/dev/null
 cmake --build "$build" -j"$(nproc)"
 echo "bootstrap: built $build/cdpr" >&2
+# Installs the libraries, headers, the command and the Python package under /usr/local (CMAKE_INSTALL_PREFIX), so
+# that Debian's /usr/bin/python3 imports cdpr from any directory (docs/python.md). CDPR_NO_INSTALL=1 skips it.
+if [ "${CDPR_NO_INSTALL:-0}" != 1 ]; then
+  if [ "$(id -u)" -ne 0 ]; then sudo=sudo; else sudo=; fi
+  $sudo cmake --install "$build" >/dev/null
+  $sudo ldconfig
+  echo "bootstrap: installed under $(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")" >&2
+fi

@@ -22,3 +22,10 @@ endforeach()
 add_test(NAME embed_custom_controller COMMAND custom_controller 60)
 add_test(NAME embed_estimator_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embed_estimator_only.sh
   $<TARGET_FILE:cdpr_cli> $<TARGET_FILE:estimator_only>)
+# The Python package's tests (python/tests, pytest) against this build's library and command; not under the
+# sanitizers (an instrumented library cannot be loaded into an uninstrumented python3).
+if(NOT CDPR_SANITIZE)
+  add_test(NAME python COMMAND ${CDPR_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "CDPR_LIBRARY=$<TARGET_FILE:cdpr_io_shared>;CDPR_CLI=$<TARGET_FILE:cdpr_cli>;CDPR_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endif()

@@ -124,6 +124,12 @@ typedef struct cdpr_scenario_world {
  *  them and not only the first. Returns CDPR_OK, or CDPR_ERR_INPUT (or CDPR_ERR_NOMEM) with *out empty. */
 CDPR_API cdpr_status cdpr_scenario_setup(const cdpr_scenario *sc, int with_sim, cdpr_scenario_world *out,
                                          cdpr_diag_fn diag, void *user);
+/** Same as cdpr_scenario_setup, with the caller's own blocks (cdpr/block.h) added to the simulation after the
+ *  built-in ones (as cdpr_sim_modules.blocks). From this call on the simulation owns the blocks' instances,
+ *  also when it fails or is not built: they are destroyed then. */
+CDPR_API cdpr_status cdpr_scenario_setup_with(const cdpr_scenario *sc, int with_sim, int n_blocks,
+                                              const cdpr_block *blocks, cdpr_scenario_world *out, cdpr_diag_fn diag,
+                                              void *user);
 /** Frees what cdpr_scenario_setup built and zeroes w (an empty world is fine). */
 CDPR_API void cdpr_scenario_world_free(cdpr_scenario_world *w);
 

@@ -445,8 +445,33 @@ static void check_closed_loop(setup *s, const cdpr_model *m)
 
 /* ---- the whole set-up ---- */
 
+static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_blocks, const cdpr_block *blocks,
+                                  int *blocks_taken, cdpr_scenario_world *out, cdpr_diag_fn diag, void *user);
+
 cdpr_status cdpr_scenario_setup(const cdpr_scenario *sc, int with_sim, cdpr_scenario_world *out, cdpr_diag_fn diag,
                                 void *user)
+{
+    return cdpr_scenario_setup_with(sc, with_sim, 0, NULL, out, diag, user);
+}
+
+/* The caller's blocks when no simulation took them. */
+static void destroy_blocks(int n, const cdpr_block *blocks)
+{
+    for (int k = 0; k < n; ++k)
+        if (blocks[k].ops && blocks[k].ops->destroy && blocks[k].self) blocks[k].ops->destroy(blocks[k].self);
+}
+
+cdpr_status cdpr_scenario_setup_with(const cdpr_scenario *sc, int with_sim, int n_blocks, const cdpr_block *blocks,
+                                     cdpr_scenario_world *out, cdpr_diag_fn diag, void *user)
+{
+    int blocks_taken = 0;
+    cdpr_status st = scenario_setup(sc, with_sim, n_blocks, blocks, &blocks_taken, out, diag, user);
+    if (!blocks_taken) destroy_blocks(n_blocks, blocks);
+    return st;
+}
+
+static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_blocks, const cdpr_block *blocks,
+                                  int *blocks_taken, cdpr_scenario_world *out, cdpr_diag_fn diag, void *user)
 {
     memset(out, 0, sizeof *out);
     setup s = {sc, diag, user, 0, NULL, 0, 0};
@@ -492,6 +517,9 @@ cdpr_status cdpr_scenario_setup(const cdpr_scenario *sc, int with_sim, cdpr_scen
         if (!degenerate && !too_long) {
             cdpr_sim_modules mods = cdpr_scenario_modules(sc);
             if (no_loop) mods.control_enabled = 0, mods.no_observer = 1; /* the rest is checked in open loop */
+            mods.n_blocks = n_blocks;
+            mods.blocks = blocks;
+            *blocks_taken = 1;
             int before = s.count;
             st = cdpr_sim_create_with(m, out->traj, &sc->simulation, &sc->output, &mods, &out->sim, on_issue, &s);
             if (st != CDPR_OK && s.count == before && before == 0)
