@@ -7,7 +7,7 @@
  *                           sensors, estimator, control, filter, wind, damper, fk, distribution,
  *                           workspace, modes, interference, version
  *   cdpr-sim  (SUNDIALS)    sim, block, report
- *   cdpr-io   (libyaml)     scenario
+ *   cdpr-io   (libyaml)     scenario, ffi (the interface for foreign-function callers: the Python package)
  * A robot controller that embeds the estimator and the controllers needs only cdpr-core's headers.
  */
 #ifndef CDPR_CDPR_H
@@ -44,5 +44,6 @@
 #include "cdpr/report.h"
 
 #include "cdpr/scenario.h"
+#include "cdpr/ffi.h"
 
 #endif
