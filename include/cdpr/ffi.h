@@ -139,8 +139,7 @@ CDPR_API double *cdpr_ffi_block_values(cdpr_ffi_sim *s, int k);
 
 /** sizeof of a type this interface's callers declare themselves ("cdpr_pose", "cdpr_fk_result",
  *  "cdpr_fk_elastic_result", "cdpr_td_result", "cdpr_distribution_def", "cdpr_linearisation",
- *  "cdpr_linearise_def", "cdpr_mode", "cdpr_warning", "cdpr_ws_point", "cdpr_workspace_def",
- *  "cdpr_ws_measure"): a binding checks its layouts against it; 0 for an unknown name. */
+ *  "cdpr_linearise_def", "cdpr_mode", "cdpr_warning", "cdpr_ws_point", "cdpr_workspace_def"): a binding checks its layouts against it; 0 for an unknown name. */
 CDPR_API size_t cdpr_ffi_sizeof(const char *type);
 
 #ifdef __cplusplus

@@ -12,7 +12,6 @@ typedef struct cdpr_sim cdpr_sim;
 typedef struct cdpr_plant_work cdpr_plant_work;
 typedef struct cdpr_distribution cdpr_distribution;
 typedef struct cdpr_workspace cdpr_workspace;
-typedef struct cdpr_ws_meter cdpr_ws_meter;
 typedef struct cdpr_ffi_scenario cdpr_ffi_scenario;
 typedef struct cdpr_ffi_sim cdpr_ffi_sim;
 typedef struct cdpr_sim_def cdpr_sim_def;
@@ -61,9 +60,6 @@ typedef struct cdpr_ws_point {
     double lower_tension; double sensitivity; double estimator_error; unsigned estimator_flags;
     double cable_cable; double cable_platform; int contacts;
 } cdpr_ws_point;
-typedef struct cdpr_ws_measure {
-    long count; double volume_voxel; double volume; double surface; int touches_box;
-} cdpr_ws_measure;
 
 const char *cdpr_version(void);
 const char *cdpr_build_commit(void);
@@ -164,15 +160,11 @@ const char *cdpr_workspace_estimator_note(const cdpr_workspace *ws);
 int cdpr_workspace_threads(const cdpr_workspace *ws);
 int cdpr_workspace_eval(cdpr_workspace *ws, const cdpr_pose *targets, long n, cdpr_ws_point *out);
 void cdpr_workspace_default_box(const cdpr_model *model, cdpr_vec3 *lo, cdpr_vec3 *hi);
-cdpr_ws_meter *cdpr_ws_meter_create(int nx, int ny, int nz, double step);
-void cdpr_ws_meter_add(cdpr_ws_meter *mt, const double *field);
-cdpr_ws_measure cdpr_ws_meter_result(const cdpr_ws_meter *mt);
-void cdpr_ws_meter_destroy(cdpr_ws_meter *mt);
 """
 
 CHECKED_TYPES = ("cdpr_vec3", "cdpr_pose", "cdpr_fk_result", "cdpr_fk_elastic_result", "cdpr_td_result",
                  "cdpr_distribution_def", "cdpr_linearisation", "cdpr_linearise_def", "cdpr_mode", "cdpr_warning",
-                 "cdpr_ws_point", "cdpr_workspace_def", "cdpr_ws_measure")
+                 "cdpr_ws_point", "cdpr_workspace_def")
 
 ffi = FFI()
 ffi.cdef(CDEF)

@@ -114,7 +114,9 @@ def test_modes_equal_the_commands_and_numpys_eigenvalues(paper):
     lam = np.abs(np.linalg.eigvals(A)) / (2 * np.pi)
     for f, over in zip(m["frequency_hz"], m["overdamped"]):
         if not over:
-            assert np.min(np.abs(lam - f)) <= 1e-9 * f
+            # the x and y modes of the square robot are one double eigenvalue, which any eigensolver finds
+            # only to about sqrt(machine epsilon) relative (a simple one to ~1e-13)
+            assert np.min(np.abs(lam - f)) <= 1e-7 * f
     assert [x["frequency_hz"] for x in ref["modes"]] == m["frequency_hz"].tolist()
 
 

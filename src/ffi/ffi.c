@@ -540,7 +540,6 @@ size_t cdpr_ffi_sizeof(const char *type)
         {"cdpr_warning", sizeof(cdpr_warning)},
         {"cdpr_ws_point", sizeof(cdpr_ws_point)},
         {"cdpr_workspace_def", sizeof(cdpr_workspace_def)},
-        {"cdpr_ws_measure", sizeof(cdpr_ws_measure)},
     };
     for (size_t k = 0; k < sizeof types / sizeof types[0]; ++k)
         if (strcmp(type, types[k].name) == 0) return types[k].size;
