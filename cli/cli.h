@@ -43,7 +43,8 @@ int cli_prepare(const char *path, const char *const *sets, int n_sets, int with_
 
 /* Model + trajectory of a scenario, built and checked. */
 typedef struct cli_world {
-    cdpr_model *model;
+    cdpr_model *model;   /* the robot as built (the plant's) */
+    cdpr_model *nominal; /* the robot the blocks believe when the scenario has a model_error, else NULL */
     cdpr_trajectory *traj;
 } cli_world;
 int cli_build_world(const cdpr_scenario *sc, cli_world *w);

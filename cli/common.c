@@ -91,6 +91,7 @@ int cli_build_world(const cdpr_scenario *sc, cli_world *w)
     cdpr_status st = cdpr_scenario_setup(sc, 0, &sw, cli_print_diag, &d);
     if (st != CDPR_OK) return st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED;
     w->model = sw.model;
+    w->nominal = sw.nominal;
     w->traj = sw.traj;
     return CLI_OK;
 }
@@ -299,6 +300,7 @@ void cli_free_world(cli_world *w)
 {
     cdpr_trajectory_destroy(w->traj);
     cdpr_model_destroy(w->model);
+    cdpr_model_destroy(w->nominal);
     memset(w, 0, sizeof *w);
 }
 

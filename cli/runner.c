@@ -68,6 +68,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
         cli_diag d = {0, sc};
         cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+        mods.nominal = w.nominal;
         st = cdpr_sim_create_with(w.model, w.traj, &sc->simulation, &sc->output, &mods, &sim, cli_print_issue, &d);
         if (st != CDPR_OK) {
             if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));

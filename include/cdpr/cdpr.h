@@ -21,6 +21,7 @@
 
 #include "cdpr/cable.h"
 #include "cdpr/model.h"
+#include "cdpr/model_error.h"
 #include "cdpr/kinematics.h"
 #include "cdpr/plant.h"
 #include "cdpr/statics.h"

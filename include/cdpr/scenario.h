@@ -12,6 +12,7 @@
 
 #include "cdpr/export.h"
 #include "cdpr/model.h"
+#include "cdpr/model_error.h"
 #include "cdpr/sim.h"
 #include "cdpr/status.h"
 #include "cdpr/trajectory.h"
@@ -75,6 +76,7 @@ typedef struct cdpr_scenario {
     cdpr_control_section control;     /**< estimator and compensation (III.C-D) */
     cdpr_wind_def wind;               /**< wind pulsations (III.E) */
     cdpr_filter_section filter;       /**< filter blocks (III.E) */
+    cdpr_model_error_def model_error; /**< the robot as built against the robot above (all zero = none) */
     struct cdpr_scenario_marks *marks; /**< private: where each field path stood in the source */
 } cdpr_scenario;
 
@@ -110,7 +112,8 @@ CDPR_API void cdpr_scenario_write_schema(FILE *out);
 
 /** What a run of a scenario needs, built from it (cdpr_scenario_setup); free with cdpr_scenario_world_free. */
 typedef struct cdpr_scenario_world {
-    cdpr_model *model;     /**< the robot */
+    cdpr_model *model;     /**< the robot as built: the plant's (the file's robot changed by model_error) */
+    cdpr_model *nominal;   /**< the robot of the file, which the blocks believe, when model_error is not zero; else NULL */
     cdpr_trajectory *traj; /**< the target motion */
     cdpr_sim *sim;         /**< the simulation (NULL when not asked for); it points into the model, the trajectory
                             *   and the scenario, which must outlive it */

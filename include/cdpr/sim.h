@@ -133,8 +133,9 @@ typedef struct cdpr_sim_modules {
     const cdpr_winch_def *winch;           /**< winch model of each upper cable; NULL = defaults */
     const cdpr_filter_def *filter_vertical; /**< two-channel block on ez before process (a) (III.E); NULL = pass-through */
     const cdpr_filter_def *filter_attitude; /**< two-channel block on each dz_b before process (b); NULL = pass-through */
-    const cdpr_model *nominal;             /**< the model the blocks believe (estimator, controller): the robot as
-                                                designed, while the plant integrates the true one given to create;
+    const cdpr_model *nominal;             /**< the model the blocks (estimator, controller) and the commanded rest
+                                                lengths are computed from: the robot as designed, while the plant
+                                                integrates the true one given to create (cdpr/model_error.h);
                                                 NULL = the same model. Same cables, towers and roles required. */
     int n_blocks;                          /**< the caller's own blocks, after the built-in ones */
     const cdpr_block *blocks;              /**< n_blocks blocks; the simulation destroys them (ops->destroy) */

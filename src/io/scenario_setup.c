@@ -443,6 +443,30 @@ static void check_closed_loop(setup *s, const cdpr_model *m)
     if (cdpr_estimator_init(&est, &ed, err, sizeof err) != CDPR_OK) module_error(s, "control.estimator", err);
 }
 
+/* ---- the robot as built ---- */
+
+/* The plant's model: the file's robot changed by model_error (cdpr_model_error_apply). */
+static cdpr_status true_model(setup *s, cdpr_model **out)
+{
+    const cdpr_robot_def *def = &s->sc->robot;
+    cdpr_tower_def *towers = calloc((size_t)def->n_towers + 1, sizeof *towers);
+    cdpr_cable_def *cables = calloc((size_t)def->n_cables + 1, sizeof *cables);
+    char err[512] = "";
+    cdpr_status st = CDPR_ERR_NOMEM;
+    cdpr_robot_def built;
+    if (towers && cables) {
+        st = cdpr_model_error_apply(def, &s->sc->model_error, &built, towers, cables, err, sizeof err);
+        if (st != CDPR_OK) module_error(s, "model_error", err);
+    }
+    if (st == CDPR_OK) {
+        st = cdpr_model_create(&built, out, err, sizeof err);
+        if (st != CDPR_OK) report(s, "model_error", "the robot as built is not a valid robot: %s", err);
+    }
+    free(towers);
+    free(cables);
+    return st;
+}
+
 /* ---- the whole set-up ---- */
 
 static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_blocks, const cdpr_block *blocks,
@@ -482,6 +506,16 @@ static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_b
         free(s.seen);
         return st;
     }
+    if (!cdpr_model_error_is_zero(&sc->model_error)) { /* the file's robot is the nominal one; the plant's is built */
+        out->nominal = out->model;
+        out->model = NULL;
+        st = true_model(&s, &out->model);
+        if (st != CDPR_OK) {
+            cdpr_scenario_world_free(out);
+            free(s.seen);
+            return st;
+        }
+    }
     st = cdpr_trajectory_create(&sc->trajectory, &out->traj, err, sizeof err);
     if (st != CDPR_OK) {
         module_error(&s, "trajectory", err);
@@ -506,7 +540,7 @@ static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_b
         check_initial_state(&s, m, out->traj, len);
         int too_long = check_run_length(&s, out->traj);
         int before_loop = s.count;
-        check_closed_loop(&s, m);
+        check_closed_loop(&s, out->nominal ? out->nominal : m);
         int no_loop = s.count > before_loop;
         free(len);
         /* The simulation's own set-up (the rest-length table along the trajectory, the wind record, the start)
@@ -516,6 +550,7 @@ static cdpr_status scenario_setup(const cdpr_scenario *sc, int with_sim, int n_b
          * not reported again. */
         if (!degenerate && !too_long) {
             cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+            mods.nominal = out->nominal;
             if (no_loop) mods.control_enabled = 0, mods.no_observer = 1; /* the rest is checked in open loop */
             mods.n_blocks = n_blocks;
             mods.blocks = blocks;
@@ -540,5 +575,6 @@ void cdpr_scenario_world_free(cdpr_scenario_world *w)
     cdpr_sim_destroy(w->sim);
     cdpr_trajectory_destroy(w->traj);
     cdpr_model_destroy(w->model);
+    cdpr_model_destroy(w->nominal);
     memset(w, 0, sizeof *w);
 }

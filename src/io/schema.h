@@ -21,7 +21,7 @@
 #include "io/yaml_tree.h"
 
 /** The sections of a scenario file, in the order they are bound and written. */
-#define CDPR_SCHEMA_SECTIONS(X) X(robot) X(trajectory) X(simulation) X(output) X(damper) X(sensors) X(control) X(wind) X(filter)
+#define CDPR_SCHEMA_SECTIONS(X) X(robot) X(trajectory) X(simulation) X(output) X(damper) X(sensors) X(control) X(wind) X(filter) X(model_error)
 
 /** Field types. */
 typedef enum schema_type {

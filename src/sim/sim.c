@@ -294,7 +294,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_sim_destroy(s);
         return st;
     }
-    st = cdpr_rest_table_build(&s->table, model, traj, def, s->duration, fn, user);
+    st = cdpr_rest_table_build(&s->table, nominal, traj, def, s->duration, fn, user);
     if (st != CDPR_OK || check_footprint(s, &sink)) {
         cdpr_sim_destroy(s);
         return st == CDPR_ERR_NOMEM ? st : CDPR_ERR_INPUT;
