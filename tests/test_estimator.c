@@ -460,6 +460,90 @@ static void test_anchor_shift_prediction(void **state)
     cdpr_model_destroy(m);
 }
 
+/* ---- the all-cable estimator (CDPR_EST_KIND_CABLES) ---- */
+
+/* The square test robot with bending towers at a tilted, offset pose: the shifts of every anchor against
+ * the plant's elongations, the fit on exact lengths with the plant's shifts (the position to 1e-9 m, any
+ * rotation the IMU reports), and the pipeline a robot controller runs (shifts predicted, refined). */
+static void test_cables_estimator(void **state)
+{
+    (void)state;
+    test_robot r;
+    test_square_robot(&r, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose pose = {cdpr_v3(1.2, -0.7, 3.99), {2e-3, -1e-3, 3e-3}};
+    double L[8], l0[8], y[CDPR_NY];
+    cdpr_cable_vectors(m, pose, NULL, L);
+    for (int i = 0; i < 8; ++i) l0[i] = L[i] - (i < 4 ? 2.5e-3 : 1.2e-3);
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    cdpr_estimator_def d = cdpr_default_estimator_def();
+    d.model = m;
+    d.kind = CDPR_EST_KIND_CABLES;
+    cdpr_estimator e;
+    char err[256] = "";
+    assert_int_equal(cdpr_estimator_init(&e, &d, err, sizeof err), CDPR_OK);
+    double shift[8];
+    cdpr_estimator_predict_shifts(&e, pose.p, pose.rpy, w->tension, shift);
+    double worst = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        assert_true(shift[i] > 0.0); /* every anchor is on a bending tower */
+        worst = fmax(worst, fabs(shift[i] - w->elongation[i]) / w->elongation[i]);
+    }
+    assert_true(worst < 1e-15);
+    /* exact lengths and the plant's own shifts: the fit returns the pose's position */
+    cdpr_vec3 target = cdpr_v3(1.0, -0.5, 4.0);
+    cdpr_est_input ei = {w->tension, l0, NULL, w->elongation, {pose.rpy[0], pose.rpy[1], pose.rpy[2]}, target};
+    cdpr_est_output o;
+    cdpr_estimator_step(&e, &ei, &o);
+    assert_true(o.valid);
+    assert_near(o.offset.x, pose.p.x - target.x, 1e-9);
+    assert_near(o.offset.y, pose.p.y - target.y, 1e-9);
+    assert_near(o.ez, pose.p.z - target.z, 1e-9);
+    assert_true(o.residual_rms < 1e-9);
+    assert_true(o.iterations <= 6);
+    /* what a controller has: the shifts predicted at the target, then at the estimate */
+    double rise[8];
+    for (int i = 0; i < 8; ++i) rise[i] = cdpr_rise_angle(cdpr_plant_deformed_cable_vector(w, i));
+    cdpr_est_measurement meas = {w->tension, l0, rise, {pose.rpy[0], pose.rpy[1], pose.rpy[2]}, target, {0, 0, 0}};
+    cdpr_estimator_estimate(&e, &meas, &o, shift);
+    double err_ez = fabs(o.ez - (pose.p.z - target.z));
+    print_message("cables estimator: shifts %.2g relative to the plant's; ez error %.3g m after refinement (%d iterations)\n",
+                  worst, err_ez, o.iterations);
+    assert_true(o.valid);
+    assert_true(err_ez < 1e-6);
+    /* the sensitivity to the load cells against the linearised fit: a force error df lengthens cable i by
+     * l0_i df / (E S) (activation ~1 at the working stretch), and the fit moves by -(U^T U)^-1 U^T dL, the
+     * rows of U being the cables' unit vectors toward their proximal anchors */
+    double A[3][3] = {{0}}, u[8][3];
+    cdpr_vec3 lv[8];
+    cdpr_cable_vectors(m, pose, lv, NULL);
+    for (int i = 0; i < 8; ++i) {
+        double n = cdpr_v3_norm(lv[i]);
+        u[i][0] = lv[i].x / n, u[i][1] = lv[i].y / n, u[i][2] = lv[i].z / n;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) A[a][b] += u[i][a] * u[i][b];
+    }
+    /* row z of A^-1 (cofactors of its third column, A symmetric) */
+    double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+                 A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+    double iz[3] = {(A[1][0] * A[2][1] - A[1][1] * A[2][0]) / det, -(A[0][0] * A[2][1] - A[0][1] * A[2][0]) / det,
+                    (A[0][0] * A[1][1] - A[0][1] * A[1][0]) / det};
+    double ss = 0.0, ES = 130e9 * TEST_PI * 0.006 * 0.006;
+    for (int i = 0; i < 8; ++i) {
+        double g = -(iz[0] * u[i][0] + iz[1] * u[i][1] + iz[2] * u[i][2]) * l0[i] / ES;
+        ss += g * g;
+    }
+    double sens = cdpr_estimator_sensitivity(&e, &ei, 1.0, NULL);
+    print_message("cables estimator: sensitivity %.4g m/N, linearised fit %.4g m/N (the paper's kind: ~6e-4 m/N at 1 mm)\n",
+                  sens, sqrt(ss));
+    assert_rel(sens, sqrt(ss), 0.01);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
 /* ---- validity flags ---- */
 
 static void test_validity_flags(void **state)
@@ -643,6 +727,7 @@ int main(void)
         cmocka_unit_test(test_distal_height_error),
         cmocka_unit_test(test_cable_law_round_trip),
         cmocka_unit_test(test_anchor_shift_prediction),
+        cmocka_unit_test(test_cables_estimator),
         cmocka_unit_test(test_validity_flags),
         cmocka_unit_test(test_init_errors),
         cmocka_unit_test(test_sensitivity),

@@ -22,6 +22,11 @@
  *     the paper's configuration, so then ez = -dh).
  *  4. The height error dz_b of each upper cable's distal anchor from the measured rotation R:
  *     dz_b = (R b)_z - b_z (eq. 16-17).
+ * CDPR_EST_KIND_CABLES (def.kind) replaces steps 2-3: l* of EVERY cable (step 1, the shifts of every
+ * tower-mounted anchor predicted) and the rotation measured by the IMU fix the platform's position by
+ * Gauss-Newton least squares, min_p sum_i (|a_i - R b_i - p| - l*_i)^2; ez is its z offset from the target.
+ * The steep upper cables carry the height (dz/dl* ~ 1/0.6, not L/h ~ 1300), so errors of the towers'
+ * compliance, the ropes' modulus or the lower anchors' height stay errors of the same size.
  * Sign conventions: ez = z_actual - z_target (m, negative when the platform hangs below its
  * target); dz_b > 0 when the anchor is above its target height.
  *
@@ -60,6 +65,15 @@ typedef enum cdpr_est_method {
     CDPR_EST_LSQ = 2      /**< Gauss-Newton least squares, n >= 3 lower cables */
 } cdpr_est_method;
 
+/** Which estimator runs (docs/estimation.md compares them over a Monte Carlo of model errors). */
+typedef enum cdpr_est_kind {
+    CDPR_EST_KIND_PAPER = 0,  /**< the paper's (III.C): the drop below the lower cables' plane from their lengths
+                                   (eq. 8-10 or LSQ), its sign from the levels (eq. 11-15) */
+    CDPR_EST_KIND_CABLES = 1  /**< the platform's position fitted to the lengths of EVERY cable (l* as in step 1,
+                                   the shifts of every tower-mounted anchor predicted), its attitude taken from the
+                                   IMU: the steep upper cables fix the height, with no L/h magnification */
+} cdpr_est_kind;
+
 /** Bits of cdpr_est_output.flags: which assumption or computation failed at this sample. */
 enum cdpr_est_flag {
     CDPR_EST_FLAG_TILT = 1u << 0,         /**< measured |roll| or |pitch| above tilt_max */
@@ -81,6 +95,7 @@ enum cdpr_est_flag {
 /** What defines an estimator. */
 typedef struct cdpr_estimator_def {
     const cdpr_model *model; /**< robot; read by cdpr_estimator_init only (not kept) */
+    cdpr_est_kind kind;      /**< which estimator; default CDPR_EST_KIND_PAPER */
     int n_lower;             /**< lower cables used; 0 = every CDPR_ROLE_LOWER cable of the model, in index order */
     int lower[CDPR_EST_MAX_LOWER]; /**< their model cable indices when n_lower > 0 (FRUSTUM: any order) */
     int n_upper;             /**< upper cables for dz_b; 0 = every CDPR_ROLE_UPPER cable of the model */
@@ -103,7 +118,7 @@ typedef struct cdpr_estimator_def {
 } cdpr_estimator_def;
 
 /** One sample's measurements and commands. Arrays have model->n_cables entries, indexed by model
- *  cable; only the lower cables' entries are read. */
+ *  cable; the paper's kind reads only the lower cables' entries, CDPR_EST_KIND_CABLES every entry. */
 typedef struct cdpr_est_input {
     const double *tension;      /**< N, measured tensions (load cells) */
     const double *rest_length;  /**< m, commanded rest lengths l0 */
@@ -158,6 +173,12 @@ typedef struct cdpr_estimator {
     int order[4];             /**< FRUSTUM: positions in lower[] of cables 1..4 of eq. 8-10 (cyclic) */
     double fd, fa, fc, fb;    /**< FRUSTUM: d, a, c, b of eq. 8-10 (m) */
     double w_spread;          /**< m, spread of a_z - b_z over the lower cables (0: exact mirror symmetry) */
+    /* CDPR_EST_KIND_CABLES: every cable of the model */
+    cdpr_cable_law law_all[CDPR_EST_MAX_CABLES];  /**< cable laws of every cable */
+    int all_tw_n[CDPR_EST_MAX_CABLES];            /**< cables on each cable's tower (0: rigid or fixed anchor) */
+    int all_tw_self[CDPR_EST_MAX_CABLES];         /**< the cable's position in that list */
+    int all_tw_cable[CDPR_EST_MAX_CABLES][CDPR_MAX_CABLES_PER_TOWER]; /**< their model indices */
+    double all_tw_C[CDPR_EST_MAX_CABLES][CDPR_MAX_CABLES_PER_TOWER];  /**< m/N, influence of each on the anchor */
 } cdpr_estimator;
 
 /** Defaults: AUTO, eq. 13 k = 1e4 /rad and c = 0, tilt_max 0.5 deg, coplanar_tol 1 cm,
@@ -185,7 +206,8 @@ typedef struct cdpr_est_measurement {
 /** The displacement (m) of each lower cable's proximal anchor toward the platform that the towers'
  *  bending gives when the cables pull with the measured tensions (N, every cable) along their
  *  directions at pose: eq. 7 superposed over the cables of each tower, with the model's coupling rule
- *  (the code the plant runs). shift has n_cables entries; non-lower entries are 0. Allocation-free. */
+ *  (the code the plant runs). shift has n_cables entries; for CDPR_EST_KIND_PAPER non-lower entries are 0,
+ *  for CDPR_EST_KIND_CABLES every tower-mounted cable's entry is filled. Allocation-free. */
 CDPR_API void cdpr_estimator_predict_shifts(const cdpr_estimator *est, cdpr_vec3 position, const double rpy[3],
                                             const double *tension, double *shift);
 

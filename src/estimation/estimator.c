@@ -106,6 +106,22 @@ static int frustum_layout(cdpr_estimator *e)
     return 1;
 }
 
+/* The tower of cable i: its cables and their influence on cable i's anchor (eq. 7), into n, self, cables, C. */
+static void tower_of_cable(const cdpr_model *m, int i, int *n, int *self, int *cables, double *C)
+{
+    int t = m->cables[i].def.tower;
+    *n = 0;
+    if (t < 0 || !isfinite(m->towers[t].EI)) return;
+    const cdpr_tower *tw = &m->towers[t];
+    for (int a = 0; a < tw->n_cables; ++a)
+        if (tw->cables[a] == i) *self = a;
+    for (int b = 0; b < tw->n_cables; ++b) {
+        cables[b] = tw->cables[b];
+        C[b] = tw->influence[*self * CDPR_MAX_CABLES_PER_TOWER + b];
+    }
+    *n = tw->n_cables;
+}
+
 /* The tower of lower cable k: its cables and their influence on the lower cable's anchor (eq. 7). */
 static void tower_of_lower(cdpr_estimator *e, const cdpr_model *m, int k)
 {
@@ -144,9 +160,13 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
     if (est->n_upper < 0) return fail(err, err_size, "estimator.upper: at most 16 distinct valid cable indices");
     double wmin = HUGE_VAL, wmax = -HUGE_VAL;
     est->coupling = m->tower_coupling;
+    if (def->kind != CDPR_EST_KIND_PAPER && def->kind != CDPR_EST_KIND_CABLES)
+        return fail(err, err_size, "estimator.kind: paper or cables");
     for (int i = 0; i < m->n_cables; ++i) {
         est->a_all[i] = m->cables[i].proximal;
         est->b_all[i] = m->cables[i].def.distal;
+        est->law_all[i] = m->cables[i].law;
+        tower_of_cable(m, i, &est->all_tw_n[i], &est->all_tw_self[i], est->all_tw_cable[i], est->all_tw_C[i]);
     }
     for (int k = 0; k < est->n_lower; ++k) {
         const cdpr_cable *c = &m->cables[est->lower[k]];
@@ -250,8 +270,14 @@ static void vertical_error(const cdpr_estimator *e, const cdpr_est_input *in, co
     out->offset_xy_valid = 1;
 }
 
+static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_est_output *out);
+
 void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_est_output *out)
 {
+    if (e->def.kind == CDPR_EST_KIND_CABLES) {
+        cables_step(e, in, out);
+        return;
+    }
     memset(out, 0, sizeof *out);
     out->method = e->method;
     if (!inputs_finite(e, in)) {
@@ -291,8 +317,9 @@ double cdpr_estimator_sensitivity(const cdpr_estimator *e, const cdpr_est_input 
     if (dez_df)
         for (int i = 0; i < e->n_cables; ++i) dez_df[i] = 0.0;
     double ss = 0.0;
-    for (int k = 0; k < e->n_lower; ++k) {
-        int i = e->lower[k];
+    int all = e->def.kind == CDPR_EST_KIND_CABLES, n = all ? e->n_cables : e->n_lower;
+    for (int k = 0; k < n; ++k) {
+        int i = all ? k : e->lower[k];
         t[i] = in->tension[i] + df;
         cdpr_estimator_step(e, &pert, &op);
         t[i] = in->tension[i] - df;
@@ -305,12 +332,39 @@ double cdpr_estimator_sensitivity(const cdpr_estimator *e, const cdpr_est_input 
     return sqrt(ss);
 }
 
+/* The shift of one anchor toward its platform anchor: eq. 7 superposed over the n cables of its tower
+ * (influences C, the anchor's own cable at position self), pulling with their tensions along their
+ * directions at (R, position), through the model's coupling rule (core/tower.h). */
+static double anchor_shift(const cdpr_estimator *e, int n, const int *cables, const double *C, int self, cdpr_mat3 R,
+                           cdpr_vec3 position, const double *tension)
+{
+    enum { K = CDPR_MAX_CABLES_PER_TOWER };
+    if (n == 0) return 0.0;
+    double hx[K], hy[K], G[K], sum = 0.0;
+    for (int b = 0; b < n; ++b) {
+        int j = cables[b];
+        cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
+        double L = cdpr_v3_norm(l);
+        hx[b] = -l.x / L;
+        hy[b] = -l.y / L;
+    }
+    cdpr_tower_coupling_row(e->coupling, n, C, hx, hy, self, G);
+    for (int b = 0; b < n; ++b) sum += G[b] * tension[cables[b]];
+    return sum;
+}
+
 void cdpr_estimator_predict_shifts(const cdpr_estimator *e, cdpr_vec3 position, const double rpy[3],
                                    const double *tension, double *shift)
 {
     for (int i = 0; i < e->n_cables; ++i) shift[i] = 0.0;
     cdpr_mat3 R = cdpr_m3_from_rpy(rpy[0], rpy[1], rpy[2]);
     enum { K = CDPR_MAX_CABLES_PER_TOWER };
+    if (e->def.kind == CDPR_EST_KIND_CABLES) {
+        for (int i = 0; i < e->n_cables; ++i)
+            shift[i] = anchor_shift(e, e->all_tw_n[i], e->all_tw_cable[i], e->all_tw_C[i], e->all_tw_self[i], R,
+                                    position, tension);
+        return;
+    }
     for (int k = 0; k < e->n_lower; ++k) {
         int n = e->tw_n[k];
         if (n == 0) continue;
@@ -338,9 +392,121 @@ void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement
     cdpr_estimator_step(e, &ei, out);
     if (predict && e->def.refine && out->valid) {
         cdpr_vec3 p = in->target;
-        p.z += out->ez;
+        if (e->def.kind == CDPR_EST_KIND_CABLES) p = cdpr_v3_add(p, out->offset);
+        else p.z += out->ez;
         cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
         cdpr_estimator_step(e, &ei, out);
     }
     if (shift_out) memcpy(shift_out, shift, sizeof(double) * (size_t)e->n_cables);
+}
+
+/* ---- CDPR_EST_KIND_CABLES: the position fitted to every cable's length, the attitude from the IMU ---- */
+
+/* Solves the symmetric 3x3 system A x = b by Cramer's rule; 0 when A is singular. */
+static int solve3(double A[3][3], const double b[3], double x[3])
+{
+    double c00 = A[1][1] * A[2][2] - A[1][2] * A[2][1], c01 = A[1][2] * A[2][0] - A[1][0] * A[2][2],
+           c02 = A[1][0] * A[2][1] - A[1][1] * A[2][0];
+    double det = A[0][0] * c00 + A[0][1] * c01 + A[0][2] * c02;
+    if (!(fabs(det) > 0.0) || !isfinite(det)) return 0;
+    double M[3][3];
+    for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r)
+            for (int k = 0; k < 3; ++k) M[r][k] = k == c ? b[r] : A[r][k];
+        x[c] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+    }
+    return 1;
+}
+
+/* min over p of sum_i (|v_i - p| - L_i)^2, v_i = a_i - R b_i (R from the measured angles): Gauss-Newton
+ * from the target, each step the normal equations of the linearised lengths (the Jacobian row of cable i
+ * is -u_i, its unit vector), backtracking when the cost grows. */
+static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_est_output *out)
+{
+    memset(out, 0, sizeof *out);
+    out->method = CDPR_EST_LSQ;
+    int n = e->n_cables, finite = isfinite(in->target.x) && isfinite(in->target.y) && isfinite(in->target.z);
+    for (int j = 0; j < 3; ++j) finite = finite && isfinite(in->rpy[j]);
+    for (int i = 0; i < n && finite; ++i)
+        finite = isfinite(in->tension[i]) && isfinite(in->rest_length[i]) && (!in->rise || isfinite(in->rise[i])) &&
+                 (!in->anchor_shift || isfinite(in->anchor_shift[i]));
+    if (!finite) {
+        out->flags = CDPR_EST_FLAG_NONFINITE;
+        out->valid = !(out->flags & e->def.invalid_mask);
+        return;
+    }
+    double L[CDPR_EST_MAX_CABLES];
+    cdpr_vec3 v[CDPR_EST_MAX_CABLES];
+    cdpr_mat3 R = cdpr_m3_from_rpy(in->rpy[0], in->rpy[1], in->rpy[2]);
+    for (int i = 0; i < n; ++i) { /* step 1 for every cable */
+        double f = in->tension[i];
+        if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
+        L[i] = cdpr_lower_segment_length(&e->law_all[i], in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0);
+        v[i] = cdpr_v3_sub(e->a_all[i], cdpr_m3_mul_v(R, e->b_all[i]));
+    }
+    for (int k = 0; k < e->n_lower; ++k) out->lstar[e->lower[k]] = L[e->lower[k]];
+    cdpr_vec3 p = in->target;
+    double cost = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double r = cdpr_v3_norm(cdpr_v3_sub(v[i], p)) - L[i];
+        cost += r * r;
+    }
+    int converged = 0, it = 0;
+    while (it < e->def.max_iterations && !converged) {
+        ++it;
+        double A[3][3] = {{0}}, g[3] = {0}, dp[3];
+        for (int i = 0; i < n; ++i) {
+            cdpr_vec3 d = cdpr_v3_sub(v[i], p);
+            double len = cdpr_v3_norm(d), r = len - L[i];
+            double u[3] = {d.x / len, d.y / len, d.z / len}; /* d r / d p = -u */
+            for (int a = 0; a < 3; ++a) {
+                g[a] += u[a] * r; /* -J^T r */
+                for (int b = 0; b < 3; ++b) A[a][b] += u[a] * u[b];
+            }
+        }
+        if (!solve3(A, g, dp)) break;
+        double step = 1.0, new_cost = 0.0;
+        cdpr_vec3 q = p;
+        for (int tries = 0; tries < 30; ++tries, step *= 0.5) {
+            q = cdpr_v3(p.x + step * dp[0], p.y + step * dp[1], p.z + step * dp[2]);
+            new_cost = 0.0;
+            for (int i = 0; i < n; ++i) {
+                double r = cdpr_v3_norm(cdpr_v3_sub(v[i], q)) - L[i];
+                new_cost += r * r;
+            }
+            if (new_cost <= cost) break;
+        }
+        double moved = step * sqrt(dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]);
+        if (new_cost <= cost) {
+            p = q;
+            cost = new_cost;
+        }
+        converged = moved < e->def.step_tol || new_cost > cost;
+    }
+    out->iterations = it;
+    out->residual_rms = sqrt(cost / n);
+    if (!converged) out->flags |= CDPR_EST_FLAG_NO_CONVERGENCE;
+    out->offset = cdpr_v3_sub(p, in->target);
+    out->offset_xy_valid = 1;
+    out->ez = out->offset.z;
+    out->dh = -out->ez;
+    out->h = fabs(out->ez);
+    out->sigma = 1.0;
+    out->tilt = fmax(fabs(in->rpy[0]), fabs(in->rpy[1]));
+    if (out->tilt > e->def.tilt_max) out->flags |= CDPR_EST_FLAG_TILT;
+    if (in->rise) { /* the levels, for information: eq. 11 and the levels-only height of the paper kind */
+        double s = 0.0, alpha = 0.0;
+        for (int k = 0; k < e->n_lower; ++k) {
+            int i = e->lower[k];
+            alpha += in->rise[i];
+            s += e->a[k].z - in->target.z - e->b[k].z - L[i] * sin(in->rise[i]);
+        }
+        out->alpha = alpha;
+        out->ez_level = s / e->n_lower;
+    } else {
+        out->flags |= CDPR_EST_FLAG_NO_LEVELS;
+    }
+    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = cdpr_distal_height_error(in->rpy, e->bu[k]);
+    out->valid = !(out->flags & e->def.invalid_mask);
 }

@@ -11,6 +11,8 @@ static const schema_enum_value aw_values[] = {{"none", CDPR_AW_NONE}, {"clamp", 
 static const schema_enum aw_enum = {aw_values, 3};
 static const schema_enum_value method_values[] = {{"auto", CDPR_EST_AUTO}, {"frustum", CDPR_EST_FRUSTUM}, {"lsq", CDPR_EST_LSQ}};
 static const schema_enum method_enum = {method_values, 3};
+static const schema_enum_value kind_values[] = {{"paper", CDPR_EST_KIND_PAPER}, {"cables", CDPR_EST_KIND_CABLES}};
+static const schema_enum kind_enum = {kind_values, 2};
 
 #define PID(field, t, u, what) {.key = #field, .type = t, .offset = offsetof(cdpr_pid_def, field), .unit = u, .doc = what}
 static const schema_field pid_fields[] = {
@@ -29,6 +31,9 @@ static const schema_table pid_table = {pid_fields, 9, NULL, NULL};
 
 #define EST(field, t, u, what) {.key = #field, .type = t, .offset = offsetof(cdpr_estimator_def, field), .unit = u, .doc = what}
 static const schema_field est_fields[] = {
+    {.key = "kind", .type = ST_ENUM, .offset = offsetof(cdpr_estimator_def, kind), .unit = "",
+     .doc = "paper (III.C: the lower cables' drop, eq. 8-15) or cables (the position fitted to every cable's length, "
+            "the attitude from the IMU; docs/estimation.md)", .aux = &kind_enum},
     {.key = "method", .type = ST_ENUM, .offset = offsetof(cdpr_estimator_def, method), .unit = "",
      .doc = "auto (eq. 8-10 for four lower cables in a frustum, else least squares), frustum or lsq", .aux = &method_enum},
     EST(sign_k, ST_DOUBLE, "1/rad", "k of the smoothed sign, eq. 13"),
@@ -39,7 +44,7 @@ static const schema_field est_fields[] = {
     EST(max_iterations, ST_INT, "", "least-squares Gauss-Newton iterations"),
     EST(step_tol, ST_DOUBLE, "m", "least-squares convergence: step norm"),
 };
-static const schema_table est_table = {est_fields, 8, NULL, NULL};
+static const schema_table est_table = {est_fields, 9, NULL, NULL};
 
 static const schema_field winch_fields[] = {
     {.key = "tau", .type = ST_DOUBLE, .offset = offsetof(cdpr_winch_def, tau), .unit = "s",
