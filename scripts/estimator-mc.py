@@ -20,8 +20,8 @@ SIGMAS = {"tower_compliance_sigma": 0.05, "cable_modulus_sigma": 0.10, "lower_an
 KINDS = ["paper", "cables"]
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-BEGIN = "<!-- begin generated: estimator-mc (scripts/estimator-mc.py; do not edit) -->"
-END = "<!-- end generated: estimator-mc -->"
+BEGIN = "<!-- estimator-mc table: begin (scripts/estimator-mc.py; do not edit) -->"
+END = "<!-- estimator-mc table: end -->"
 
 
 def run(cdpr, k, kind, closed, duration, tmp):

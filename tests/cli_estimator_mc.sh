@@ -14,7 +14,7 @@ csv="$SRC/bench/results/estimator_mc.csv"
 [ -s "$csv" ] || { echo "FAIL: no $csv"; exit 1; }
 [ -s "$SRC/docs/figures/estimator_mc.png" ] || fail "docs/figures/estimator_mc.png is missing"
 python3 "$SRC/scripts/estimator-mc.py" --table > "$T/table.md" || fail "estimator-mc.py --table failed"
-awk '/<!-- begin generated: estimator-mc/ { on = 1; next } /<!-- end generated: estimator-mc/ { on = 0 } on' \
+awk '/<!-- estimator-mc table: begin/ { on = 1; next } /<!-- estimator-mc table: end/ { on = 0 } on' \
     "$SRC/docs/estimation.md" | sed '1{/^$/d}' > "$T/doc.md"
 diff "$T/table.md" "$T/doc.md" > "$T/diff" || { cat "$T/diff"; fail "docs/estimation.md's table is not the CSV's: run scripts/estimator-mc.py build/cdpr"; }
 dur=$(awk -F, 'NR == 2 { print $4 }' "$csv")
