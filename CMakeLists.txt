@@ -134,7 +134,7 @@ target_include_directories(cdpr_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_
 target_compile_options(cdpr_cli PRIVATE ${CDPR_WARNINGS})
 target_compile_definitions(cdpr_cli PRIVATE CDPR_VERSION_STRING="${PROJECT_VERSION}"
   CDPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(cdpr_cli PRIVATE cdpr)
+target_link_libraries(cdpr_cli PRIVATE cdpr Threads::Threads)
 
 if(CDPR_BUILD_TESTS)
   enable_testing()

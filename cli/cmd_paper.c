@@ -3,12 +3,20 @@
  * Runs the scenarios behind the paper's figures 1-11 (each one the paper scenario plus a few
  * overrides, table `paper_runs` below), draws the figures with gnuplot and writes DIR/results.md.
  * The runs go to DIR/runs/<name>/ (timeseries.csv, summary.json, resolved.yaml, plots/).
+ *
+ * The work is shared by -j threads (default: one per core): the runs first, each on a thread of
+ * its own (the library holds no global state), then the gnuplot scripts, one gnuplot process per
+ * thread, as soon as their data exist (a run's plots once it ends, the paper's figures once every
+ * run has). What is written does not depend on the number of threads; only DIR/timing.md, which
+ * says how long everything took, does.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -90,6 +98,9 @@ static const paper_fig_def paper_figs[] = {
 };
 enum { N_FIGS = (int)(sizeof paper_figs / sizeof paper_figs[0]) };
 
+/* Most threads -j takes (more than the runs and gnuplot jobs at once would only wait). */
+enum { PAPER_MAX_JOBS = 64 };
+
 /* ==== State of one invocation ==== */
 
 typedef enum run_status { RUN_NOT_SELECTED, RUN_PENDING, RUN_SKIPPED, RUN_COMPLETE, RUN_FAILED, RUN_INTERRUPTED } run_status;
@@ -100,11 +111,16 @@ typedef struct run_state {
     cli_run_result res; /* statistics (res.summary) when it ran */
     int ran;
     int replay;         /* 1: runs/<name>/replay.html written (the final configuration), -1: it failed */
-    double plot_time;   /* s, drawing its plots/ */
+    double plot_time;   /* s, gnuplot's wall time for its plots/ */
     int plot_failures;  /* figures of its plots/ that failed */
     plot_csv csv;       /* the scanned time series, for the figures */
     int have_csv;
     char data[160];     /* its CSV relative to DIR */
+    char kept[160];     /* the rows the figures draw (plots/data.csv) relative to DIR, "" if none */
+    int stop_sig;       /* the signal that stopped it */
+    int prepared;       /* 1: its plots' scripts are written, their jobs in `plots` */
+    plot_run_report rep;
+    plot_batch *plots;  /* its plots' gnuplot jobs */
 } run_state;
 
 typedef enum fig_status { FIG_NOT_DRAWN, FIG_DRAWN, FIG_SKIPPED, FIG_FAILED, FIG_SCRIPT_ONLY } fig_status;
@@ -120,13 +136,15 @@ typedef struct paper_ctx {
     const char **user_sets;
     int n_user_sets;
     int force, quiet, tty, formats;
+    int jobs;                      /* threads (-j) */
     int no_run_plots;              /* 1: no DIR/runs/<name>/plots (the paper's figures only) */
     run_state runs[N_RUNS];
     fig_state figs[N_FIGS];
     int n_selected;
     int stop_sig;                  /* the signal that stopped us, 0 if none */
     int gnuplot_missing;
-    double t0, t_figs;             /* s */
+    double t0, t_figs;             /* s; t_figs: gnuplot's wall time for the figures */
+    double t_wall, cpu, cpu_gnuplot; /* s: the whole command (written to timing.md) */
     cdpr_scenario base;            /* the base scenario with the user's --set (figures 1-2) */
     cli_world world;
 } paper_ctx;
@@ -207,44 +225,68 @@ static void scan_run_csv(paper_ctx *ctx, int k)
     if (!r->have_csv && r->status == RUN_COMPLETE) fprintf(stderr, "cdpr paper: %s\n", err);
 }
 
-static void plot_run(paper_ctx *ctx, int k)
+/* Writes the run's plots/: the rows the figures draw (data.csv) and, unless --no-run-plots, its
+ * figures' scripts, whose gnuplot jobs go to r->plots. */
+static void prepare_run_plots(paper_ctx *ctx, int k)
 {
     run_state *r = &ctx->runs[k];
-    if (ctx->no_run_plots || ctx->gnuplot_missing || !r->have_csv || cli_stop_signal) return;
-    char dir[4096];
+    if (!r->have_csv || cli_stop_signal) return;
+    char dir[4096], plots[4096], src[4096];
+    const char *csv_name = strrchr(r->data, '/') + 1;
     run_dir(ctx, k, dir, sizeof dir);
-    double t = cli_now();
-    plot_run_report rep;
-    if (plot_run_figures_scanned(dir, &r->csv, strrchr(r->data, '/') + 1, PLOT_PNG, &rep) != 0) {
-        if (rep.status == PLOT_RUN_NO_GNUPLOT) ctx->gnuplot_missing = 1;
-        else if (!cli_stop_signal && rep.failed == 0) fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, rep.message);
-        for (int j = 0; !cli_stop_signal && rep.status != PLOT_RUN_NO_GNUPLOT && j < rep.failed && j < PLOT_STD_MAX; ++j)
-            fprintf(stderr, "cdpr paper: %s: plot %s\n", paper_runs[k].name, rep.fail_notes[j]);
-        r->plot_failures = rep.failed;
+    if (!ctx->no_run_plots) {
+        if (plot_run_prepare(dir, &r->csv, csv_name, PLOT_PNG, &r->rep, r->plots) != 0) {
+            fprintf(stderr, "cdpr paper: %s: plots: %s\n", paper_runs[k].name, r->rep.message);
+            r->plot_failures = 1;
+        } else {
+            r->prepared = 1;
+        }
+    } else if (plot_every(&r->csv) > 1) {
+        snprintf(plots, sizeof plots, "%.4000s/plots", dir);
+        snprintf(src, sizeof src, "%.3900s/%.150s", dir, csv_name);
+        if ((mkdir(plots, 0777) != 0 && errno != EEXIST) || plot_csv_write_kept(&r->csv, src, plots, PLOT_KEPT_NAME) != 0)
+            return; /* the figures read the whole time series then */
     }
-    r->plot_time = cli_now() - t;
+    if (plot_every(&r->csv) > 1) {
+        snprintf(src, sizeof src, "%.4000s/plots/%s", dir, PLOT_KEPT_NAME);
+        if (access(src, F_OK) == 0) snprintf(r->kept, sizeof r->kept, "runs/%s/plots/%s", paper_runs[k].name, PLOT_KEPT_NAME);
+    }
 }
 
+/* The outcome of the run's plots, once their jobs have run. */
+static void collect_run_plots(paper_ctx *ctx, int k)
+{
+    run_state *r = &ctx->runs[k];
+    if (!r->prepared) return;
+    for (int j = 0; j < r->plots->n; ++j) r->plot_time += r->plots->job[j].seconds;
+    if (plot_run_collect(&r->rep, r->plots) == 0) return;
+    if (r->rep.status == PLOT_RUN_NO_GNUPLOT) {
+        ctx->gnuplot_missing = 1;
+        return;
+    }
+    for (int j = 0; !cli_stop_signal && j < r->rep.failed && j < PLOT_STD_MAX; ++j)
+        fprintf(stderr, "cdpr paper: %s: plot %s\n", paper_runs[k].name, r->rep.fail_notes[j]);
+    r->plot_failures = r->rep.failed;
+}
+
+/* One line on stderr (written at once: the runs end on several threads). */
 static void report_run(const paper_ctx *ctx, int k, int index)
 {
     const run_state *r = &ctx->runs[k];
     if (ctx->quiet) return;
-    fprintf(stderr, "cdpr paper: [%d/%d] %s: ", index, ctx->n_selected, paper_runs[k].name);
+    char line[600];
+    int n = snprintf(line, sizeof line, "cdpr paper: [%d/%d] %s: ", index, ctx->n_selected, paper_runs[k].name);
+    if (n < 0 || n >= (int)sizeof line) n = 0;
     if (r->status == RUN_COMPLETE)
-    {
-        char plots[48] = "";
-        if (!ctx->no_run_plots) snprintf(plots, sizeof plots, ", plots %.1f s", r->plot_time);
-        fprintf(stderr, "%.1f s simulated in %.2f s (%.0fx real time)%s\n", r->res.stats.t, r->res.wall_time,
-                r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : 0.0, plots);
-    }
-    else if (r->status == RUN_SKIPPED)
-        fprintf(stderr, "skipped: %s\n", r->reason);
-    else if (r->status == RUN_FAILED)
-        fprintf(stderr, "failed: %s\n", r->reason);
+        snprintf(line + n, sizeof line - (size_t)n, "%.1f s simulated in %.2f s (%.0fx real time)\n", r->res.stats.t,
+                 r->res.wall_time, r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : 0.0);
     else
-        fprintf(stderr, "interrupted: %s\n", r->reason);
+        snprintf(line + n, sizeof line - (size_t)n, "%s: %.400s\n",
+                 r->status == RUN_SKIPPED ? "skipped" : r->status == RUN_FAILED ? "failed" : "interrupted", r->reason);
+    fputs(line, stderr);
 }
 
+/* Simulates run k (index: its place in the order the runs end, for the progress line). */
 static void do_run(paper_ctx *ctx, int k, int index)
 {
     run_state *r = &ctx->runs[k];
@@ -276,14 +318,14 @@ static void do_run(paper_ctx *ctx, int k, int index)
         snprintf(r->reason, sizeof r->reason, "cannot use the directory %.300s (see the message above)", dir);
     } else {
         snprintf(label, sizeof label, "[%d/%d] %s", index, ctx->n_selected, paper_runs[k].name);
-        cli_run_opts opts = {dir, label, ctx->tty && !ctx->quiet};
+        cli_run_opts opts = {dir, label, ctx->tty && !ctx->quiet && ctx->jobs == 1}; /* bars would mix */
         int rc = cli_run_scenario(&sc, &opts, &r->res);
         r->ran = 1;
         if (rc == CLI_OK) {
             r->status = RUN_COMPLETE;
         } else if (rc == CLI_SIGINT || rc == CLI_SIGTERM) {
             r->status = RUN_INTERRUPTED;
-            ctx->stop_sig = cli_stop_signal ? (int)cli_stop_signal : (rc == CLI_SIGTERM ? SIGTERM : SIGINT);
+            r->stop_sig = cli_stop_signal ? (int)cli_stop_signal : (rc == CLI_SIGTERM ? SIGTERM : SIGINT);
             copy_text(r->reason, sizeof r->reason, r->res.message);
         } else {
             r->status = RUN_FAILED;
@@ -293,7 +335,7 @@ static void do_run(paper_ctx *ctx, int k, int index)
     }
     cdpr_scenario_free(&sc);
     if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) scan_run_csv(ctx, k);
-    if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) plot_run(ctx, k); /* a failed run: as far as it went */
+    if (r->status == RUN_COMPLETE || r->status == RUN_FAILED) prepare_run_plots(ctx, k); /* a failed run: as far as it went */
     if (r->status == RUN_COMPLETE && !strcmp(paper_runs[k].name, "final")) { /* its 3D replay (docs/viewer.md) */
         view_options vo = view_default_options();
         view_report vr;
@@ -1117,6 +1159,9 @@ static int write_series_figure(paper_ctx *ctx, int f)
     }
     int rc = -1;
     const char *why = build_series_figure(ctx, def, fig, idx, n);
+    for (int i = 0; i < n; ++i) /* the rows drawn, from the runs' data.csv */
+        if (ctx->runs[idx[i]].kept[0])
+            plot_figure_read_thinned(fig, ctx->runs[idx[i]].data, ctx->runs[idx[i]].kept, plot_every(&ctx->runs[idx[i]].csv));
     if (why) {
         fs->status = FIG_SKIPPED;
         snprintf(fs->note, sizeof fs->note, "%s", why);
@@ -1134,34 +1179,27 @@ static int write_series_figure(paper_ctx *ctx, int f)
     return rc;
 }
 
-/* Writes every figure's script, then draws them, two gnuplot processes at a time. A figure that
- * cannot be drawn does not stop the others. */
-static void draw_figures(paper_ctx *ctx)
+/* Writes every figure's script and adds the ones to draw to batch (which[j]: the figure of job j).
+ * A figure that cannot be drawn does not stop the others. */
+static void prepare_figures(paper_ctx *ctx, plot_batch *batch, int *which)
 {
-    double t = cli_now();
-    plot_batch *batch = malloc(sizeof *batch);
-    int which[PLOT_BATCH_MAX];
-    if (!batch) {
-        for (int f = 0; f < N_FIGS; ++f) write_failed(&ctx->figs[f], "the figure (out of memory)");
-        return;
-    }
     batch->n = 0;
     for (int f = 0; f < N_FIGS && !cli_stop_signal; ++f) {
         int ready = paper_figs[f].kind == FK_ROBOT || paper_figs[f].kind == FK_FRUSTUM ? write_model_figure(ctx, f) == 0
                                                                                       : write_series_figure(ctx, f) == 0;
         if (!ready) continue;
-        if (ctx->gnuplot_missing) {
-            ctx->figs[f].status = FIG_SCRIPT_ONLY;
-            snprintf(ctx->figs[f].note, sizeof ctx->figs[f].note, "script written; gnuplot is not installed");
-            continue;
-        }
         which[batch->n] = f;
         plot_batch_add(batch, ctx->dir, paper_figs[f].name, ctx->formats);
     }
-    if (!cli_stop_signal) plot_batch_run(batch, 2);
+}
+
+/* The figures' outcomes, once their jobs have run. */
+static void collect_figures(paper_ctx *ctx, const plot_batch *batch, const int *which)
+{
     for (int j = 0; j < batch->n; ++j) {
         fig_state *fs = &ctx->figs[which[j]];
         if (cli_stop_signal) break;
+        ctx->t_figs += batch->job[j].seconds;
         if (batch->job[j].status == PLOT_RUN_OK) {
             fs->status = FIG_DRAWN;
         } else if (batch->job[j].status == PLOT_RUN_NO_GNUPLOT) {
@@ -1173,9 +1211,125 @@ static void draw_figures(paper_ctx *ctx)
             snprintf(fs->note, sizeof fs->note, "%.295s", batch->job[j].msg);
         }
     }
-    free(batch);
-    if (cli_stop_signal) ctx->stop_sig = (int)cli_stop_signal;
-    ctx->t_figs = cli_now() - t;
+}
+
+/* ==== Every core: the runs, then the gnuplot jobs as their data come ==== */
+
+typedef struct paper_sched {
+    pthread_mutex_t mu;
+    pthread_cond_t cv;
+    paper_ctx *ctx;
+    int order[N_RUNS], n_order, next_run, runs_done;
+    plot_batch *figures; /* the figures' jobs, queued once every run has ended */
+    int which[PLOT_BATCH_MAX];
+    int figures_queued;
+    struct { plot_batch *b; int j; } queue[(N_RUNS + 1) * PLOT_BATCH_MAX];
+    int q_n, q_next, no_gnuplot;
+} paper_sched;
+
+static void queue_batch(paper_sched *s, plot_batch *b)
+{
+    for (int j = 0; j < b->n; ++j) {
+        s->queue[s->q_n].b = b;
+        s->queue[s->q_n++].j = j;
+    }
+}
+
+/* A worker: takes the next run while there is one, else the next gnuplot job; ends when no work is
+ * left or a signal came (the runs under way stop on their own, a gnuplot under way is waited for). */
+static void *paper_worker(void *vs)
+{
+    paper_sched *s = vs;
+    paper_ctx *ctx = s->ctx;
+    pthread_mutex_lock(&s->mu);
+    for (;;) {
+        if (cli_stop_signal) break;
+        if (s->next_run < s->n_order) {
+            int k = s->order[s->next_run++], index = s->next_run;
+            pthread_mutex_unlock(&s->mu);
+            do_run(ctx, k, index);
+            pthread_mutex_lock(&s->mu);
+            if (ctx->runs[k].prepared) queue_batch(s, ctx->runs[k].plots);
+            if (++s->runs_done == s->n_order && !cli_stop_signal) {
+                /* every run has ended: the figures (a few ms of scripts) go after the runs' plots */
+                pthread_mutex_unlock(&s->mu);
+                prepare_figures(ctx, s->figures, s->which);
+                pthread_mutex_lock(&s->mu);
+                queue_batch(s, s->figures);
+                s->figures_queued = 1;
+            }
+            pthread_cond_broadcast(&s->cv);
+            continue;
+        }
+        if (s->q_next < s->q_n) {
+            plot_job *job = &s->queue[s->q_next].b->job[s->queue[s->q_next].j];
+            s->q_next++;
+            int skip = s->no_gnuplot;
+            pthread_mutex_unlock(&s->mu);
+            if (skip) {
+                job->status = PLOT_RUN_NO_GNUPLOT;
+                snprintf(job->msg, sizeof job->msg, "gnuplot is not installed");
+            } else {
+                plot_job_run(job);
+            }
+            pthread_mutex_lock(&s->mu);
+            if (job->status == PLOT_RUN_NO_GNUPLOT) s->no_gnuplot = 1;
+            continue;
+        }
+        if (s->figures_queued) break; /* every job is taken: nothing more will come */
+        pthread_cond_wait(&s->cv, &s->mu);
+    }
+    pthread_cond_broadcast(&s->cv); /* the others may be waiting for work that a signal cancelled */
+    pthread_mutex_unlock(&s->mu);
+    return NULL;
+}
+
+/* Makes the selected runs, their plots and the figures on ctx->jobs threads; returns -1 out of
+ * memory (nothing made). */
+static int make_everything(paper_ctx *ctx)
+{
+    paper_sched *s = calloc(1, sizeof *s);
+    if (!s || !(s->figures = malloc(sizeof *s->figures))) {
+        free(s);
+        return -1;
+    }
+    s->ctx = ctx;
+    for (int k = 0; k < N_RUNS; ++k) {
+        if (ctx->runs[k].status != RUN_PENDING) continue;
+        if (!(ctx->runs[k].plots = malloc(sizeof *ctx->runs[k].plots))) {
+            free(s->figures);
+            free(s);
+            return -1;
+        }
+        ctx->runs[k].plots->n = 0;
+        s->order[s->n_order++] = k;
+    }
+    s->figures->n = 0;
+    pthread_mutex_init(&s->mu, NULL);
+    pthread_cond_init(&s->cv, NULL);
+    int n = ctx->jobs < 1 ? 1 : ctx->jobs;
+    if (s->n_order == 0) { /* no run selected (only figures 1-2) */
+        prepare_figures(ctx, s->figures, s->which);
+        queue_batch(s, s->figures);
+        s->figures_queued = 1;
+    }
+    pthread_t *tid = calloc((size_t)n, sizeof *tid);
+    int started = 0;
+    for (int t = 1; tid && t < n; ++t) started += pthread_create(&tid[started + 1], NULL, paper_worker, s) == 0 ? 1 : 0;
+    paper_worker(s); /* this thread works too */
+    for (int t = 1; t <= started; ++t) pthread_join(tid[t], NULL);
+    free(tid);
+    pthread_cond_destroy(&s->cv);
+    pthread_mutex_destroy(&s->mu);
+    for (int k = 0; k < N_RUNS; ++k) {
+        if (ctx->runs[k].stop_sig && !ctx->stop_sig) ctx->stop_sig = ctx->runs[k].stop_sig;
+        if (!ctx->stop_sig) collect_run_plots(ctx, k);
+    }
+    if (cli_stop_signal && !ctx->stop_sig) ctx->stop_sig = (int)cli_stop_signal;
+    if (!ctx->stop_sig && s->figures_queued) collect_figures(ctx, s->figures, s->which);
+    free(s->figures);
+    free(s);
+    return 0;
 }
 
 /* ==== results.md ==== */
@@ -1202,8 +1356,8 @@ static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
 {
     fprintf(f, "| run | %s e_x (mm) | e_y (mm) | e_z (mm) | e_roll (deg) | e_pitch (deg) | e_yaw (deg) | "
                "estimator ez_est − ez (mm) | %s |\n",
-            max ? "max abs:" : "RMS:", max ? "tension min … max (N) | max tower deflection (mm)" : "real-time factor | status");
-    fputs(max ? "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n" : "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|\n", f);
+            max ? "max abs:" : "RMS:", max ? "tension min … max (N) | max tower deflection (mm)" : "status");
+    fputs(max ? "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n" : "|---|---:|---:|---:|---:|---:|---:|---:|---|\n", f);
     for (int k = 0; k < N_RUNS; ++k) {
         const run_state *r = &ctx->runs[k];
         if (r->status == RUN_NOT_SELECTED) continue;
@@ -1215,7 +1369,6 @@ static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
         md_num(f, 1e3 * stat_of(r, "ez_est_error", max));
         int done = r->status == RUN_COMPLETE && r->res.summary;
         if (!max) {
-            md_num(f, done && r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : (double)NAN);
             fprintf(f, " %s |\n", status_word(r->status));
             continue;
         }
@@ -1269,21 +1422,15 @@ static void md_effects(FILE *f, const paper_ctx *ctx)
 static void md_runs(FILE *f, const paper_ctx *ctx)
 {
     fputs("\n## Runs\n\nEach run is the base scenario plus these overrides (then the --set values given to `cdpr paper`).\n\n"
-          "| run | what | overrides | simulated (s) | wall (s) | plots (s) | notes |\n|---|---|---|---:|---:|---:|---|\n",
+          "| run | what | overrides | simulated (s) | notes |\n|---|---|---|---:|---|\n",
           f);
     for (int k = 0; k < N_RUNS; ++k) {
         const run_state *r = &ctx->runs[k];
         fprintf(f, "| %s | %s | ", paper_runs[k].name, paper_runs[k].what);
         for (int i = 0; i < PAPER_MAX_SETS && paper_runs[k].sets[i]; ++i) fprintf(f, "%s`%s`", i ? " " : "", paper_runs[k].sets[i]);
         fputs(" |", f);
-        if (r->ran) {
-            md_num(f, r->res.stats.t);
-            md_num(f, r->res.wall_time);
-            if (ctx->no_run_plots) fputs(" – |", f);
-            else md_num(f, r->plot_time);
-        } else {
-            fputs(" – | – | – |", f);
-        }
+        if (r->ran) md_num(f, r->res.stats.t);
+        else fputs(" – |", f);
         fprintf(f, " %s%s%s |\n", status_word(r->status), r->reason[0] ? ": " : "", r->reason);
     }
     if (ctx->n_user_sets > 0) {
@@ -1331,7 +1478,45 @@ static int write_results(FILE *f, const void *vctx)
     md_effects(f, ctx);
     md_runs(f, ctx);
     md_figures(f, ctx);
-    fprintf(f, "\nWall time: %.1f s in all (figures %.1f s).\n", cli_now() - ctx->t0, ctx->t_figs);
+    fputs("\nHow long each part took: [timing.md](timing.md) (this file holds no timing: it is the same whatever the "
+          "machine and the number of threads, -j).\n",
+          f);
+    return ferror(f) ? -1 : 0;
+}
+
+/* s of processor time (user + system) of this process (every thread), or of its waited-for
+ * children (the gnuplot processes) */
+static double cpu_seconds(int who)
+{
+    struct rusage u;
+    if (getrusage(who, &u) != 0) return (double)NAN;
+    return (double)u.ru_utime.tv_sec + 1e-6 * (double)u.ru_utime.tv_usec + (double)u.ru_stime.tv_sec +
+           1e-6 * (double)u.ru_stime.tv_usec;
+}
+
+static int write_timing(FILE *f, const void *vctx)
+{
+    const paper_ctx *ctx = vctx;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    fprintf(f, "# Timing of `cdpr paper`\n\n%d thread(s) (-j) on %ld core(s). Wall time %.1f s in all; processor "
+               "time %.1f s: %.1f s cdpr, %.1f s its gnuplot processes. Other jobs on the machine lengthen the wall "
+               "time, hardly the processor time.\n\n",
+            ctx->jobs, cores, ctx->t_wall, ctx->cpu + ctx->cpu_gnuplot, ctx->cpu, ctx->cpu_gnuplot);
+    fputs("| run | simulated (s) | simulation wall (s) | real-time factor | its plots: gnuplot wall (s) |\n"
+          "|---|---:|---:|---:|---:|\n",
+          f);
+    for (int k = 0; k < N_RUNS; ++k) {
+        const run_state *r = &ctx->runs[k];
+        if (!r->ran) continue;
+        fprintf(f, "| %s |", paper_runs[k].name);
+        md_num(f, r->res.stats.t);
+        md_num(f, r->res.wall_time);
+        md_num(f, r->res.wall_time > 0 ? r->res.stats.t / r->res.wall_time : (double)NAN);
+        if (ctx->no_run_plots) fputs(" – |", f);
+        else md_num(f, r->plot_time);
+        fputc('\n', f);
+    }
+    fprintf(f, "\nFigures 1–11: %.1f s of gnuplot wall time (summed over the figures).\n", ctx->t_figs);
     return ferror(f) ? -1 : 0;
 }
 
@@ -1339,20 +1524,23 @@ static int write_results(FILE *f, const void *vctx)
 
 static void usage(FILE *f)
 {
-    fputs("usage: cdpr paper [SCENARIO.yaml] [-o DIR] [--only RUN ...] [--set KEY=VALUE ...] [--no-run-plots] [--force]\n"
-          "                  [--quiet]\n"
+    fputs("usage: cdpr paper [SCENARIO.yaml] [-o DIR] [--only RUN ...] [--set KEY=VALUE ...] [--no-run-plots] [-j N]\n"
+          "                  [--force] [--quiet]\n"
           "\n"
           "Reproduces the paper's figures 1-11: runs the scenarios behind them on the paper scenario\n"
           "(embedded; or SCENARIO.yaml), each into DIR/runs/RUN/, draws DIR/fig01.png ... fig11.png (and .svg,\n"
           "with the gnuplot script .gp beside each) and writes DIR/results.md (errors, ratios, timings), and the\n"
-          "final configuration's 3D replay DIR/runs/final/replay.html (as `cdpr view`).\n"
+          "final configuration's 3D replay DIR/runs/final/replay.html (as `cdpr view`), and DIR/timing.md (how long\n"
+          "each part took).\n"
           "\n"
           "  -o DIR            output directory (default: out/paper)\n"
           "  --only RUN        make only this run (repeatable, or comma-separated); figures 1-2 are always drawn\n"
           "  --set KEY=VALUE   override applied to every run, after the run's own, e.g. --set simulation.duration=20\n"
           "  --force           write into a non-empty directory that holds no previous cdpr output\n"
           "  --no-run-plots    skip each run's own plots (DIR/runs/RUN/plots; `cdpr plot DIR/runs/RUN` draws them\n"
-          "                    later): the paper's figures and results.md only, in about half the time\n"
+          "                    later): the paper's figures and results.md only (11 gnuplot jobs instead of 53)\n"
+          "  -j N, --jobs=N    threads for the runs and the gnuplot jobs (default: one per core); the files written\n"
+          "                    are the same bytes whatever N, timing.md apart\n"
           "  --quiet           no progress\n"
           "runs:",
           f);
@@ -1392,6 +1580,16 @@ static int parse_args(paper_ctx *ctx, int argc, char **argv, int *only)
         else if (!strcmp(a, "--force")) ctx->force = 1;
         else if (!strcmp(a, "--quiet")) ctx->quiet = 1;
         else if (!strcmp(a, "--no-run-plots")) ctx->no_run_plots = 1;
+        else if ((!strcmp(a, "-j") && i + 1 < argc) || !strncmp(a, "-j", 2) || !strncmp(a, "--jobs=", 7)) {
+            const char *v = !strcmp(a, "-j") ? argv[++i] : a[1] == 'j' ? a + 2 : a + 7;
+            char *end;
+            long j = strtol(v, &end, 10);
+            if (end == v || *end || j < 1 || j > PAPER_MAX_JOBS) {
+                fprintf(stderr, "cdpr paper: -j: '%s' is not a number of threads from 1 to %d\n", v, PAPER_MAX_JOBS);
+                return -1;
+            }
+            ctx->jobs = (int)j;
+        }
         else if (a[0] == '-') { fprintf(stderr, "cdpr paper: unknown or incomplete option '%s'\n", a); usage(stderr); return -1; }
         else if (!ctx->scenario) ctx->scenario = a;
         else { fprintf(stderr, "cdpr paper: more than one scenario file given ('%s')\n", a); return -1; }
@@ -1405,6 +1603,8 @@ static void clear_previous(const paper_ctx *ctx)
     char p[4096];
     for (int f = 0; f < N_FIGS; ++f) plot_remove_figure_files(ctx->dir, paper_figs[f].name);
     snprintf(p, sizeof p, "%s/results.md", ctx->dir);
+    unlink(p);
+    snprintf(p, sizeof p, "%s/timing.md", ctx->dir);
     unlink(p);
 }
 
@@ -1425,6 +1625,11 @@ static int finish(paper_ctx *ctx)
         fprintf(stderr, "cdpr paper: cannot write %s/results.md\n", ctx->dir);
         return CLI_FAILED;
     }
+    ctx->t_wall = cli_now() - ctx->t0;
+    ctx->cpu = cpu_seconds(RUSAGE_SELF);
+    ctx->cpu_gnuplot = cpu_seconds(RUSAGE_CHILDREN);
+    if (cli_write_file_atomic(ctx->dir, "timing.md", write_timing, ctx) != 0)
+        fprintf(stderr, "cdpr paper: cannot write %s/timing.md\n", ctx->dir);
     if (ctx->gnuplot_missing) plot_report_no_gnuplot("cdpr paper", ctx->dir);
     print_where(ctx);
     if (ctx->stop_sig) return cli_exit_for_signal(ctx->stop_sig);
@@ -1460,6 +1665,7 @@ static void free_ctx(paper_ctx *ctx)
     for (int k = 0; k < N_RUNS; ++k) {
         if (ctx->runs[k].ran) cli_run_result_free(&ctx->runs[k].res);
         if (ctx->runs[k].have_csv) plot_csv_free(&ctx->runs[k].csv);
+        free(ctx->runs[k].plots);
     }
     cli_free_world(&ctx->world);
     cdpr_scenario_free(&ctx->base);
@@ -1473,6 +1679,8 @@ int cmd_paper(int argc, char **argv)
     ctx->dir = "out/paper";
     ctx->formats = PLOT_PNG | PLOT_SVG;
     ctx->t0 = cli_now();
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    ctx->jobs = cores < 1 ? 1 : cores > PAPER_MAX_JOBS ? PAPER_MAX_JOBS : (int)cores;
     ctx->user_sets = calloc((size_t)argc + 1, sizeof *ctx->user_sets);
     int only = 0, rc = ctx->user_sets ? parse_args(ctx, argc, argv, &only) : -1;
     if (rc != 0) {
@@ -1495,16 +1703,12 @@ int cmd_paper(int argc, char **argv)
     }
     clear_previous(ctx);
     cli_install_signal_handlers();
-    for (int k = 0, i = 0; k < N_RUNS && !ctx->stop_sig; ++k) {
-        if (ctx->runs[k].status != RUN_PENDING) continue;
-        if (cli_stop_signal) {
-            ctx->stop_sig = (int)cli_stop_signal;
-            break;
-        }
-        do_run(ctx, k, ++i);
+    if (make_everything(ctx) != 0) {
+        fprintf(stderr, "cdpr paper: out of memory\n");
+        free_ctx(ctx);
+        free(ctx);
+        return CLI_FAILED;
     }
-    if (cli_stop_signal && !ctx->stop_sig) ctx->stop_sig = (int)cli_stop_signal;
-    if (!ctx->stop_sig) draw_figures(ctx);
     rc = finish(ctx);
     free_ctx(ctx);
     free(ctx);

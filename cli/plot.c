@@ -164,6 +164,44 @@ void plot_csv_free(plot_csv *csv)
 
 long plot_every(const plot_csv *csv) { return csv->every < 1 ? 1 : csv->every; }
 
+typedef struct kept_ctx {
+    const plot_csv *csv;
+    const char *src;
+} kept_ctx;
+
+/* Copies the header and every `every`-th data row of src (rows counted as the scanner counts them:
+ * empty lines are not rows). */
+static int write_kept(FILE *out, const void *vctx)
+{
+    const kept_ctx *c = vctx;
+    FILE *in = fopen(c->src, "r");
+    if (!in) return -1;
+    char *line = NULL;
+    size_t cap = 0;
+    ssize_t len;
+    long row = -1, every = plot_every(c->csv), written = 0;
+    while ((len = getline(&line, &cap, in)) >= 0) {
+        if (row >= 0 && (line[0] == '\n' || line[0] == 0)) continue;
+        if (row < 0 || row % every == 0) {
+            if (row >= 0 && written >= c->csv->n_kept) break;
+            fwrite(line, 1, (size_t)len, out);
+            if (len == 0 || line[len - 1] != '\n') fputc('\n', out);
+            written += row >= 0;
+        }
+        ++row;
+    }
+    free(line);
+    int bad = ferror(in) || written != c->csv->n_kept;
+    fclose(in);
+    return bad || ferror(out) ? -1 : 0;
+}
+
+int plot_csv_write_kept(const plot_csv *csv, const char *src, const char *dir, const char *name)
+{
+    kept_ctx c = {csv, src};
+    return cli_write_file_atomic(dir, name, write_kept, &c);
+}
+
 /* ==== figure descriptions ==== */
 
 const char *plot_color(int k)
@@ -284,6 +322,14 @@ plot_curve *plot_add_band(plot_figure *fig, plot_panel *p, const plot_csv *csv, 
     fig->pool_n += n;
     c->scale = scale;
     return c;
+}
+
+void plot_figure_read_thinned(plot_figure *fig, const char *full, const char *thin, long every)
+{
+    if (fig->n_thin >= PLOT_MAX_THIN || every <= 1) return; /* then the full file is read, as it can be */
+    snprintf(fig->thin[fig->n_thin].full, sizeof fig->thin[0].full, "%s", full);
+    snprintf(fig->thin[fig->n_thin].thin, sizeof fig->thin[0].thin, "%s", thin);
+    fig->thin[fig->n_thin++].every = every;
 }
 
 int plot_drop_empty_panels(plot_figure *fig)
@@ -648,11 +694,20 @@ static void write_band_arrays(FILE *f, const plot_figure *fig, const table_plan 
             const plot_curve *c = &fig->panels[i].curves[k];
             if (c->kind != PLOT_BAND || tp->band[i][k] <= written) continue;
             written = tp->band[i][k];
-            fprintf(f, "array b%d[%d] = [", written, c->n_group);
-            for (int j = 0; j < c->n_group; ++j)
-                fprintf(f, "%s\"%s\"", j ? ", " : "", c->src->names[fig->pool[c->group + j]]);
+            fprintf(f, "# b%d: the columns of", written);
+            for (int j = 0; j < c->n_group; ++j) fprintf(f, " %s", c->src->names[fig->pool[c->group + j]]);
+            fprintf(f, "\narray b%d[%d] = [", written, c->n_group);
+            for (int j = 0; j < c->n_group; ++j) fprintf(f, "%s%d", j ? ", " : "", fig->pool[c->group + j] + 1);
             fputs("]\n", f);
         }
+}
+
+/* A column by its number (1-based) when the scan found it: gnuplot finds a column by name by
+ * comparing it with the header's names at every row, which took most of a figure's time. */
+static void write_column(FILE *f, int index, const char *name)
+{
+    if (index >= 0) fprintf(f, "column(%d)", index + 1);
+    else fprintf(f, "column(\"%s\")", name);
 }
 
 static void write_values(FILE *f, const plot_curve *c, int band)
@@ -663,16 +718,24 @@ static void write_values(FILE *f, const plot_curve *c, int band)
             fprintf(f, ":(m = NaN, sum [i=1:|b%d|] (v = column(b%d[i]), m = (m != m || v %c m) ? v : m, 0), m*%.17g)", band,
                     band, h ? '>' : '<', c->scale);
     } else if (c->minus[0]) {
-        fprintf(f, ":((column(\"%s\")-column(\"%s\"))*%.17g)", c->y, c->minus, c->scale);
+        fputs(":((", f);
+        write_column(f, c->iy, c->y);
+        fputc('-', f);
+        write_column(f, c->iminus, c->minus);
+        fprintf(f, ")*%.17g)", c->scale);
     } else {
-        fprintf(f, ":(column(\"%s\")*%.17g)", c->y, c->scale);
+        fputs(":(", f);
+        write_column(f, c->iy, c->y);
+        fprintf(f, "*%.17g)", c->scale);
     }
 }
 
 static void write_tables(FILE *f, const plot_figure *fig, const table_plan *tp)
 {
-    fputs("# the data: each CSV is read, columns by name, into datablocks ($d1, ...) of at most 13 values\n"
-          "set datafile separator ','\n",
+    fputs("# the data: each CSV is read into datablocks ($d1, ...) of at most 13 values; its first line names the\n"
+          "# columns, which are read by number (listed by name below)\n"
+          "set datafile separator ','\n"
+          "set datafile columnheaders\n",
           f);
     if (tp->n_bands) {
         fputs("# bands: the lowest and the highest of these columns at each time\n", f);
@@ -680,22 +743,36 @@ static void write_tables(FILE *f, const plot_figure *fig, const table_plan *tp)
     }
     for (int t = 0; t < tp->n_tables; ++t) {
         char rows[64] = "";
+        const char *thin = NULL;
+        for (int k = 0; k < fig->n_thin && !thin && tp->row1[t] < 0; ++k)
+            if (!strcmp(fig->thin[k].full, tp->data[t]) && fig->thin[k].every == tp->every[t]) thin = fig->thin[k].thin;
         if (tp->row1[t] >= 0) snprintf(rows, sizeof rows, " of rows %ld to %ld", tp->row0[t], tp->row1[t]);
-        fprintf(f, "# $d%d <- %s, 1 row in %ld%s; its columns:\n#   1: %s", t + 1, tp->data[t], tp->every[t], rows,
-                tp->first[t][1] ? tp->first[t][1]->x : "t");
+        if (thin)
+            fprintf(f, "# $d%d <- %s: rows 0, %ld, %ld, ... of %s (to draw every row, read that file instead); its columns:"
+                       "\n#   1: %s",
+                    t + 1, thin, tp->every[t], 2 * tp->every[t], tp->data[t], tp->first[t][1] ? tp->first[t][1]->x : "t");
+        else
+            fprintf(f, "# $d%d <- %s, 1 row in %ld%s; its columns:\n#   1: %s", t + 1, tp->data[t], tp->every[t], rows,
+                    tp->first[t][1] ? tp->first[t][1]->x : "t");
         for (int j = 2; j <= tp->n_cols[t]; ++j) {
             const plot_curve *c = tp->first[t][j - 1];
             if (!c) continue;
             if (c->kind == PLOT_BAND)
                 fprintf(f, "\n#   %d, %d: lowest and highest of %d columns, times %.6g", j, j + 1, c->n_group, c->scale);
+            else if (c->minus[0])
+                fprintf(f, "\n#   %d: %s - %s (columns %d - %d), times %.6g", j, c->y, c->minus, c->iy + 1, c->iminus + 1,
+                        c->scale);
             else
-                fprintf(f, "\n#   %d: %s%s%s, times %.6g", j, c->y, c->minus[0] ? " - " : "", c->minus, c->scale);
+                fprintf(f, "\n#   %d: %s (column %d), times %.6g", j, c->y, c->iy + 1, c->scale);
         }
         fprintf(f, "\nset table $d%d\nplot ", t + 1);
-        plot_quote(f, tp->data[t]);
+        plot_quote(f, thin ? thin : tp->data[t]);
         if (tp->row1[t] >= 0) fprintf(f, " every %ld::%ld::%ld", tp->every[t], tp->row0[t], tp->row1[t]);
-        else fprintf(f, " every %ld", tp->every[t]);
-        fprintf(f, " using (column(\"%s\"))", tp->first[t][1] ? tp->first[t][1]->x : "t");
+        else if (!thin) fprintf(f, " every %ld", tp->every[t]);
+        fputs(" using (", f);
+        if (tp->first[t][1]) write_column(f, tp->first[t][1]->ix, tp->first[t][1]->x);
+        else fputs("column(\"t\")", f);
+        fputc(')', f);
         for (int j = 2; j <= tp->n_cols[t]; ++j) {
             const plot_curve *c = tp->first[t][j - 1];
             if (!c) continue;
@@ -707,7 +784,7 @@ static void write_tables(FILE *f, const plot_figure *fig, const table_plan *tp)
         }
         fputs(" with table\nunset table\n", f);
     }
-    fputs("set datafile separator whitespace\n\n", f);
+    fputs("set datafile separator whitespace\nset datafile nocolumnheaders\n\n", f);
 }
 
 static void write_curve(FILE *f, const plot_curve *c, int table, int col, int first, int key)
@@ -979,6 +1056,24 @@ static plot_run_status job_outcome(const char *dir, const char *name, int format
     return PLOT_RUN_OK;
 }
 
+void plot_job_run(plot_job *j)
+{
+    char script[4096], log[4096];
+    int err = 0, status = 0;
+    double t = cli_now();
+    job_paths(j->dir, j->name, script, log, sizeof script);
+    pid_t pid = spawn_gnuplot(script, log, &err);
+    while (pid > 0 && waitpid(pid, &status, 0) < 0) {
+        if (errno == EINTR) continue;
+        snprintf(j->msg, sizeof j->msg, "lost track of gnuplot: %s", strerror(errno));
+        j->status = PLOT_RUN_FAILED;
+        j->seconds = cli_now() - t;
+        return;
+    }
+    j->status = job_outcome(j->dir, j->name, j->formats, pid > 0, err, status, j->msg, sizeof j->msg);
+    j->seconds = cli_now() - t;
+}
+
 int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats)
 {
     if (b->n >= PLOT_BATCH_MAX) return -1;
@@ -987,6 +1082,7 @@ int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats
     snprintf(b->job[k].name, sizeof b->job[k].name, "%s", name);
     b->job[k].formats = formats;
     b->job[k].status = PLOT_RUN_FAILED;
+    b->job[k].seconds = 0;
     snprintf(b->job[k].msg, sizeof b->job[k].msg, "not run");
     return k;
 }
@@ -994,6 +1090,7 @@ int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats
 void plot_batch_run(plot_batch *b, int parallel)
 {
     pid_t pid[PLOT_BATCH_MAX];
+    double started[PLOT_BATCH_MAX];
     int next = 0, running = 0;
     if (parallel < 1) parallel = 1;
     while (next < b->n || running > 0) {
@@ -1001,6 +1098,7 @@ void plot_batch_run(plot_batch *b, int parallel)
             char script[4096], log[4096];
             int k = next++, err = 0;
             job_paths(b->job[k].dir, b->job[k].name, script, log, sizeof script);
+            started[k] = cli_now();
             pid[k] = spawn_gnuplot(script, log, &err);
             if (pid[k] < 0)
                 b->job[k].status = job_outcome(b->job[k].dir, b->job[k].name, b->job[k].formats, 0, err, 0, b->job[k].msg,
@@ -1028,6 +1126,7 @@ void plot_batch_run(plot_batch *b, int parallel)
                 running--;
                 b->job[k].status = job_outcome(b->job[k].dir, b->job[k].name, b->job[k].formats, 1, 0, status,
                                                b->job[k].msg, sizeof b->job[k].msg);
+                b->job[k].seconds = cli_now() - started[k];
             }
     }
 }
@@ -1402,11 +1501,12 @@ int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep)
     return rc;
 }
 
-int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
-                             plot_run_report *rep)
+int plot_run_prepare(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats, plot_run_report *rep,
+                     plot_batch *batch)
 {
-    char plots[4096], data[160];
+    char plots[4096], data[160], src[4096];
     memset(rep, 0, sizeof *rep);
+    batch->n = 0;
     rep->every = plot_every(csv);
     rep->rows = csv->rows;
     snprintf(data, sizeof data, "../%.150s", csv_name);
@@ -1422,19 +1522,20 @@ int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const cha
         rep->status = PLOT_RUN_FAILED;
         return -1;
     }
+    /* the rows drawn, in a file of their own: gnuplot reads 1/every of the time series */
+    snprintf(src, sizeof src, "%.3900s/%.150s", run_dir, csv_name);
+    int thinned = plot_every(csv) > 1 && plot_csv_write_kept(csv, src, plots, PLOT_KEPT_NAME) == 0;
     plot_cables rc;
     plot_figure *fig = malloc(sizeof *fig);
-    plot_batch *batch = malloc(sizeof *batch);
-    if (!fig || !batch || plot_read_cables(run_dir, csv, &rc) != 0) {
+    if (!fig || plot_read_cables(run_dir, csv, &rc) != 0) {
         free(fig);
-        free(batch);
         snprintf(rep->message, sizeof rep->message, "out of memory");
         rep->status = PLOT_RUN_FAILED;
         return -1;
     }
-    batch->n = 0;
     for (int k = 0; k < STD_N; ++k) {
         const char *why = build_standard(k, fig, csv, data, &rc);
+        if (thinned) plot_figure_read_thinned(fig, data, PLOT_KEPT_NAME, plot_every(csv));
         if (why) {
             skip(rep, plots, fig->name, why);
         } else {
@@ -1447,7 +1548,13 @@ int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const cha
         }
         plot_figure_free(fig);
     }
-    plot_batch_run(batch, 2);
+    plot_cables_free(&rc);
+    free(fig);
+    return 0;
+}
+
+int plot_run_collect(plot_run_report *rep, const plot_batch *batch)
+{
     for (int j = 0; j < batch->n; ++j) {
         if (batch->job[j].status == PLOT_RUN_OK) {
             if (rep->made < PLOT_STD_MAX)
@@ -1458,8 +1565,24 @@ int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const cha
             fail_figure(rep, batch->job[j].name, batch->job[j].msg);
         }
     }
-    plot_cables_free(&rc);
-    free(fig);
-    free(batch);
     return rep->failed ? -1 : 0;
+}
+
+int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
+                             plot_run_report *rep)
+{
+    plot_batch *batch = malloc(sizeof *batch);
+    if (!batch) {
+        memset(rep, 0, sizeof *rep);
+        snprintf(rep->message, sizeof rep->message, "out of memory");
+        rep->status = PLOT_RUN_FAILED;
+        return -1;
+    }
+    int rc = plot_run_prepare(run_dir, csv, csv_name, formats, rep, batch);
+    if (rc == 0) {
+        plot_batch_run(batch, 2);
+        rc = plot_run_collect(rep, batch);
+    }
+    free(batch);
+    return rc;
 }

@@ -53,8 +53,15 @@ int plot_csv_find(const plot_csv *csv, const char *name);
 int plot_csv_has(const plot_csv *csv, const char *name);
 /* Frees what the scan holds and zeroes it. */
 void plot_csv_free(plot_csv *csv);
+/* The file of a run's plots/ that holds the rows its figures draw (plot_csv_write_kept). */
+#define PLOT_KEPT_NAME "data.csv"
+
 /* Plot every n-th row so that at most PLOT_TARGET_POINTS rows are drawn. */
 long plot_every(const plot_csv *csv);
+/* Writes dir/name (atomically): the header and the rows csv keeps (0, every, 2 every, ...) of the
+ * file src that csv was scanned from, copied byte for byte; the figures read it instead of src,
+ * which spares gnuplot the parsing of every row. Returns 0 or -1. */
+int plot_csv_write_kept(const plot_csv *csv, const char *src, const char *dir, const char *name);
 
 /* A curve is a line (column y, or y minus another column, times scale) or a band between the
  * lowest and highest of several columns at each time (filled). */
@@ -78,7 +85,7 @@ typedef struct plot_curve {
     long row0, row1;     /* only the data rows row0..row1 (0-based) when row1 >= 0 (a detail) */
 } plot_curve;
 
-enum { PLOT_MAX_CURVES = 24, PLOT_MAX_PANELS = 12 };
+enum { PLOT_MAX_CURVES = 24, PLOT_MAX_PANELS = 12, PLOT_MAX_THIN = 4 };
 
 /* One panel: a y axis with its curves, against time, at a place of the figure's grid. */
 typedef struct plot_panel {
@@ -106,6 +113,11 @@ typedef struct plot_figure {
     int *pool;       /* column indices of the bands (owned) */
     int pool_n, pool_cap;
     int overflow;    /* 1: a panel or curve did not fit (the figure is incomplete) */
+    int n_thin;      /* thinned copies of data files (plot_figure_read_thinned) */
+    struct {
+        char full[512], thin[512];
+        long every;
+    } thin[PLOT_MAX_THIN];
 } plot_figure;
 
 /* Starts an empty figure (plot_figure_free releases what it allocates). */
@@ -122,6 +134,9 @@ plot_curve *plot_add_curve(plot_figure *fig, plot_panel *p, const plot_csv *csv,
 /* Adds the band between the lowest and the highest of columns cols[0..n) of csv. */
 plot_curve *plot_add_band(plot_figure *fig, plot_panel *p, const plot_csv *csv, const char *data, const int *cols,
                           int n, double scale, const char *title, const char *color);
+/* Says that the file thin (relative to the script, like full) holds rows 0, every, 2 every, ... of
+ * full (plot_csv_write_kept): curves of full drawn 1 row in `every` are read from it instead. */
+void plot_figure_read_thinned(plot_figure *fig, const char *full, const char *thin, long every);
 /* Removes the panels without curves and renumbers the rows; returns the number of panels left. */
 int plot_drop_empty_panels(plot_figure *fig);
 /* Sets the y range of every panel of a row to the range of all their curves (with a margin). */
@@ -157,21 +172,29 @@ typedef enum plot_run_status { PLOT_RUN_OK = 0, PLOT_RUN_FAILED = 1, PLOT_RUN_NO
  * empty. gnuplot's messages go to DIR/.NAME.log and are printed on stderr if it fails or warns. */
 plot_run_status plot_run_gnuplot(const char *dir, const char *name, int formats, char *msg, size_t msg_size);
 
+/* One script to draw: where, what, and (once run) how it went. */
+typedef struct plot_job {
+    char dir[4096];
+    char name[32];
+    int formats;
+    plot_run_status status;
+    char msg[400];
+    double seconds; /* wall time gnuplot took */
+} plot_job;
+/* Runs the job's gnuplot and waits for that process only (any number of threads may run jobs at
+ * once; nothing else of the process is waited for). */
+void plot_job_run(plot_job *job);
+
 /* Several scripts drawn at once (at most `parallel` gnuplot processes): add them, then run. */
 enum { PLOT_BATCH_MAX = 32 };
 typedef struct plot_batch {
     int n;
-    struct {
-        char dir[4096];
-        char name[32];
-        int formats;
-        plot_run_status status;
-        char msg[400];
-    } job[PLOT_BATCH_MAX];
+    plot_job job[PLOT_BATCH_MAX];
 } plot_batch;
 /* Adds a script; returns its index, or -1 when the batch is full. */
 int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats);
-/* Runs every script of the batch, `parallel` at a time; each job gets its status and message. */
+/* Runs every script of the batch, `parallel` at a time; each job gets its status and message. It
+ * waits for any child process, so it is not for a program that runs other children meanwhile. */
 void plot_batch_run(plot_batch *b, int parallel);
 
 /* Prints the message for a missing gnuplot on stderr. */
@@ -242,6 +265,13 @@ int plot_run_figures(const char *run_dir, int formats, plot_run_report *rep);
 /* Same, from a time series already scanned; csv_name is its file name in run_dir. */
 int plot_run_figures_scanned(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats,
                              plot_run_report *rep);
+/* The same in two steps, for a caller that runs gnuplot itself: prepare writes run_dir/plots/
+ * (data.csv, the rows the figures draw, and each figure's script) and adds a job per figure to
+ * batch (emptied first); returns -1 when nothing can be drawn (rep->message says why). Once the
+ * jobs have run, collect fills rep from their outcomes; returns 0 when every figure was drawn. */
+int plot_run_prepare(const char *run_dir, const plot_csv *csv, const char *csv_name, int formats, plot_run_report *rep,
+                     plot_batch *batch);
+int plot_run_collect(plot_run_report *rep, const plot_batch *batch);
 
 /* The colours used for series 0, 1, 2, ... (a palette readable by colour-blind people). */
 const char *plot_color(int k);

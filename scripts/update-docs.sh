@@ -15,7 +15,9 @@
 # --set damper.enabled=false`: the robot before its damper is mounted) and td:default:... (`cdpr
 # tune-damper`: the default scenario, which carries the damper's 50 kg), omega_p with 2 decimals,
 # stiffness 1, damping 2; yaml:stiffness and yaml:damping (examples/paper.yaml's damper);
-# traj:duration, traj:motion, traj:cruise (s, 1 decimal) and traj:ramp (2V/A, s) of its trajectory.
+# traj:duration, traj:motion, traj:cruise (s, 1 decimal) and traj:ramp (2V/A, s) of its trajectory;
+# bench:paper:KEY (cores, load, wall_parallel, cpu_parallel, wall_serial, cpu_serial, ratio,
+# identical) from bench/results/paper.txt, the output of bench/bench_paper.sh.
 #
 # Typical use after a change of the physics:
 #   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
@@ -28,7 +30,7 @@ while [ $# -gt 0 ]; do
     case "$1" in
     --check) check=1 ;;
     --cdpr) cdpr=$2; shift ;;
-    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "update-docs.sh: unknown option '$1'" >&2; exit 2 ;;
     *) [ -z "$dir" ] || { echo "update-docs.sh: one directory only" >&2; exit 2; }; dir=$1 ;;
     esac
@@ -101,6 +103,9 @@ echo "$ychk" | awk -v V="$(tkey max_speed)" -v A="$(tkey max_accel)" -v h0="$(tk
     match($0, /[0-9.]+ s (of trajectory|to simulate)/) { d = substr($0, RSTART, RLENGTH) + 0
         printf "traj:duration\t%.1f\ntraj:motion\t%.1f\ntraj:ramp\t%g\ntraj:cruise\t%.1f\n", d, d - h0 - h1, 2 * V / A, d - h0 - h1 - 4 * V / A }' \
     >>"$tmp/values"
+# the measured time of the whole command: bench/results/paper.txt (bench/bench_paper.sh's output)
+[ -f "$root/bench/results/paper.txt" ] &&
+    sed -n 's/^bench-paper: \([a-z_]*\) \(.*\)$/bench:paper:\1\t\2/p' "$root/bench/results/paper.txt" >>"$tmp/values"
 val() { awk -F'\t' -v k="$1" '$1 == k { print $2; f = 1 } END { if (!f) print "–" }' "$tmp/values"; }
 
 # ---- blocks ----

@@ -66,6 +66,23 @@ echo stale >"$D/fig11.png"
 "$CDPR" paper --only open_loop --set simulation.duration=2 -o "$D" --quiet >/dev/null 2>&1 || fail "re-running into the same directory"
 [ -e "$D/fig11.png" ] && fail "a stale fig11.png survived"
 
+# on one thread or on two (runs and gnuplot jobs at once), the same bytes: results.md, the time
+# series, the rows the figures draw, the scripts; only timing.md tells them apart
+for j in 1 2; do
+    "$CDPR" paper -j $j --only open_loop,compensated,wind_unfiltered --set simulation.duration=30 -o "$T/j$j" --quiet \
+        >/dev/null 2>"$T/j$j.err" || { cat "$T/j$j.err"; fail "cdpr paper -j $j exited $?"; }
+    grep -q "^$j thread(s) (-j) on " "$T/j$j/timing.md" || fail "timing.md of -j $j does not say so"
+    grep -qi "wall\|real-time" "$T/j$j/results.md" && fail "results.md of -j $j holds timings"
+done
+n=0
+for f in $(cd "$T/j1" && find . -name '*.csv' -o -name '*.gp' -o -name '*.dat' -o -name results.md -o -name resolved.yaml); do
+    cmp -s "$T/j1/$f" "$T/j2/$f" || fail "$f differs between -j 1 and -j 2"
+    n=$((n + 1))
+done
+[ $n -ge 30 ] || fail "only $n files compared between -j 1 and -j 2"
+[ "$(find "$T/j2" -name '*.png' | wc -l)" -eq "$(find "$T/j1" -name '*.png' | wc -l)" ] || fail "-j 1 and -j 2 drew different figures"
+"$CDPR" paper -j 0 -o "$T/j0" 2>/dev/null && fail "-j 0 accepted"
+
 # bad input
 "$CDPR" paper --only nosuchrun -o "$T/bad" 2>"$T/e1"; rc=$?
 [ $rc -eq 2 ] && grep -q "nosuchrun" "$T/e1" || fail "--only nosuchrun: exit $rc"

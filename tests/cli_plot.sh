@@ -40,10 +40,13 @@ for f in position_errors orientation_errors tensions deflections; do
 done
 [ -s "$T/err.txt" ] && { fail "gnuplot or cdpr printed warnings:"; cat "$T/err.txt"; }
 
-# the scripts read the CSV by column name and convert to the units on their axes
-grep -q 'column("ez")\*1000)' "$P/position_errors.gp" || fail "position_errors.gp: ez not in mm"
+# the scripts read the CSV's columns by number (found from the header here, independently) and
+# convert to the units on their axes
+colnum() { head -1 "$T/run/timeseries.csv" | tr ',' '\n' | grep -nx "$1" | cut -d: -f1; }
+grep -q "column($(colnum ez))\*1000)" "$P/position_errors.gp" || fail "position_errors.gp: ez (column $(colnum ez)) not in mm"
+grep -q "^#   [0-9]*: ez (column $(colnum ez)), times 1000$" "$P/position_errors.gp" || fail "position_errors.gp: ez not named"
 grep -q "set ylabel 'e_z (mm)'" "$P/position_errors.gp" || fail "position_errors.gp: no mm label on e_z"
-grep -q 'column("eroll")\*57.29577951308232' "$P/orientation_errors.gp" || fail "orientation_errors.gp: roll not in degrees"
+grep -q "column($(colnum eroll))\*57.29577951308232" "$P/orientation_errors.gp" || fail "orientation_errors.gp: roll not in degrees"
 grep -q "set ylabel 'e_{roll} (°)'" "$P/orientation_errors.gp" || fail "orientation_errors.gp: no degree label on roll"
 grep -q "set ylabel 'tension (N)'" "$P/tensions.gp" || fail "tensions.gp: no N label"
 grep -q "set xlabel 'time t (s)'" "$P/tensions.gp" || fail "tensions.gp: no time label"
@@ -51,8 +54,24 @@ grep -q "set xlabel 'time t (s)'" "$P/tensions.gp" || fail "tensions.gp: no time
 header=$(head -1 "$T/run/timeseries.csv")
 nc=$(echo "$header" | tr ',' '\n' | grep -c '^cable[0-9]*_tension$')
 nt=$(echo "$header" | tr ',' '\n' | grep -c '^tower[0-9]*_deflection$')
-[ "$(grep -o 'column("cable[0-9]*_tension")' "$P/tensions.gp" | sort -u | wc -l)" -eq "$nc" ] || fail "tensions.gp: not $nc cables"
-[ "$(grep -o 'column("tower[0-9]*_deflection")\*1000' "$P/deflections.gp" | sort -u | wc -l)" -eq "$nt" ] || fail "deflections.gp: not $nt towers in mm"
+[ "$(grep -o ': cable[0-9]*_tension (column [0-9]*)' "$P/tensions.gp" | sort -u | wc -l)" -eq "$nc" ] || fail "tensions.gp: not $nc cables"
+[ "$(grep -o ': tower[0-9]*_deflection (column [0-9]*), times 1000$' "$P/deflections.gp" | sort -u | wc -l)" -eq "$nt" ] || fail "deflections.gp: not $nt towers in mm"
+for c in $(echo "$header" | tr ',' '\n' | grep '^cable[0-9]*_tension$'); do # each named by its own column
+    grep -q ": $c (column $(colnum "$c"))" "$P/tensions.gp" || fail "tensions.gp: $c is not column $(colnum "$c")"
+done
+# a short run draws every row, from the time series itself; a longer one 1 row in n (at most 3000),
+# from plots/data.csv: the header and every n-th row of the time series, byte for byte
+grep -q "^plot '../timeseries.csv' every 1 using" "$P/position_errors.gp" || fail "position_errors.gp does not read every row"
+[ -e "$P/data.csv" ] && fail "data.csv written for a run drawn whole"
+"$CDPR" run --quiet --set simulation.duration=70 --set control.enabled=false -o "$T/long" >/dev/null || die "cdpr run (70 s) failed"
+"$CDPR" plot "$T/long" --quiet || fail "cdpr plot (70 s) failed"
+rows=$(($(wc -l <"$T/long/timeseries.csv") - 1))
+every=$(((rows + 2999) / 3000))
+[ "$every" -eq 3 ] || fail "$rows rows: expected 1 row in 3 to be drawn, not 1 in $every"
+awk -v e="$every" 'NR == 1 || (NR - 2) % e == 0' "$T/long/timeseries.csv" | cmp -s - "$T/long/plots/data.csv" ||
+    fail "plots/data.csv is not 1 row in $every of timeseries.csv"
+grep -q "^plot 'data.csv' using" "$T/long/plots/position_errors.gp" || fail "position_errors.gp does not read data.csv"
+png_ok "$T/long/plots/position_errors.png" 10000
 grep -q "upper1 (cable1)" "$P/tensions.gp" || fail "tensions.gp: cable names from resolved.yaml not used"
 
 # optional figures: drawn exactly when their columns exist and are not all zero

@@ -64,8 +64,11 @@ max_using() {
 }
 # The cables of a role in the scenario, as CSV column names in file order.
 role_columns() { grep -o 'role: [a-z]*' "$1" | awk -v r="$2" '$2 == r { printf "cable%d_tension\n", NR }'; }
-# Columns of a band array b<k> of a script, one a line.
-band_columns() { sed -n "s/^array $2\[[0-9]*\] = \[\(.*\)\]$/\1/p" "$1" | tr -d '" ' | tr ',' '\n'; }
+# Columns of a band array b<k> of a script (column numbers), by their names in the CSV's header, one a line.
+band_columns() { # SCRIPT b<k> CSV
+    sed -n "s/^array $2\[[0-9]*\] = \[\(.*\)\]$/\1/p" "$1" | tr -d ' ' | tr ',' '\n' |
+        while read -r i; do head -1 "$3" | cut -d, -f"$i"; done
+}
 # Which of the given columns reaches the highest (max) or lowest (min) value in the CSV.
 extreme_column() { # CSV max|min COLUMN...
     local csv=$1 which=$2; shift 2
@@ -86,7 +89,7 @@ for role in upper lower; do
     want=$(role_columns "$T/m40.yaml" $role | sort)
     got=""
     for b in 1 2; do
-        cols=$(band_columns "$R/plots/tensions.gp" b$b | sort)
+        cols=$(band_columns "$R/plots/tensions.gp" b$b "$R/timeseries.csv" | sort)
         [ "$cols" = "$want" ] && got=b$b
     done
     [ -n "$got" ] || fail "tensions.gp: no band holds exactly the 20 $role cables"
@@ -96,7 +99,7 @@ for role in upper lower; do
     grep -q "title 'min [a-z0-9]* (${lo%_tension})'" "$R/plots/tensions.gp" || fail "tensions.gp: the $role minimum is not $lo"
 done
 towers=$(seq 1 10 | sed 's/.*/tower&_deflection/' | sort)
-[ "$(band_columns "$R/plots/deflections.gp" b1 | sort)" = "$towers" ] || fail "deflections.gp: the band is not the 10 towers"
+[ "$(band_columns "$R/plots/deflections.gp" b1 "$R/timeseries.csv" | sort)" = "$towers" ] || fail "deflections.gp: the band is not the 10 towers"
 hi=$(extreme_column "$R/timeseries.csv" max $towers)
 grep -q "title 'max ${hi%_deflection}'" "$R/plots/deflections.gp" || fail "deflections.gp: the highest is not ${hi%_deflection}"
 # the scripts re-run by themselves
