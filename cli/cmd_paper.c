@@ -1223,15 +1223,21 @@ typedef struct paper_sched {
     plot_batch *figures; /* the figures' jobs, queued once every run has ended */
     int which[PLOT_BATCH_MAX];
     int figures_queued;
-    struct { plot_batch *b; int j; } queue[(N_RUNS + 1) * PLOT_BATCH_MAX];
+    struct { plot_batch *b; int j, n; } queue[(N_RUNS + 1) * PLOT_BATCH_MAX]; /* jobs j..j+n-1 of b, together */
     int q_n, q_next, no_gnuplot;
 } paper_sched;
 
-static void queue_batch(paper_sched *s, plot_batch *b)
+/* Queues the jobs of b as `groups` gnuplot processes of consecutive jobs (a gnuplot drawing several
+ * scripts spares a start per script: a third of a run's plots' time). */
+static void queue_batch(paper_sched *s, plot_batch *b, int groups)
 {
-    for (int j = 0; j < b->n; ++j) {
+    if (groups > b->n) groups = b->n;
+    for (int g = 0, j = 0; g < groups; ++g) {
+        int n = (b->n - j) / (groups - g);
         s->queue[s->q_n].b = b;
-        s->queue[s->q_n++].j = j;
+        s->queue[s->q_n].j = j;
+        s->queue[s->q_n++].n = n;
+        j += n;
     }
 }
 
@@ -1249,13 +1255,13 @@ static void *paper_worker(void *vs)
             pthread_mutex_unlock(&s->mu);
             do_run(ctx, k, index);
             pthread_mutex_lock(&s->mu);
-            if (ctx->runs[k].prepared) queue_batch(s, ctx->runs[k].plots);
+            if (ctx->runs[k].prepared) queue_batch(s, ctx->runs[k].plots, 1);
             if (++s->runs_done == s->n_order && !cli_stop_signal) {
                 /* every run has ended: the figures (a few ms of scripts) go after the runs' plots */
                 pthread_mutex_unlock(&s->mu);
                 prepare_figures(ctx, s->figures, s->which);
                 pthread_mutex_lock(&s->mu);
-                queue_batch(s, s->figures);
+                queue_batch(s, s->figures, ctx->jobs); /* the last work: on every thread */
                 s->figures_queued = 1;
             }
             pthread_cond_broadcast(&s->cv);
@@ -1263,15 +1269,13 @@ static void *paper_worker(void *vs)
         }
         if (s->q_next < s->q_n) {
             plot_job *job = &s->queue[s->q_next].b->job[s->queue[s->q_next].j];
-            s->q_next++;
-            int skip = s->no_gnuplot;
+            int n = s->queue[s->q_next++].n, skip = s->no_gnuplot;
             pthread_mutex_unlock(&s->mu);
-            if (skip) {
-                job->status = PLOT_RUN_NO_GNUPLOT;
-                snprintf(job->msg, sizeof job->msg, "gnuplot is not installed");
-            } else {
-                plot_job_run(job);
+            for (int i = 0; skip && i < n; ++i) {
+                job[i].status = PLOT_RUN_NO_GNUPLOT;
+                snprintf(job[i].msg, sizeof job[i].msg, "gnuplot is not installed");
             }
+            if (!skip) plot_jobs_run_together(job, n);
             pthread_mutex_lock(&s->mu);
             if (job->status == PLOT_RUN_NO_GNUPLOT) s->no_gnuplot = 1;
             continue;
@@ -1310,7 +1314,7 @@ static int make_everything(paper_ctx *ctx)
     int n = ctx->jobs < 1 ? 1 : ctx->jobs;
     if (s->n_order == 0) { /* no run selected (only figures 1-2) */
         prepare_figures(ctx, s->figures, s->which);
-        queue_batch(s, s->figures);
+        queue_batch(s, s->figures, ctx->jobs);
         s->figures_queued = 1;
     }
     pthread_t *tid = calloc((size_t)n, sizeof *tid);
@@ -1538,7 +1542,7 @@ static void usage(FILE *f)
           "  --set KEY=VALUE   override applied to every run, after the run's own, e.g. --set simulation.duration=20\n"
           "  --force           write into a non-empty directory that holds no previous cdpr output\n"
           "  --no-run-plots    skip each run's own plots (DIR/runs/RUN/plots; `cdpr plot DIR/runs/RUN` draws them\n"
-          "                    later): the paper's figures and results.md only (11 gnuplot jobs instead of 53)\n"
+          "                    later): the paper's figures and results.md only (11 gnuplot scripts, not 53)\n"
           "  -j N, --jobs=N    threads for the runs and the gnuplot jobs (default: one per core); the files written\n"
           "                    are the same bytes whatever N, timing.md apart\n"
           "  --quiet           no progress\n"

@@ -1,15 +1,19 @@
 /* plot.c — gnuplot scripts beside the data, gnuplot run without a shell, the standard run figures. */
 #define _POSIX_C_SOURCE 200809L
+#define _XOPEN_SOURCE 700 /* realpath */
 #include "plot.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <spawn.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -1056,6 +1060,20 @@ static plot_run_status job_outcome(const char *dir, const char *name, int format
     return PLOT_RUN_OK;
 }
 
+/* Waits for child pid; a stop signal (SIGINT, SIGTERM) meanwhile ends it, so that the command
+ * stops within its second even when the child draws several figures. Returns 0, or -1 (errno). */
+static int wait_child(pid_t pid, int *status)
+{
+    for (int ended = 0;;) {
+        pid_t r = waitpid(pid, status, WNOHANG);
+        if (r == pid) return 0;
+        if (r < 0 && errno != EINTR) return -1;
+        if (cli_stop_signal && !ended) ended = kill(pid, SIGTERM) == 0;
+        struct timespec nap = {0, 5000000}; /* 5 ms */
+        nanosleep(&nap, NULL);
+    }
+}
+
 void plot_job_run(plot_job *j)
 {
     char script[4096], log[4096];
@@ -1063,8 +1081,7 @@ void plot_job_run(plot_job *j)
     double t = cli_now();
     job_paths(j->dir, j->name, script, log, sizeof script);
     pid_t pid = spawn_gnuplot(script, log, &err);
-    while (pid > 0 && waitpid(pid, &status, 0) < 0) {
-        if (errno == EINTR) continue;
+    if (pid > 0 && wait_child(pid, &status) != 0) {
         snprintf(j->msg, sizeof j->msg, "lost track of gnuplot: %s", strerror(errno));
         j->status = PLOT_RUN_FAILED;
         j->seconds = cli_now() - t;
@@ -1072,6 +1089,66 @@ void plot_job_run(plot_job *j)
     }
     j->status = job_outcome(j->dir, j->name, j->formats, pid > 0, err, status, j->msg, sizeof j->msg);
     j->seconds = cli_now() - t;
+}
+
+/* The driver of a group: calls each job's script by its absolute path (every script goes to its
+ * own directory, so a relative path would be wrong after the first). */
+static int write_driver(const char *path, const plot_job *jobs, int n)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return -1;
+    fputs("# drawn by cdpr: each script as if alone\n", f);
+    int bad = 0;
+    for (int k = 0; k < n && !bad; ++k) {
+        char abs[PATH_MAX], script[PATH_MAX + 64];
+        if (!realpath(jobs[k].dir, abs)) {
+            bad = 1;
+            break;
+        }
+        snprintf(script, sizeof script, "%s/%s.gp", abs, jobs[k].name);
+        fputs("call ", f);
+        plot_quote(f, script);
+        fputs("\nreset session\n", f);
+    }
+    bad |= ferror(f);
+    bad |= fclose(f) != 0;
+    return bad ? -1 : 0;
+}
+
+void plot_jobs_run_together(plot_job *jobs, int n)
+{
+    if (n <= 0) return;
+    if (n == 1) {
+        plot_job_run(jobs);
+        return;
+    }
+    char driver[4096], log[4096];
+    snprintf(driver, sizeof driver, "%.4000s/.%.31s.group.gp", jobs[0].dir, jobs[0].name);
+    snprintf(log, sizeof log, "%.4000s/.%.31s.group.log", jobs[0].dir, jobs[0].name);
+    double t = cli_now();
+    int err = 0, status = 0;
+    pid_t pid = write_driver(driver, jobs, n) == 0 ? spawn_gnuplot(driver, log, &err) : (pid_t)-1;
+    if (pid > 0 && wait_child(pid, &status) != 0) status = -1;
+    unlink(driver);
+    int started = pid > 0;
+    if (started && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        char prefix[128];
+        snprintf(prefix, sizeof prefix, "gnuplot (%.31s.gp and %d more): ", jobs[0].name, n - 1);
+        flush_log(log, prefix, 1); /* its warnings, if any */
+        double share = (cli_now() - t) / n;
+        for (int k = 0; k < n; ++k) { /* exit status 0: do the images exist? */
+            jobs[k].status = job_outcome(jobs[k].dir, jobs[k].name, jobs[k].formats, 1, 0, 0, jobs[k].msg, sizeof jobs[k].msg);
+            jobs[k].seconds = share;
+        }
+        return;
+    }
+    unlink(log);
+    if (pid < 0 && err != 0 && (err == ENOENT || err == EACCES || err == ENOEXEC)) { /* no gnuplot at all */
+        for (int k = 0; k < n; ++k)
+            jobs[k].status = job_outcome(jobs[k].dir, jobs[k].name, jobs[k].formats, 0, err, 0, jobs[k].msg, sizeof jobs[k].msg);
+        return;
+    }
+    for (int k = 0; k < n && !cli_stop_signal; ++k) plot_job_run(&jobs[k]); /* which one failed; the others drawn */
 }
 
 int plot_batch_add(plot_batch *b, const char *dir, const char *name, int formats)

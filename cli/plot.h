@@ -184,6 +184,11 @@ typedef struct plot_job {
 /* Runs the job's gnuplot and waits for that process only (any number of threads may run jobs at
  * once; nothing else of the process is waited for). */
 void plot_job_run(plot_job *job);
+/* Runs jobs[0..n) in one gnuplot process (a driver script calls each in turn, with `reset session`
+ * between them: each draws as it would alone, and the images are the same bytes), which spares the
+ * start of a gnuplot per script; when that process fails, each job is run on its own, so that
+ * every job still gets its own outcome and one failure does not stop the others. */
+void plot_jobs_run_together(plot_job *jobs, int n);
 
 /* Several scripts drawn at once (at most `parallel` gnuplot processes): add them, then run. */
 enum { PLOT_BATCH_MAX = 32 };

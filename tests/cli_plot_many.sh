@@ -111,6 +111,8 @@ png_ok "$R/plots/tensions.png"
 cat >"$T/gp" <<'EOF'
 #!/bin/sh
 case "$1" in *tensions.gp|*fig04.gp) echo "injected failure" >&2; exit 3 ;; esac
+# a gnuplot drawing several scripts (cdpr paper): fails when one of them is to fail
+case "$1" in *.group.gp) grep -q "/tensions.gp'\|/fig04.gp'" "$1" && { echo "injected failure" >&2; exit 3; } ;; esac
 exec gnuplot "$@"
 EOF
 chmod +x "$T/gp"
