@@ -379,6 +379,7 @@ static void test_nominal_model(void **state)
     assert_near(d_z, 0.0, 0.0);
     print_message("nominal model: towers believed 5 %% stiffer move ez_est by up to %.3g m, the plant not at all\n", d_est);
     cdpr_sim_destroy(s);
+    cdpr_sim_destroy(ref);
     cdpr_model_destroy(same);
     cdpr_model_destroy(stiffer);
     free(a);
