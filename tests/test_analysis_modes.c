@@ -4,7 +4,9 @@
  *    the non-reciprocal `paper` coupling included);
  *  - every mode of the paper robot against free-vibration runs of the time-domain engine started on the
  *    mode: the damped frequency within 1 % and the damping ratio within 5 %;
- *  - the damper's degree of freedom (eq. 18) in K, C and M. */
+ *  - the damper's degree of freedom (eq. 18) in K, C and M;
+ *  - the repeated lateral pair of a robot with a 90-degree symmetry (the octagon): two shapes, each the
+ *    other turned by 90 degrees about z, not one whirl reported twice. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -13,7 +15,7 @@
 #include "cdpr/sim.h"
 #include "cdpr/statics.h"
 #include "analysis/alg.h"
-#include "test_robots.h"
+#include "test_analysis_robots.h"
 
 static void diag(void *u, const char *file, int line, int col, const char *path, const char *msg)
 {
@@ -410,6 +412,48 @@ static void test_eigen_solver(void **state)
     }
 }
 
+/* The octagon robot (four-fold symmetric: a turn by 90 degrees about z maps it onto itself) at the centre
+ * with flexible towers: its lateral pair is repeated in exact arithmetic (split only by the central
+ * differences), so the two modes must be the x and the y mode of one subspace, the second the first turned
+ * by 90 degrees: (x, y, z, rx, ry, rz) -> (-y, x, z, -ry, rx, rz), up to sign. */
+static void test_repeated_pair_of_symmetric_robot(void **state)
+{
+    (void)state;
+    test_robot r;
+    test_octagon_robot(&r, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose target = {cdpr_v3(0.0, 0.0, 5.0), {0.0, 0.0, 0.0}};
+    double ref[8], T[8], l0[8];
+    for (int i = 0; i < 8; ++i) ref[i] = 600.0;
+    assert_int_equal(cdpr_tension_distribution(m, target, ref, T), 0);
+    cdpr_rest_lengths_for_tensions(m, target, T, l0);
+    cdpr_linearisation lin;
+    cdpr_linearise_def ld = cdpr_default_linearise_def();
+    assert_int_equal(cdpr_linearise(m, w, l0, target, &ld, &lin), CDPR_OK);
+    int ix = cdpr_linearisation_mode_of(&lin, 0), iy = cdpr_linearisation_mode_of(&lin, 1);
+    assert_true(ix >= 0 && iy >= 0);
+    assert_int_not_equal(ix, iy);
+    const cdpr_mode *a = &lin.modes[ix], *b = &lin.modes[iy];
+    assert_near(a->frequency_hz, b->frequency_hz, 1e-5 * a->frequency_hz);
+    double turned[6] = {-a->shape[1], a->shape[0], a->shape[2], -a->shape[4], a->shape[3], a->shape[5]};
+    double dp = 0.0, dm = 0.0;
+    for (int k = 0; k < 6; ++k) {
+        dp = fmax(dp, fabs(b->shape[k] - turned[k]));
+        dm = fmax(dm, fabs(b->shape[k] + turned[k]));
+    }
+    print_message("octagon lateral pair: %.6f / %.6f Hz, |y shape -+ turned x shape| = %.2e / %.2e\n", a->frequency_hz,
+                  b->frequency_hz, dp, dm);
+    assert_true(fmin(dp, dm) < 1e-4);
+    /* each moves mostly along one lateral axis (the anchors' turn adds a little of the other), where a
+     * whirl x +- i y shares its energy equally */
+    print_message("energy shares x %.3g y %.3g / x %.3g y %.3g\n", a->energy[0], a->energy[1], b->energy[0], b->energy[1]);
+    assert_true(a->energy[0] > 10.0 * a->energy[1]);
+    assert_true(b->energy[1] > 10.0 * b->energy[0]);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -418,6 +462,7 @@ int main(void)
         cmocka_unit_test(test_stiffness_against_equilibria),
         cmocka_unit_test(test_modes_against_simulation),
         cmocka_unit_test(test_damper_degree_of_freedom),
+        cmocka_unit_test(test_repeated_pair_of_symmetric_robot),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

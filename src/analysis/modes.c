@@ -259,13 +259,17 @@ cdpr_status cdpr_linearise(const cdpr_model *m, cdpr_plant_work *w, const double
             if (picks[j].wn < picks[i].wn) { eig_pick t = picks[i]; picks[i] = picks[j]; picks[j] = t; }
     out->n_modes = np;
     /* eigenvectors; a repeated eigenvalue (the x and y modes of a symmetric robot) has a subspace, in
-     * which the vectors nearest to single coordinates are chosen one after the other */
+     * which the vectors nearest to single coordinates are chosen one after the other. The stiffness comes
+     * from central differences, so a pair that is repeated in exact arithmetic arrives split by ~1e-6 of
+     * its frequency; any non-reciprocal part of K then turns the pair into two whirls (x + i y, x - i y)
+     * whose real parts are the same vector. Pairs closer than 1e-5 in frequency and 1e-4 in damping ratio
+     * are therefore one subspace; pairs split further (a whirl with its own damping) keep their own. */
     double complex vec[ND][NS];
     int have[ND];
     for (int k = 0; k < np;) {
         int d = 1;
-        while (k + d < np && fabs(picks[k + d].wn - picks[k].wn) <= 1e-7 * lmax &&
-               fabs(picks[k + d].zeta - picks[k].zeta) <= 1e-6 * (1.0 + fabs(picks[k].zeta)))
+        while (k + d < np && fabs(picks[k + d].wn - picks[k].wn) <= fmax(1e-7 * lmax, 1e-5 * picks[k].wn) &&
+               fabs(picks[k + d].zeta - picks[k].zeta) <= 1e-4 * (1.0 + fabs(picks[k].zeta)))
             ++d;
         double complex basis[ND][NS];
         int nb = 0;
