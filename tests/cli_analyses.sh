@@ -8,7 +8,10 @@
 #    sqrt(K_zz / m) / 2 pi of its own stiffness and mass matrices within 2 % (the other couplings are small);
 #  - workspace: DIR/workspace.csv begins x,y,z,feasible; counts in workspace.json match the CSV;
 #  - ik --json is valid JSON with warnings for a pose outside the footprint and above the anchors;
-#  - bad input exits 2 with the command and option named.
+#  - bad input exits 2 with the command and option named;
+#  - the six- and eight-tower robots (examples/six-towers.yaml, eight-towers.yaml): ik -> fk round trips to
+#    1e-9 m / 1e-9 rad, J^T f + w = 0 to 1e-10 N recomputed from ik's columns for every method, the
+#    barycentre only where the redundancy is 2, modes and a workspace.
 # Usage: cli_analyses.sh CDPR_BINARY SOURCE_DIR
 set -u
 bin=$1
@@ -102,5 +105,46 @@ if grep -qiE '[:[,] *-?(nan|inf)' "$tmp/ikf.json"; then bad "ik --json holds nan
 "$bin" ik --pose 1e308,0,0,0,0,0 >/dev/null 2>&1; [ $? = 2 ] || bad "ik --pose 1e308,... must exit 2"
 "$bin" statics --pose 0,0,4,0,0,0 --method lp >/dev/null 2>"$tmp/err"; [ $? = 2 ] || bad "statics --method lp must exit 2"
 grep -q "cdpr statics: --method" "$tmp/err" || bad "statics: the message does not name --method"
+# ---- the six- and eight-tower robots ----
+for robot in six-towers eight-towers; do
+    F=$src/examples/$robot.yaml
+    for pose in 0.3,0.2,5,0,0,0 1.2,-0.8,5.5,3,-2,5 -2.5,1.5,3.5,-4,2.5,-6 3,2,8,1,4,-2; do
+        "$bin" ik "$F" --pose "$pose" --json >"$tmp/ikr.json" 2>/dev/null || bad "$robot: ik --pose $pose exited $?"
+        l=$(grep -o '"length": [-0-9.e+]*' "$tmp/ikr.json" | sed 's/.*: //' | paste -sd, -)
+        "$bin" fk "$F" --lengths "$l" --json >"$tmp/fkr.json" || bad "$robot: fk exited $?"
+        p=$(grep -o '"pose": \[[^]]*\]' "$tmp/fkr.json" | head -1 | sed 's/.*\[//; s/\]//')
+        awk -v p="$p" -v e="$pose" -v r="$robot" 'BEGIN { split(p, v, ","); split(e, t, ","); d2r = 3.14159265358979323846 / 180
+          for (k = 4; k <= 6; ++k) t[k] *= d2r
+          for (k = 1; k <= 6; ++k) if (v[k] - t[k] > 1e-9 || t[k] - v[k] > 1e-9) { print "FAIL: " r ": fk pose[" k "] = " v[k] ", ik had " t[k]; exit 1 } }' || fail=1
+    done
+    pose=1,-2,5,2,1,-3
+    wr=100,-50,30,20,-10,5
+    "$bin" ik "$F" --pose $pose --json >"$tmp/ikr.json" 2>/dev/null
+    jts=$(grep -o '"jt": \[[^]]*\]' "$tmp/ikr.json" | sed 's/.*\[//; s/\]//' | tr '\n' ';')
+    for method in closed-form improved-closed-form min-norm closest barycentre; do
+        "$bin" statics "$F" --pose $pose --wrench $wr --method $method --json >"$tmp/str.json" || bad "$robot: statics --method $method exited $?"
+        st=$(grep -o '"status": "[a-z-]*"' "$tmp/str.json" | sed 's/.*: "//; s/"//')
+        if [ $method = barycentre ]; then
+            want=ok; [ $robot = six-towers ] && want=not-applicable   # 12 cables, rank 6: redundancy 6
+            [ "$st" = $want ] || bad "$robot: barycentre status $st, expected $want"
+            [ "$st" = ok ] || continue
+        fi
+        [ "$st" = ok ] || { bad "$robot: statics --method $method: status $st"; continue; }
+        t=$(grep -o '"tensions": \[[^]]*\]' "$tmp/str.json" | sed 's/.*\[//; s/\]//')
+        w=$(grep -o '"weight_wrench": \[[^]]*\]' "$tmp/str.json" | sed 's/.*\[//; s/\]//')
+        awk -v t="$t" -v j="$jts" -v w="$w" -v x="$wr" -v r="$robot $method" 'BEGIN {
+          n = split(t, f, ","); split(j, col, ";"); split(w, g, ","); split(x, e, ","); bad = 0
+          for (k = 1; k <= 6; ++k) s[k] = g[k] + e[k]
+          for (i = 1; i <= n; ++i) { split(col[i], c, ","); for (k = 1; k <= 6; ++k) s[k] += c[k] * f[i]; if (f[i] < 10 || f[i] > 20000) { print "FAIL: " r ": tension " i " = " f[i] " outside its bounds"; bad = 1 } }
+          for (k = 1; k <= 6; ++k) if (s[k] > 1e-10 || s[k] < -1e-10) { print "FAIL: " r ": J^T f + w component " k " = " s[k]; bad = 1 }
+          exit bad }' || fail=1
+    done
+    "$bin" modes "$F" --pose 0,0,5,0,0,0 --json >"$tmp/mr.json" || bad "$robot: modes exited $?"
+    valid_json "$tmp/mr.json" "$robot: modes --json"
+    [ "$(grep -c '"shape": \[[^]]*\]' "$tmp/mr.json")" = 6 ] || bad "$robot: modes: not 6 shapes"
+    "$bin" workspace "$F" --step 2 --classes rigid -o "$tmp/wsr" --no-plot --force >/dev/null 2>&1 || bad "$robot: workspace exited $?"
+    feas=$(tail -n +2 "$tmp/wsr/workspace.csv" | awk -F, '$4 == 1' | wc -l)
+    [ "$feas" -gt 0 ] || bad "$robot: no wrench-feasible pose"
+done
 [ $fail = 0 ] && echo "cli_analyses: all checks passed"
 exit $fail
