@@ -1,13 +1,14 @@
 /* cmd_plot.c — `cdpr plot DIR [--format png|svg|both] [--quiet]`: the standard figures of a finished run. */
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "plot.h"
 
 static void usage(FILE *f)
 {
-    fputs("usage: cdpr plot DIR [--format png|svg|both] [--quiet]\n"
+    fputs("usage: cdpr plot DIR [--format png|svg|both] [--quiet] [--slices z1,z2,... (a workspace directory)]\n"
           "\n"
           "Draws the standard figures of a run (the output directory of `cdpr run`) from DIR/timeseries.csv\n"
           "into DIR/plots: position_errors (mm), orientation_errors (deg), tensions (N), deflections (mm), and,\n"
@@ -17,6 +18,8 @@ static void usage(FILE *f)
           "\n"
           "  --format F   png (default), svg or both\n"
           "  --quiet      print nothing but errors\n"
+          "On the output directory of `cdpr workspace` it redraws that command's figures from DIR/workspace.csv\n"
+          "in DIR: slice_z<Z> at the heights recorded in workspace.json (--slices z1,... for others) and cloud.\n"
           "Any number of cables and towers: beyond 12 cables (8 towers) a figure draws the range of each role\n"
           "and the two extreme cables. A figure that fails does not stop the others; each failure is named.\n"
           "Exit status: 0 done, 1 gnuplot missing or a figure failed (named on stderr), 2 bad input.\n",
@@ -47,9 +50,41 @@ static void print_made(const char *dir, const plot_run_report *rep, int formats)
     printf("scripts: %s/plots/*.gp (edit and re-run with gnuplot)\n", dir);
 }
 
+/* The figures of a workspace directory (cli/ws_plot.c). */
+static int plot_workspace_dir(const char *dir, const char *slices, int formats, int quiet)
+{
+    double zs[PLOT_WS_MAX_SLICES];
+    int nz = 0;
+    if (slices) {
+        if (cli_parse_doubles(slices, zs, PLOT_WS_MAX_SLICES, &nz) != 0) {
+            fprintf(stderr, "cdpr plot: --slices: at most %d finite heights separated by commas\n", PLOT_WS_MAX_SLICES);
+            return CLI_BAD_INPUT;
+        }
+    } else nz = plot_workspace_slices(dir, zs, PLOT_WS_MAX_SLICES);
+    plot_ws_report rep;
+    int rc = plot_workspace(dir, zs, nz, formats, &rep);
+    for (int k = 0; k < rep.n_outside; ++k)
+        fprintf(stderr, "cdpr plot: --slices: z = %g m is not a layer of the grid; left out\n", rep.outside[k]);
+    if (rc != 0) {
+        if (rep.status == PLOT_RUN_NO_GNUPLOT) {
+            plot_report_no_gnuplot("cdpr plot", dir);
+            return CLI_FAILED;
+        }
+        fprintf(stderr, "cdpr plot: %s\n", rep.message);
+        return rep.bad_input ? CLI_BAD_INPUT : CLI_FAILED;
+    }
+    if (!quiet) {
+        printf("figures in %s:", dir);
+        for (int k = 0; k < rep.n_slices; ++k) printf(" %s", rep.names[k]);
+        printf(" cloud (%s)\nscripts: %s/*.gp (edit and re-run with gnuplot)\n",
+               formats == PLOT_PNG ? "png" : formats == PLOT_SVG ? "svg" : "png, svg", dir);
+    }
+    return CLI_OK;
+}
+
 int cmd_plot(int argc, char **argv)
 {
-    const char *dir = NULL;
+    const char *dir = NULL, *slices = NULL;
     int formats = PLOT_PNG, quiet = 0;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -62,11 +97,21 @@ int cmd_plot(int argc, char **argv)
             }
         }
         else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--slices") && i + 1 < argc) slices = argv[++i];
         else if (a[0] == '-') { fprintf(stderr, "cdpr plot: unknown or incomplete option '%s'\n", a); usage(stderr); return CLI_BAD_INPUT; }
         else if (!dir) dir = a;
         else { fprintf(stderr, "cdpr plot: more than one directory given ('%s')\n", a); return CLI_BAD_INPUT; }
     }
     if (!dir) { fprintf(stderr, "cdpr plot: which run? give its output directory\n"); usage(stderr); return CLI_BAD_INPUT; }
+    char probe[4200];
+    snprintf(probe, sizeof probe, "%s/workspace.csv", dir);
+    int is_ws = access(probe, F_OK) == 0;
+    snprintf(probe, sizeof probe, "%s/timeseries.csv", dir);
+    if (is_ws && access(probe, F_OK) != 0) return plot_workspace_dir(dir, slices, formats, quiet);
+    if (slices) {
+        fprintf(stderr, "cdpr plot: --slices is for the output directory of `cdpr workspace`\n");
+        return CLI_BAD_INPUT;
+    }
     plot_run_report rep;
     int rc = plot_run_figures(dir, formats, &rep);
     if (rc != 0 && rep.status == PLOT_RUN_NO_GNUPLOT) {

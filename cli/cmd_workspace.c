@@ -36,8 +36,9 @@ static void usage(FILE *f)
           "1 or 0), then the margins and each class's columns, and `class` (0 infeasible, 1 feasible and the\n"
           "estimator usable, 2 feasible without the estimator). DIR/workspace.json has the counts, volumes and\n"
           "surfaces. Figures (gnuplot): slice_z<Z>.png per --slices height (default: the trajectory's start\n"
-          "height and two more), the three workspaces side by side, and cloud.png. Angles in degrees unless\n"
-          "--radians. All cores are used unless --threads.\n",
+          "height and the box's quarter and three-quarter heights), the three workspaces side by side as heat\n"
+          "maps, and cloud.png, the three as point clouds side by side; `cdpr plot DIR` redraws them from\n"
+          "workspace.csv. Angles in degrees unless --radians. All cores are used unless --threads.\n",
           f);
 }
 
@@ -96,15 +97,8 @@ static int point_class(const cdpr_ws_point *p, int compliant_on, int estimator_o
     return 2;
 }
 
-typedef struct slice_out {
-    int iz;      /* layer index */
-    FILE *f;     /* its .dat file */
-    char name[64];
-} slice_out;
-
 static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const double rpy[3], int compliant_on,
-                    int estimator_on, int clear_on, slice_out *slices, int n_slices, FILE *csv, FILE *cloud,
-                    ws_totals *tot)
+                    int estimator_on, int clear_on, FILE *csv, ws_totals *tot)
 {
     long nl = (long)g->nx * g->ny;
     cdpr_pose *targets = malloc(sizeof *targets * (size_t)nl);
@@ -134,9 +128,6 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
                 targets[ix + (long)g->nx * iy] = p;
             }
         cdpr_workspace_eval(ws, targets, nl, pts);
-        FILE *sf = NULL;
-        for (int s = 0; s < n_slices; ++s)
-            if (slices[s].iz == iz) sf = slices[s].f;
         for (long k = 0; k < nl; ++k) {
             const cdpr_ws_point *p = &pts[k];
             int feas = (p->flags & CDPR_WS_FEASIBLE) != 0, comp = (p->flags & CDPR_WS_COMPLIANT) != 0;
@@ -181,20 +172,6 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
                 fprintf(csv, ",%d", p->contacts);
             }
             fprintf(csv, ",%d\n", cls);
-            if (cloud && cls) fprintf(cloud, "%.6g %.6g %.6g %d\n", p->target.p.x, p->target.p.y, p->target.p.z, cls);
-        }
-        if (sf) {
-            /* x y margin[N] | z error [mm] | sensitivity [mm/N]; NaN where the class fails, a blank line per row */
-            for (int iy = 0; iy < g->ny; ++iy) {
-                for (int ix = 0; ix < g->nx; ++ix) {
-                    const cdpr_ws_point *p = &pts[ix + (long)g->nx * iy];
-                    double a = (p->flags & CDPR_WS_FEASIBLE) ? p->capacity_margin : (double)NAN;
-                    double b = (p->flags & CDPR_WS_COMPLIANT) ? p->error[2] * 1e3 : (double)NAN;
-                    double c = (p->flags & CDPR_WS_ESTIMATOR) ? p->sensitivity * 1e3 : (double)NAN;
-                    fprintf(sf, "%.6g %.6g %.6g %.6g %.6g\n", p->target.p.x, p->target.p.y, a, b, c);
-                }
-                fputc('\n', sf);
-            }
         }
         for (int q = 0; q < 4; ++q) cdpr_ws_meter_add(mt[q], field + q * nl);
     }
@@ -227,50 +204,6 @@ static void json_measure(cdpr_json *j, const char *key, const cdpr_ws_measure *m
     cdpr_json_end_object(j);
 }
 
-static int write_gnuplot(const char *dir, const slice_out *slices, int n_slices, const grid *g, int compliant_on,
-                         int estimator_on)
-{
-    for (int s = 0; s < n_slices; ++s) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/%s.gp", dir, slices[s].name);
-        FILE *f = fopen(path, "w");
-        if (!f) return -1;
-        int panels = 1 + compliant_on + estimator_on;
-        plot_script_begin(f, slices[s].name, "cdpr workspace", PLOT_PNG, 420 * panels + 60, 460);
-        double z = g->lo.z + slices[s].iz * g->h;
-        fprintf(f, "  set multiplot layout 1,%d title 'Workspaces at z = %.3f m (grid step %.3g m)'\n", panels, z, g->h);
-        fputs("  set size ratio -1\n  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set palette rgb 33,13,10\n"
-              , f);
-        fprintf(f, "  set xrange [%.6g:%.6g]\n  set yrange [%.6g:%.6g]\n", g->lo.x - g->h / 2, g->lo.x + (g->nx - 0.5) * g->h,
-                g->lo.y - g->h / 2, g->lo.y + (g->ny - 0.5) * g->h);
-        fprintf(f, "  set title 'rigid: capacity margin [N]'\n  plot '%s.dat' using 1:2:3 with image notitle\n", slices[s].name);
-        if (compliant_on)
-            fprintf(f, "  set title 'compliant towers: reached z - target z [mm]'\n"
-                       "  plot '%s.dat' using 1:2:4 with image notitle\n", slices[s].name);
-        if (estimator_on)
-            fprintf(f, "  set title 'estimator usable: sensitivity [mm/N]'\n"
-                       "  plot '%s.dat' using 1:2:5 with image notitle\n", slices[s].name);
-        fputs("  unset multiplot\n", f);
-        plot_script_end(f);
-        if (fclose(f) != 0) return -1;
-    }
-    char path[4096];
-    snprintf(path, sizeof path, "%s/cloud.gp", dir);
-    FILE *f = fopen(path, "w");
-    if (!f) return -1;
-    plot_script_begin(f, "cloud", "cdpr workspace", PLOT_PNG, 900, 700);
-    fputs("  set title 'Feasible poses' \n  set xlabel 'x [m]'\n  set ylabel 'y [m]'\n  set zlabel 'z [m]'\n"
-          "  set view 60, 30\n  set view equal xyz\n  set key top left\n", f);
-    fprintf(f, "  set xrange [%.6g:%.6g]\n  set yrange [%.6g:%.6g]\n  set zrange [%.6g:%.6g]\n", g->lo.x,
-            g->lo.x + (g->nx - 1) * g->h, g->lo.y, g->lo.y + (g->ny - 1) * g->h, g->lo.z, g->lo.z + (g->nz - 1) * g->h);
-    fprintf(f, "  splot 'cloud.dat' using 1:2:($4 == 2 ? $3 : 1/0) with points pt 7 ps 0.4 lc rgb '%s' title '%s', \\\n"
-               "        'cloud.dat' using 1:2:($4 == 1 ? $3 : 1/0) with points pt 7 ps 0.4 lc rgb '%s' title 'and the estimator usable'\n",
-            plot_color(1), compliant_on ? "feasible with compliant towers" : "wrench-feasible (rigid)", plot_color(0));
-    (void)estimator_on;
-    plot_script_end(f);
-    return fclose(f) == 0 ? 0 : -1;
-}
-
 typedef struct json_ctx {
     const grid *g;
     const double *rpy;
@@ -278,6 +211,8 @@ typedef struct json_ctx {
     int compliant_on, estimator_on, clear_on;
     const char *note;
     const cdpr_workspace_def *def;
+    const double *slices;
+    int n_slices;
 } json_ctx;
 
 static int write_json(FILE *f, const void *arg)
@@ -316,6 +251,7 @@ static int write_json(FILE *f, const void *arg)
         cdpr_json_key_number(&j, "max_sensitivity", c->def->max_sensitivity);
     }
     cdpr_json_key_string(&j, "estimator_note", c->note);
+    cdpr_json_key_number_array(&j, "slices", c->n_slices, c->slices);
     cdpr_json_end_object(&j);
     return cdpr_json_finish(&j);
 }
@@ -326,11 +262,12 @@ static int remove_own_files(const char *dir)
     char path[4096];
     snprintf(path, sizeof path, "%s/.cdpr-output", dir);
     if (access(path, F_OK) != 0) return 0;
-    static const char *const names[] = {"workspace.csv", "workspace.json", "cloud.gp", "cloud.png", "cloud.dat"};
+    static const char *const names[] = {"workspace.csv", "workspace.json"};
     for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
         snprintf(path, sizeof path, "%s/%s", dir, names[k]);
         unlink(path);
     }
+    plot_workspace_remove_figures(dir);
     return 0;
 }
 
@@ -499,9 +436,13 @@ int cmd_workspace(int argc, char **argv)
             }
         } else {
             double z0 = cli_trajectory_start(&w).p.z;
+            /* the start height and the quarter and three-quarter heights; a quarter within a step of
+             * the start gives way to the middle */
             zs[0] = z0;
             zs[1] = blo.z + 0.25 * (bhi.z - blo.z);
             zs[2] = blo.z + 0.75 * (bhi.z - blo.z);
+            for (int k = 1; k < 3; ++k)
+                if (fabs(zs[k] - z0) < g.h) zs[k] = blo.z + 0.5 * (bhi.z - blo.z);
             n_slices = 3;
         }
     }
@@ -527,8 +468,8 @@ int cmd_workspace(int argc, char **argv)
         remove_own_files(o.dir);
         rc = cli_prepare_output_dir(o.dir, o.force);
     }
-    /* the slices: the nearest layers, distinct */
-    slice_out slices[MAX_SLICES];
+    /* the slices: heights inside the box (the figures take the nearest layer) */
+    double zin[MAX_SLICES];
     int ns = 0;
     for (int s = 0; s < n_slices && rc == CLI_OK; ++s) {
         int iz = (int)floor((zs[s] - g.lo.z) / g.h + 0.5);
@@ -537,36 +478,22 @@ int cmd_workspace(int argc, char **argv)
                     g.lo.z + (g.nz - 1) * g.h);
             continue;
         }
-        int dup = 0;
-        for (int q = 0; q < ns; ++q) dup |= slices[q].iz == iz;
-        if (dup) continue;
-        slices[ns].iz = iz;
-        snprintf(slices[ns].name, sizeof slices[ns].name, "slice_z%.3f", g.lo.z + iz * g.h);
-        char path[4096];
-        snprintf(path, sizeof path, "%s/%s.dat", o.dir, slices[ns].name);
-        slices[ns].f = fopen(path, "w");
-        if (!slices[ns].f) {
-            fprintf(stderr, "cdpr workspace: cannot write %s\n", path);
-            rc = CLI_FAILED;
-            break;
-        }
-        ++ns;
+        zin[ns++] = zs[s];
     }
     ws_totals tot;
     memset(&tot, 0, sizeof tot);
     if (rc == CLI_OK) {
-        char tmp[4096], fin[4096], cpath[4096];
+        char tmp[4096], fin[4096];
         snprintf(tmp, sizeof tmp, "%s/.workspace.csv.tmp", o.dir);
         snprintf(fin, sizeof fin, "%s/workspace.csv", o.dir);
-        snprintf(cpath, sizeof cpath, "%s/cloud.dat", o.dir);
-        FILE *csv = fopen(tmp, "w"), *cloud = fopen(cpath, "w");
-        if (!csv || !cloud) {
+        FILE *csv = fopen(tmp, "w");
+        if (!csv) {
             fprintf(stderr, "cdpr workspace: cannot write in %s\n", o.dir);
             rc = CLI_FAILED;
         } else {
             cli_install_signal_handlers();
             double t0 = cli_now();
-            rc = run_grid(ws, &o, &g, rpy, compliant_on, estimator_on, clear_on, slices, ns, csv, cloud, &tot);
+            rc = run_grid(ws, &o, &g, rpy, compliant_on, estimator_on, clear_on, csv, &tot);
             double t1 = cli_now();
             if (fclose(csv) != 0 && rc == CLI_OK) rc = CLI_FAILED;
             csv = NULL;
@@ -578,12 +505,9 @@ int cmd_workspace(int argc, char **argv)
             }
         }
         if (csv) fclose(csv);
-        if (cloud) fclose(cloud);
     }
-    for (int s = 0; s < ns; ++s)
-        if (slices[s].f) fclose(slices[s].f);
     if (rc == CLI_OK) {
-        json_ctx jc = {&g, rpy, &tot, compliant_on, estimator_on, clear_on, note, &def};
+        json_ctx jc = {&g, rpy, &tot, compliant_on, estimator_on, clear_on, note, &def, zin, ns};
         if (cli_write_file_atomic(o.dir, "workspace.json", write_json, &jc) != 0) {
             fprintf(stderr, "cdpr workspace: cannot write %s/workspace.json\n", o.dir);
             rc = CLI_FAILED;
@@ -603,22 +527,12 @@ int cmd_workspace(int argc, char **argv)
             printf("  interference-free:       %ld poses, %.4g m^3\n", tot.clear, tot.m_clear.volume_voxel);
     }
     if (rc == CLI_OK && !o.no_plot) {
-        if (write_gnuplot(o.dir, slices, ns, &g, compliant_on, estimator_on) != 0) {
-            fprintf(stderr, "cdpr workspace: cannot write the gnuplot scripts in %s\n", o.dir);
-            rc = CLI_FAILED;
-        } else {
-            char msg[512];
-            for (int s = 0; s <= ns && rc == CLI_OK; ++s) {
-                const char *name = s < ns ? slices[s].name : "cloud";
-                plot_run_status ps = plot_run_gnuplot(o.dir, name, PLOT_PNG, msg, sizeof msg);
-                if (ps == PLOT_RUN_NO_GNUPLOT) {
-                    plot_report_no_gnuplot("cdpr workspace", o.dir);
-                    break;
-                }
-                if (ps != PLOT_RUN_OK) {
-                    fprintf(stderr, "cdpr workspace: %s\n", msg);
-                    rc = CLI_FAILED;
-                }
+        plot_ws_report rep;
+        if (plot_workspace(o.dir, zin, ns, PLOT_PNG, &rep) != 0) {
+            if (rep.status == PLOT_RUN_NO_GNUPLOT) plot_report_no_gnuplot("cdpr workspace", o.dir);
+            else {
+                fprintf(stderr, "cdpr workspace: %s\n", rep.message);
+                rc = CLI_FAILED;
             }
         }
     }

@@ -281,4 +281,31 @@ int plot_run_collect(plot_run_report *rep, const plot_batch *batch);
 /* The colours used for series 0, 1, 2, ... (a palette readable by colour-blind people). */
 const char *plot_color(int k);
 
+/* ---- workspace figures (ws_plot.c) ---- */
+enum { PLOT_WS_MAX_SLICES = 8 };
+
+/* What plot_workspace drew. */
+typedef struct plot_ws_report {
+    int n_slices;                          /* slice figures made */
+    char names[PLOT_WS_MAX_SLICES][32];    /* their names, slice_z<Z> */
+    double z[PLOT_WS_MAX_SLICES];          /* m, their layers' heights */
+    int n_outside;                         /* asked heights farther than half a step from every layer */
+    double outside[PLOT_WS_MAX_SLICES];
+    long count[3];                         /* poses of the rigid, compliant and estimator classes */
+    int made;                              /* figures drawn */
+    plot_run_status status;                /* PLOT_RUN_NO_GNUPLOT when gnuplot is missing */
+    int bad_input;                         /* 1 when DIR holds no workspace table */
+    char message[600];
+} plot_ws_report;
+
+/* Draws the figures of a workspace directory from DIR/workspace.csv: slice_z<Z> (the layers nearest to
+ * zs[0..n_zs-1], the classes side by side as heat maps) and cloud (the classes' point clouds side by
+ * side), each NAME.gp beside NAME.dat; earlier slice and cloud files are removed first. Returns 0, or -1
+ * with rep->message (rep->status PLOT_RUN_NO_GNUPLOT when gnuplot is missing). */
+int plot_workspace(const char *dir, const double *zs, int n_zs, int formats, plot_ws_report *rep);
+/* Removes the figure files of an earlier drawing in DIR: slice_z*.{gp,dat,png,svg}, cloud.*. */
+void plot_workspace_remove_figures(const char *dir);
+/* The slice heights recorded in DIR/workspace.json ("slices"), at most max; 0 when none. */
+int plot_workspace_slices(const char *dir, double *zs, int max);
+
 #endif

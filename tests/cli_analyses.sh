@@ -89,6 +89,19 @@ feas=$(tail -n +2 "$tmp/ws/workspace.csv" | awk -F, '$4 == 1' | wc -l)
 jf=$(grep -A2 '"rigid": {' "$tmp/ws/workspace.json" | grep -o '"points": [0-9]*' | sed 's/.*: //')
 [ "$feas" = "$jf" ] || bad "workspace: $feas feasible rows, json says $jf"
 [ "$feas" -gt 0 ] && [ "$feas" -lt "$rows" ] || bad "workspace: $feas of $rows poses feasible"
+if command -v gnuplot >/dev/null; then
+    # cdpr plot DIR draws a workspace directory's figures from workspace.csv: a slice per recorded height
+    # (the start height 4 m, 3.75 m giving way to the middle, 11.25 m: three distinct layers) and the cloud
+    grep -q '"slices": \[4, 7.5, 11.25\]' "$tmp/ws/workspace.json" || bad "workspace.json: slices $(grep slices "$tmp/ws/workspace.json")"
+    "$bin" plot "$tmp/ws" --quiet || bad "cdpr plot on a workspace directory exited $?"
+    for f in slice_z4.000 slice_z8.000 slice_z12.000 cloud; do
+        [ -s "$tmp/ws/$f.png" ] && [ -s "$tmp/ws/$f.gp" ] || bad "cdpr plot (workspace): no $f.png"
+    done
+    "$bin" plot "$tmp/ws" --slices 6 --quiet || bad "cdpr plot --slices 6 exited $?"
+    [ -s "$tmp/ws/slice_z6.000.png" ] && [ ! -e "$tmp/ws/slice_z4.000.png" ] || bad "cdpr plot --slices 6: not exactly the 6 m slice"
+    "$bin" workspace --step 2 --classes rigid -o "$tmp/ws" --no-plot --force >/dev/null 2>&1 || bad "workspace (again) exited $?"
+    [ ! -e "$tmp/ws/slice_z6.000.png" ] && [ ! -e "$tmp/ws/cloud.png" ] || bad "workspace --no-plot left the figures of the previous table"
+fi
 "$bin" workspace --step 0 -o "$tmp/ws0" >/dev/null 2>"$tmp/err"; [ $? = 2 ] || bad "workspace --step 0 must exit 2"
 grep -q -- "--step" "$tmp/err" || bad "workspace --step 0: the message does not name --step"
 [ ! -e "$tmp/ws0" ] || bad "workspace: a refused command created its output directory"
