@@ -17,7 +17,12 @@
 # stiffness 1, damping 2; yaml:stiffness and yaml:damping (examples/paper.yaml's damper);
 # traj:duration, traj:motion, traj:cruise (s, 1 decimal) and traj:ramp (2V/A, s) of its trajectory;
 # bench:paper:KEY (cores, load, wall_parallel, cpu_parallel, wall_serial, cpu_serial, ratio,
-# identical) from bench/results/paper.txt, the output of bench/bench_paper.sh.
+# identical) from bench/results/paper.txt, the output of bench/bench_paper.sh;
+# an:* the worked example of docs/analyses.md on the paper robot (the embedded scenario): an:st:KEY
+# (`cdpr statics --pose 0,0,4,0,0,0`: upper, lower, cm, rank), an:ws:CLASS:points|surface (`cdpr
+# workspace --step 1`), an:fk:* (the rigid FK of ik's lengths), an:td:yaw (the yaw mode, Hz) and the
+# blocks analyses-methods (statics at 3,-2,4 by every method), analyses-modes, analyses-workspace;
+# the figures docs/figures/workspace_slice_z4.png and workspace_cloud.png from that workspace.
 #
 # Typical use after a change of the physics:
 #   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
@@ -30,7 +35,7 @@ while [ $# -gt 0 ]; do
     case "$1" in
     --check) check=1 ;;
     --cdpr) cdpr=$2; shift ;;
-    -h | --help) sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "update-docs.sh: unknown option '$1'" >&2; exit 2 ;;
     *) [ -z "$dir" ] || { echo "update-docs.sh: one directory only" >&2; exit 2; }; dir=$1 ;;
     esac
@@ -160,6 +165,58 @@ EOF
         "$(val td:default:omega_p)" "$(val td:default:stiffness)" "$(val td:default:damping)"
 } >"$tmp/block.tune-damper"
 
+# ---- the analyses' worked example on the paper robot (docs/analyses.md) ----
+an=$tmp/an
+mkdir -p "$an"
+jnum() { grep -o "\"$1\": [-0-9.e+]*" "$2" | head -1 | sed 's/.*: //'; }
+jarr() { grep -o "\"$1\": \[[^]]*\]" "$2" | head -1 | sed 's/.*\[//; s/\]//'; }
+"$cdpr" statics --pose 0,0,4,0,0,0 --json >"$an/st0.json" || { echo "update-docs.sh: cdpr statics failed" >&2; exit 1; }
+jarr tensions "$an/st0.json" | awk -F, -v cm="$(jnum capacity_margin "$an/st0.json")" -v r="$(jnum rank "$an/st0.json")" \
+    '{ printf "an:st:upper\t%.2f\nan:st:lower\t%.0f\nan:st:cm\t%.1f\nan:st:rank\t%d\n", $1, $5, cm, r }' >>"$tmp/values"
+{
+    echo "| method | status | T1 | T2 | T3 | T4 | T5 | T6 | T7 | T8 | smallest margin (N) | \|Jᵀf + w\| (N) |"
+    echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    for m in closed-form improved-closed-form min-norm closest barycentre; do
+        "$cdpr" statics --pose 3,-2,4,0,0,0 --method $m --json >"$an/st.json" || { echo "update-docs.sh: cdpr statics --method $m failed" >&2; exit 1; }
+        st=$(grep -o '"status": "[a-z-]*"' "$an/st.json" | sed 's/.*: "//; s/"//')
+        if [ "$st" = ok ]; then
+            jarr tensions "$an/st.json" | awk -F, -v m="$m" -v s="$st" -v mm="$(jnum min_margin "$an/st.json")" -v r="$(jnum residual "$an/st.json")" \
+                '{ printf "| %s | %s |", m, s; for (i = 1; i <= NF; ++i) printf " %.1f |", $i; printf " %.1f | %.0e |\n", mm, r }'
+        else
+            printf '| %s | %s |%s – | – |\n' "$m" "$st" "$(printf ' – |%.0s' 1 2 3 4 5 6 7 8)"
+        fi
+    done
+} >"$tmp/block.analyses-methods"
+"$cdpr" modes --json >"$an/modes.json" || { echo "update-docs.sh: cdpr modes failed" >&2; exit 1; }
+{
+    echo "| mode | f_n (Hz) | damping ratio ζ | dominant coordinate |"
+    echo "|---:|---:|---:|---|"
+    awk '/"frequency_hz":/ { f = $2 + 0 } /"damping_ratio":/ { z = $2 + 0 }
+         /"dominant":/ { d = $2; gsub(/[",]/, "", d); printf "| %d | %.3f | %.4f | %s |\n", ++n, f, z, d }' "$an/modes.json"
+} >"$tmp/block.analyses-modes"
+awk '/"frequency_hz":/ { f = $2 + 0 } /"dominant": "yaw"/ { printf "an:td:yaw\t%.3f\n", f; exit }' "$an/modes.json" >>"$tmp/values"
+"$cdpr" ik --pose 1.5,-2,5,2,-1,4 --json >"$an/ik.json" 2>/dev/null || { echo "update-docs.sh: cdpr ik failed" >&2; exit 1; }
+"$cdpr" fk --lengths "$(grep -o '"length": [-0-9.e+]*' "$an/ik.json" | sed 's/.*: //' | paste -sd, -)" --json >"$an/fk.json" ||
+    { echo "update-docs.sh: cdpr fk failed" >&2; exit 1; }
+awk -v p="$(jarr pose "$an/fk.json")" -v it="$(jnum iterations "$an/fk.json")" -v s="$(jnum sigma_min "$an/fk.json")" 'BEGIN {
+    split(p, v, ","); d2r = 3.14159265358979323846 / 180; e[1] = 1.5; e[2] = -2; e[3] = 5; e[4] = 2 * d2r; e[5] = -d2r; e[6] = 4 * d2r
+    for (k = 1; k <= 6; ++k) { d = v[k] - e[k]; if (d < 0) d = -d; if (d > m) m = d }
+    printf "an:fk:iterations\t%d\nan:fk:sigma\t%.3f\nan:fk:error\t%s\n", it, s, m < 1e-12 ? "below 1e-12" : sprintf("%.1e", m) }' >>"$tmp/values"
+"$cdpr" workspace --step 1 -o "$an/ws" >"$an/ws.out" 2>&1 || { cat "$an/ws.out" >&2; echo "update-docs.sh: cdpr workspace failed" >&2; exit 1; }
+awk '/^  "(rigid|compliant|estimator|interference_free)": \{/ { c = $1; gsub(/[":]/, "", c) }
+     c != "" && /"points":/ { v = $2; sub(/,$/, "", v); printf "an:ws:%s:points\t%d\n", c, v }
+     c != "" && /"surface":/ { v = $2; sub(/,$/, "", v); printf "an:ws:%s:surface\t%.0f\n", c, v; c = "" }
+     /"poses":/ { v = $2; sub(/,$/, "", v); printf "an:ws:poses\t%d\n", v }
+     /"max_reached_z_error":/ { v = $2; sub(/,$/, "", v); printf "an:ws:zerr\t%.0f\n", v * 1e3 }' "$an/ws/workspace.json" >>"$tmp/values"
+{
+    echo "| workspace (1 m grid, $(val an:ws:poses) poses, zero rotation) | poses = m³ | surface (m²) |"
+    echo "|---|---:|---:|"
+    for c in rigid:"rigid towers (wrench-feasible)" compliant:"compliant towers (reached pose's tensions within bounds)" \
+             estimator:"the estimator's (lower cables taut, ≤ 1 mm/N)" interference_free:"no cable contact"; do
+        printf '| %s | %s | %s |\n' "${c#*:}" "$(val "an:ws:${c%%:*}:points")" "$(val "an:ws:${c%%:*}:surface")"
+    done
+} >"$tmp/block.analyses-workspace"
+
 # ---- rewrite the docs (into $tmp/new/, then compare or copy) ----
 status=0
 docs=("$root/README.md" "$root"/docs/*.md)
@@ -217,5 +274,11 @@ for k in 01 02 03 04 05 06 07 08 09 10 11; do
     [ -s "$src" ] || { echo "update-docs.sh: $src missing (was the paper run complete?)"; status=1; continue; }
     [ $check -eq 1 ] && continue
     cmp -s "$src" "$root/docs/figures/fig$k.png" || { cp "$src" "$root/docs/figures/fig$k.png"; echo "updated docs/figures/fig$k.png"; }
+done
+for f in slice_z4.000:workspace_slice_z4 cloud:workspace_cloud; do
+    src=$an/ws/${f%%:*}.png
+    [ -s "$src" ] || { echo "update-docs.sh: $src missing (no gnuplot?)"; status=1; continue; }
+    [ $check -eq 1 ] && continue
+    cmp -s "$src" "$root/docs/figures/${f#*:}.png" || { cp "$src" "$root/docs/figures/${f#*:}.png"; echo "updated docs/figures/${f#*:}.png"; }
 done
 exit $status
