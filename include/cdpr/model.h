@@ -35,6 +35,12 @@ typedef struct cdpr_tower_def {
 /** What a cable is for; the estimator uses LOWER cables, the compensation drives UPPER ones. */
 typedef enum cdpr_cable_role { CDPR_ROLE_OTHER = 0, CDPR_ROLE_UPPER = 1, CDPR_ROLE_LOWER = 2 } cdpr_cable_role;
 
+/** How a cable's weight is modelled. */
+typedef enum cdpr_sag_model {
+    CDPR_SAG_NONE = 0,  /**< the paper's massless straight cable (eq. 1-4) */
+    CDPR_SAG_IRVINE = 1 /**< Irvine's elastic catenary under the rope's weight (cdpr/catenary.h) */
+} cdpr_sag_model;
+
 /** A cable from a proximal anchor (on a tower or a fixed world point) to a platform anchor. */
 typedef struct cdpr_cable_def {
     int tower;            /**< index of the tower holding the proximal anchor, or -1 for a fixed point */
@@ -49,6 +55,8 @@ typedef struct cdpr_cable_def {
     double f_min;         /**< N, lowest admissible tension (for checks); 0 = none */
     double f_max;         /**< N, highest admissible tension (for checks); 0 = none */
     cdpr_cable_role role; /**< upper / lower / other */
+    cdpr_sag_model sag;   /**< none (massless, straight) or irvine (hangs under its weight) */
+    double density;       /**< kg/m^3 of the rope (weight per length density * area * g); Dyneema 975 */
 } cdpr_cable_def;
 
 /** The rigid platform. */
@@ -129,6 +137,7 @@ typedef struct cdpr_tower {
      *  horizontal load at cable b's anchor (cantilever formula, docs/model.md) */
     double influence[CDPR_MAX_CABLES_PER_TOWER * CDPR_MAX_CABLES_PER_TOWER];
     double tip_influence[CDPR_MAX_CABLES_PER_TOWER]; /**< m/N, deflection of the free end per N at cable b's anchor */
+    int has_sag;        /**< 1 when a cable on this tower sags (its tower solve is the catenary's) */
 } cdpr_tower;
 
 /** One cable of a built model. */
@@ -137,6 +146,7 @@ typedef struct cdpr_cable {
     cdpr_cable_law law;  /**< ES, etaS, a, b */
     cdpr_vec3 proximal;  /**< m, world position of the undeformed proximal anchor a_i */
     cdpr_vec3 distal_c;  /**< m, distal anchor relative to the centre of mass, platform frame */
+    double weight;       /**< N/m, weight per rest length of a sagging cable, density * area * g (0 for sag none) */
 } cdpr_cable;
 
 /** The immutable robot model. Create with cdpr_model_create, free with cdpr_model_destroy. */
@@ -153,6 +163,7 @@ typedef struct cdpr_model {
     cdpr_vec3 gravity;     /**< m/s^2 */
     double damping_linear, damping_angular; /**< media damping (eq. 5's D) */
     cdpr_tower_coupling tower_coupling;     /**< see cdpr_tower_coupling */
+    int n_sag;             /**< number of cables with sag irvine */
 } cdpr_model;
 
 /** Validates def and builds a model (allocated; the caller owns it). On failure returns

@@ -14,6 +14,7 @@
 #ifndef CDPR_PLANT_H
 #define CDPR_PLANT_H
 
+#include "cdpr/catenary.h"
 #include "cdpr/export.h"
 #include "cdpr/kinematics.h"
 #include "cdpr/math.h"
@@ -48,12 +49,16 @@ typedef struct cdpr_plant_inputs {
 /** Scratch memory and the results of the last evaluation; one per simulation (not shared between threads).
  *  All arrays have n_cables entries (tower arrays n_towers) and are owned by the work object. */
 typedef struct cdpr_plant_work {
-    double *length;        /**< m, geometric length |l_i| between the undeformed anchors */
+    double *length;        /**< m, geometric length |l_i| between the undeformed anchors (the chord) */
     double *length_rate;   /**< m/s, its rate */
     double *stretch;       /**< m, dl = |l_i| - l0 - e_i */
     double *tension;       /**< N, cable tension f_i (eq. 3-4) */
     double *elongation;    /**< m, e_i: tower deflection seen as cable elongation (eq. 7) */
-    cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i) */
+    cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i), along the chord */
+    cdpr_vec3 *tangent;    /**< unit vector along which cable i pulls the platform: u_i for a straight cable, the
+                                catenary's end tangent for a sagging one (tension * tangent is the force) */
+    cdpr_vec3 *distal_velocity; /**< m/s, velocity of each distal anchor, world */
+    cdpr_catenary_memory *sag_memory; /**< the sagging cables' last solutions (warm starts; part of the run state) */
     cdpr_vec3 *anchor_disp; /**< m, horizontal displacement of each cable's proximal anchor (tower bending) */
     cdpr_vec3 *arm;        /**< m, R d_i: each distal anchor from the centre of mass, world frame */
     cdpr_vec3 *tower_tip;  /**< m, horizontal displacement of each tower's free end */
@@ -63,6 +68,7 @@ typedef struct cdpr_plant_work {
     int tower_iterations;  /**< Newton iterations of the last tower solve (all towers) */
     long tower_iterations_total; /**< Newton iterations of all tower solves (counter) */
     int tower_failures;    /**< tower solves that did not converge (counter, never reset by the plant) */
+    int sag_failures;      /**< catenary solves that did not converge, the cable then pulling nothing (counter) */
     long evaluations;      /**< right-hand-side evaluations (counter) */
 } cdpr_plant_work;
 

@@ -44,6 +44,8 @@ cdpr_cable_def cdpr_default_cable_def(void)
     c.act_a = 5.0;
     c.act_b = 2e5;
     c.role = CDPR_ROLE_OTHER;
+    c.sag = CDPR_SAG_NONE;
+    c.density = 975.0;
     return c;
 }
 
@@ -152,6 +154,12 @@ static void validate_cable(const cdpr_robot_def *def, int i, cdpr_issue_sink *s)
     if (!(c->f_min >= 0.0) || !isfinite(c->f_min)) cdpr_issue_report(s, CF("force_min"), "must be zero or positive, in N (got %g)", c->f_min);
     if (!(c->f_max >= 0.0) || !isfinite(c->f_max)) cdpr_issue_report(s, CF("force_max"), "must be zero (none) or positive, in N (got %g)", c->f_max);
     else if (c->f_max > 0.0 && c->f_max <= c->f_min) cdpr_issue_report(s, CF("force_max"), "must exceed force_min (%g N)", c->f_min);
+    if (c->sag != CDPR_SAG_NONE && c->sag != CDPR_SAG_IRVINE) cdpr_issue_report(s, CF("sag"), "must be none or irvine");
+    if (!(c->density >= 0.0) || !isfinite(c->density))
+        cdpr_issue_report(s, CF("density"), "must be zero or positive, in kg/m^3 (got %g)", c->density);
+    if (c->sag == CDPR_SAG_IRVINE && (def->gravity.x != 0.0 || def->gravity.y != 0.0 || !(def->gravity.z <= 0.0)))
+        cdpr_issue_report(s, CF("sag"), "irvine hangs the cable in the vertical plane: gravity must point along -z "
+                                        "(got (%g, %g, %g))", def->gravity.x, def->gravity.y, def->gravity.z);
     for (int k = 0; k < i; ++k) {
         const cdpr_cable_def *o = &def->cables[k];
         cdpr_vec3 d1 = cdpr_v3_sub(proximal_of(def, c), proximal_of(def, o));
@@ -264,6 +272,8 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
         c->law.act_b = c->def.act_b;
         c->proximal = proximal_of(def, &c->def);
         c->distal_c = cdpr_v3_sub(c->def.distal, def->platform.com);
+        c->weight = c->def.sag == CDPR_SAG_IRVINE ? c->def.density * c->def.area * (0.0 - def->gravity.z) : 0.0;
+        m->n_sag += c->def.sag == CDPR_SAG_IRVINE;
         if (c->def.tower >= 0) { /* validated: at most CDPR_MAX_CABLES_PER_TOWER per tower */
             cdpr_tower *t = &m->towers[c->def.tower];
             if (t->n_cables >= CDPR_MAX_CABLES_PER_TOWER) {
@@ -271,6 +281,7 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
                 return CDPR_ERR_INPUT;
             }
             t->cables[t->n_cables++] = i;
+            t->has_sag = t->has_sag || c->def.sag == CDPR_SAG_IRVINE;
         }
     }
     for (int j = 0; j < def->n_towers; ++j) {

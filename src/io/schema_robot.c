@@ -48,6 +48,8 @@ static const schema_enum_value coupling_values[] = {{"paper", CDPR_TOWER_PAPER},
 static const schema_enum coupling_enum = {coupling_values, 2};
 static const schema_enum_value role_values[] = {{"upper", CDPR_ROLE_UPPER}, {"lower", CDPR_ROLE_LOWER}, {"other", CDPR_ROLE_OTHER}};
 static const schema_enum role_enum = {role_values, 3};
+static const schema_enum_value sag_values[] = {{"none", CDPR_SAG_NONE}, {"irvine", CDPR_SAG_IRVINE}};
+static const schema_enum sag_enum = {sag_values, 2};
 
 /* ---- damping ---- */
 
@@ -382,7 +384,12 @@ static void both_diameter_area(io_binder *b, const ynode *map, const char *path)
     {.key = "force_min", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, f_min), .unit = "N",                      \
      .doc = "lowest admissible tension (checks only)"},                                                                  \
     {.key = "force_max", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, f_max), .unit = "N",                      \
-     .doc = "highest admissible tension (checks only); 0 = none"}
+     .doc = "highest admissible tension (checks only); 0 = none"},                                                       \
+    {.key = "sag", .type = ST_ENUM, .offset = offsetof(cdpr_cable_def, sag), .unit = "",                                 \
+     .doc = "none: massless straight cable (the paper); irvine: hangs under its weight, Irvine's elastic catenary",      \
+     .aux = &sag_enum},                                                                                                  \
+    {.key = "density", .type = ST_DOUBLE, .offset = offsetof(cdpr_cable_def, density), .unit = "kg/m^3",                 \
+     .doc = "rope density: weight per length density * area * g (with sag irvine)"}
 
 static void cable_defaults_after(io_binder *b, const ynode *map, const char *path, void *base)
 {
@@ -393,7 +400,7 @@ static void cable_defaults_after(io_binder *b, const ynode *map, const char *pat
 static void default_cable(void *item) { *(cdpr_cable_def *)item = cdpr_default_cable_def(); }
 
 static const schema_field cable_default_fields[] = {CABLE_PROPERTY_FIELDS};
-static const schema_table cable_defaults_table = {cable_default_fields, 8, cable_defaults_after, NULL};
+static const schema_table cable_defaults_table = {cable_default_fields, 10, cable_defaults_after, NULL};
 
 static void bind_cable_defaults(io_binder *b, const ynode *node, const char *path, void *base, const schema_field *f)
 {
@@ -518,7 +525,7 @@ static const schema_field cable_fields[] = {
      .doc = "distal anchor b_i in the platform frame (eq. 1)"},
     CABLE_PROPERTY_FIELDS,
 };
-static const schema_table cable_table = {cable_fields, 14, cable_after, NULL};
+static const schema_table cable_table = {cable_fields, 16, cable_after, NULL};
 
 /* A cable's keys that come from cable_defaults are marked at the default, and their problems are reported at
  * robot.cable_defaults.<key> (once, not once per cable). */

@@ -8,14 +8,17 @@
 #include "cdpr/damper.h"
 #include "core/linalg.h"
 #include "core/tower.h"
+#include "plant/plant_sag.h"
 
 cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 {
     size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
-    size_t bytes = sizeof(cdpr_plant_work) + 5 * n * sizeof(double) + 3 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
+    size_t bytes = sizeof(cdpr_plant_work) + n * sizeof(cdpr_catenary_memory) + 5 * n * sizeof(double) +
+                   5 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
     cdpr_plant_work *w = calloc(1, bytes);
     if (!w) return NULL;
-    double *d = (double *)(w + 1);
+    w->sag_memory = (cdpr_catenary_memory *)(w + 1);
+    double *d = (double *)(w->sag_memory + n);
     w->length = d; d += n;
     w->length_rate = d; d += n;
     w->stretch = d; d += n;
@@ -25,6 +28,8 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
     w->unit = v; v += n;
     w->anchor_disp = v; v += n;
     w->arm = v; v += n;
+    w->tangent = v; v += n;
+    w->distal_velocity = v; v += n;
     w->tower_tip = v;
     return w;
 }
@@ -61,6 +66,8 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
         double L = cdpr_v3_norm(l);
         cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / L);
         w->unit[i] = u;
+        w->tangent[i] = u;
+        w->distal_velocity[i] = vp;
         w->length[i] = L;
         w->length_rate[i] = -cdpr_v3_dot(u, vp);
         w->elongation[i] = 0.0;
@@ -185,8 +192,14 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
 {
     w->tower_iterations = 0;
     for (int i = 0; i < m->n_cables; ++i)
-        if (m->cables[i].def.tower < 0) free_cable_tension(m, w, in, i);
-    for (int t = 0; t < m->n_towers; ++t) tower_solve(m, w, in, t);
+        if (m->cables[i].def.tower < 0) {
+            if (m->cables[i].def.sag == CDPR_SAG_IRVINE) cdpr_plant_sag_cable(m, w, in, i);
+            else free_cable_tension(m, w, in, i);
+        }
+    for (int t = 0; t < m->n_towers; ++t) {
+        if (m->towers[t].has_sag) cdpr_plant_sag_tower(m, w, in, t);
+        else tower_solve(m, w, in, t);
+    }
     w->tower_iterations_total += w->tower_iterations;
 }
 
@@ -196,7 +209,7 @@ static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
 {
     cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
     for (int i = 0; i < m->n_cables; ++i) {
-        cdpr_vec3 f = cdpr_v3_scale(w->unit[i], w->tension[i]);
+        cdpr_vec3 f = cdpr_v3_scale(w->tangent[i], w->tension[i]);
         if (in->cable_drag > 0.0) { /* wind drag on the straight cable; the platform carries half of it */
             double D = cdpr_cable_diameter(m->cables[i].def.area);
             cdpr_vec3 drag = cdpr_cable_drag(in->air_density, in->cable_drag, D, in->wind_velocity,

@@ -1,0 +1,99 @@
+/* cdpr/catenary.h — a cable with weight: Irvine's elastic catenary, with the cable law of cdpr/cable.h.
+ *
+ * The cable hangs in the vertical plane of its chord. Plane coordinates: x horizontal from the distal
+ * (platform) end A toward the proximal (tower) end B, z up. Inputs: the span l >= 0 (horizontal distance
+ * A -> B), the rise h (height of B above A, any sign), the rest length l0 and the weight per rest length
+ * w = density * area * g (N/m). Unknowns:
+ *   H      N    horizontal tension, the same all along the span (no horizontal load on the rope)
+ *   V      N    vertical part of the pull of the cable on A, up positive; at B the cable pulls the tower
+ *               with -(H, V + w l0): V_B - V_A = w l0, the rope's weight
+ *   dl     m    stretch: stretched arc length minus l0
+ * With s the rest-length coordinate from A, T(s) = sqrt(H^2 + (V + w s)^2) and the mean tension
+ * Tm = (1/l0) int T ds, the rope's law (eq. 3 x eq. 4, cdpr/cable.h) ties the stretch to the mean
+ * tension, Tm = f(dl, dl_rate), and the stretch is shared along the rope in proportion to the local
+ * tension (strain T(s) dl / (l0 Tm); for the linear law that is T(s) / EA, Irvine's). The end B then lies at
+ *   l = dl H / Tm + (H / w) (asinh(V_B / H) - asinh(V / H))
+ *   h = dl (V + w l0 / 2) / Tm + (T_B - T_A) / w
+ * and the three equations (x, z, law) are solved by Newton for (H, V, dl). Every expression is evaluated
+ * in a form without cancellation, so that w -> 0 gives the straight cable of cdpr/cable.h to rounding.
+ * docs/model.md derives it. Nothing here allocates.
+ */
+#ifndef CDPR_CATENARY_H
+#define CDPR_CATENARY_H
+
+#include "cdpr/cable.h"
+#include "cdpr/export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** One state of a hanging cable (the unknowns above) and the stretch rate used in its law. */
+typedef struct cdpr_catenary_solution {
+    double H;            /**< N, horizontal tension (>= 0) */
+    double V;            /**< N, vertical pull on the distal end A, up positive */
+    double stretch;      /**< m, stretched arc length minus rest length */
+    double stretch_rate; /**< m/s, its rate (the Voigt term of eq. 4) */
+} cdpr_catenary_solution;
+
+/** What one linearisation of the three equations gives at a state. */
+typedef struct cdpr_catenary_lin {
+    double r[3];         /**< residuals: x (m), z (m), law (N) */
+    double step[3];      /**< the Newton step -J^-1 r on (H, V, stretch) */
+    double S[3][3];      /**< sensitivity d(H, V, stretch) / d(span, rise, l0) of the solution, -J^-1 dr/dp */
+    double stretch_rate; /**< m/s, the stretch rate of the solution for the given rates of (span, rise, l0) */
+    double tension_a;    /**< N, tension at the distal end, sqrt(H^2 + V^2) */
+    double tension_b;    /**< N, tension at the proximal end, sqrt(H^2 + (V + w l0)^2) */
+    double mean_tension; /**< N, Tm */
+    int singular;        /**< 1 when the Newton matrix is singular (step and S are then zero) */
+} cdpr_catenary_lin;
+
+/** Warm start of one cable: its last solution, the parameters it was for and its sensitivity. */
+typedef struct cdpr_catenary_memory {
+    cdpr_catenary_solution x; /**< the last solution */
+    double p[3];              /**< span, rise, l0 it solved */
+    double S[3][3];           /**< its sensitivity (cdpr_catenary_lin.S) */
+    int valid;                /**< 0 = nothing remembered: start cold */
+} cdpr_catenary_memory;
+
+/** Weight per rest length (N/m) of a rope of density (kg/m^3), cross-section area (m^2), under gravity g (m/s^2). */
+static inline double cdpr_catenary_weight(double density, double area, double g) { return density * area * g; }
+
+/** Linearises the three equations at state x for a cable of law, weight per length w (N/m), rest length l0
+ *  (m), span (m) and rise (m). rates = d(span, rise, l0)/dt (NULL = at rest): the stretch rate of the law is
+ *  taken from the sensitivity of the solution, d(stretch)/dp . rates, and returned in out->stretch_rate. */
+CDPR_API void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
+                                      const double rates[3], const cdpr_catenary_solution *x, cdpr_catenary_lin *out);
+
+/** A starting state without memory: the straight cable's tension where the chord exceeds l0, else the
+ *  parabolic sag of a rope of length l0 (Irvine's initial value). */
+CDPR_API cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, double l0, double span,
+                                                    double rise);
+
+/** The starting state from memory for new parameters p = (span, rise, l0): the last solution moved along its
+ *  sensitivity (first order); a cold guess when the memory is empty. */
+CDPR_API cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law, double w, const double p[3],
+                                                      const cdpr_catenary_memory *mem);
+
+/** Applies a Newton step to x, shortened so that H stays positive and the stretch moves by at most a few
+ *  activation widths; returns 1 when the step was below the convergence tolerance (1e-10 of the tensions,
+ *  1e-10 of the stretch + 1e-15 m): x is then the solution to rounding. */
+CDPR_API int cdpr_catenary_apply(const cdpr_cable_law *law, cdpr_catenary_solution *x, const double step[3],
+                                 double tension_scale);
+
+/** Solves one cable (no tower) for span, rise, l0 with rates = d(span, rise, l0)/dt (NULL = at rest), from
+ *  mem (updated; NULL = cold). Fills out and lin (either may be NULL). Returns the Newton iterations, or
+ *  -1 when it does not converge (out is then the zero-force state). */
+CDPR_API int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double span, double rise,
+                                 const double rates[3], cdpr_catenary_memory *mem, cdpr_catenary_solution *out,
+                                 cdpr_catenary_lin *lin);
+
+/** The point of the rope at rest-length coordinate s in [0, l0] from the distal end, in the plane
+ *  coordinates above (x horizontal toward B, z up, from A), for the state x. */
+CDPR_API void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, double s, double *px,
+                                  double *pz);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

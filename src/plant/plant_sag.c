@@ -1,0 +1,193 @@
+/* plant_sag.c — tensions of sagging cables: Irvine's catenary per cable (cdpr/catenary.h), solved together
+ * with the bending of their tower (eq. 7 superposed, core/tower.h's coupling rule).
+ *
+ * A cable hangs in the vertical plane of its chord, from the distal anchor A to the undeformed proximal
+ * anchor B: span = |chord_xy|, rise = chord_z. Tower bending shortens the chord by its elongation e (the
+ * coupling rule's e, as for the straight cable), along the chord: (span, rise) (1 - e / L). The tower carries
+ * the catenary's horizontal tension H, the same at both ends, in the cable's horizontal direction. So for
+ * the k cables of a tower, e = G' H with G'_ab = C_ab (g_b . q_a), g_b the unit horizontal pull of cable b on
+ * the tower and q_a the rule's direction; Newton runs on all their catenary unknowns at once, the tower
+ * coupling condensed onto the k horizontal tensions. */
+#include "plant/plant_sag.h"
+
+#include <math.h>
+
+#include "core/linalg.h"
+#include "core/tower.h"
+
+enum { K = CDPR_MAX_CABLES_PER_TOWER };
+
+typedef struct sag_cable {
+    double w, l0, span0, rise0, C; /* N/m, m: weight, rest length, undeformed chord */
+    double gx, gy;                 /* unit horizontal pull on the tower, -(chord_xy) / span0 (0 if vertical) */
+    double rates[3];               /* d(span, rise, l0)/dt */
+    double e;                      /* m, elongation of the chord by the tower's bending */
+    double p[3];                   /* span, rise, l0 solved */
+    cdpr_catenary_solution x;
+    cdpr_catenary_lin lin;
+} sag_cable;
+
+static void sag_setup(const cdpr_model *m, const cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c)
+{
+    cdpr_vec3 u = w->unit[i];
+    double L = w->length[i], lx = u.x * L, ly = u.y * L;
+    c->w = m->cables[i].weight;
+    c->l0 = in->rest_length[i];
+    c->C = L;
+    c->span0 = sqrt(lx * lx + ly * ly);
+    c->rise0 = u.z * L;
+    c->gx = c->span0 > 0.0 ? -lx / c->span0 : 0.0;
+    c->gy = c->span0 > 0.0 ? -ly / c->span0 : 0.0;
+    cdpr_vec3 ldot = cdpr_v3_scale(w->distal_velocity[i], -1.0); /* the chord's rate */
+    c->rates[0] = c->span0 > 0.0 ? (lx * ldot.x + ly * ldot.y) / c->span0 : 0.0;
+    c->rates[1] = ldot.z;
+    c->rates[2] = in->rest_length_rate ? in->rest_length_rate[i] : 0.0;
+    c->e = 0.0;
+}
+
+static void sag_params(sag_cable *c)
+{
+    double f = 1.0 - c->e / c->C;
+    c->p[0] = c->span0 * f;
+    c->p[1] = c->rise0 * f;
+    c->p[2] = c->l0;
+}
+
+/* The solution into the work: the platform-end tension and tangent; the memory for the next evaluation. */
+static void sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
+{
+    double H = c->x.H, V = c->x.V, T = sqrt(H * H + V * V);
+    w->elongation[i] = c->e;
+    w->stretch[i] = c->x.stretch;
+    if (!ok || !(T > 0.0)) { /* slack beyond its length, or no solution: the cable pulls nothing */
+        w->tension[i] = 0.0;
+        w->sag_memory[i].valid = 0;
+        return;
+    }
+    w->tension[i] = T;
+    w->tangent[i] = cdpr_v3(-H * c->gx / T, -H * c->gy / T, V / T);
+    cdpr_catenary_memory *mem = &w->sag_memory[i];
+    mem->x = c->x;
+    for (int a = 0; a < 3; ++a) {
+        mem->p[a] = c->p[a];
+        for (int b = 0; b < 3; ++b) mem->S[a][b] = c->lin.S[a][b];
+    }
+    mem->valid = 1;
+}
+
+void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
+{
+    sag_cable c;
+    sag_setup(m, w, in, i, &c);
+    sag_params(&c);
+    int it = cdpr_catenary_solve(&m->cables[i].law, c.w, c.l0, c.p[0], c.p[1], c.rates, &w->sag_memory[i], &c.x,
+                                 &c.lin);
+    w->anchor_disp[i] = cdpr_v3(0, 0, 0);
+    if (it < 0) w->sag_failures++;
+    else w->tower_iterations += it;
+    sag_publish(w, i, &c, it >= 0);
+}
+
+/* Joint Newton on the catenaries of one tower from the states in c[]; returns the iterations or -1. */
+static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c)
+{
+    for (int it = 1; it <= 60; ++it) {
+        double q[K][3], A[K][K], dH[K];
+        for (int a = 0; a < k; ++a) {
+            sag_cable *ca = &c[a];
+            double e = 0.0;
+            for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
+            ca->e = e;
+            sag_params(ca);
+            cdpr_catenary_linearize(&m->cables[tw->cables[a]].law, ca->w, ca->l0, ca->p[0], ca->p[1], ca->rates, &ca->x,
+                                    &ca->lin);
+            if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + ca->lin.r[2])) return -1;
+            ca->x.stretch_rate = ca->lin.stretch_rate;
+            /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C per metre */
+            for (int r = 0; r < 3; ++r) q[a][r] = (ca->span0 * ca->lin.S[r][0] + ca->rise0 * ca->lin.S[r][1]) / ca->C;
+        }
+        /* condensed onto the horizontal tensions: (I + diag(q_H) G') dH = step_H */
+        for (int a = 0; a < k; ++a) {
+            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
+            dH[a] = c[a].lin.step[0];
+        }
+        if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
+        int converged = 1;
+        for (int a = 0; a < k; ++a) {
+            double de = 0.0;
+            for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
+            double step[3];
+            for (int r = 0; r < 3; ++r) step[r] = c[a].lin.step[r] - q[a][r] * de;
+            int ok = cdpr_catenary_apply(&m->cables[tw->cables[a]].law, &c[a].x, step,
+                                         c[a].lin.tension_a + c[a].lin.tension_b);
+            converged = converged && ok;
+        }
+        if (converged) {
+            for (int a = 0; a < k; ++a) { /* the elongation of the final tensions */
+                double e = 0.0;
+                for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
+                c[a].e = e;
+            }
+            return it;
+        }
+    }
+    return -1;
+}
+
+void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+{
+    const cdpr_tower *tw = &m->towers[t];
+    int k = tw->n_cables;
+    if (!isfinite(tw->EI)) { /* rigid: each cable alone */
+        for (int a = 0; a < k; ++a) cdpr_plant_sag_cable(m, w, in, tw->cables[a]);
+        w->tower_tip[t] = cdpr_v3(0, 0, 0);
+        return;
+    }
+    sag_cable c[K];
+    double Gp[K][K];
+    const double *Cinf = tw->influence;
+    for (int a = 0; a < k; ++a) sag_setup(m, w, in, tw->cables[a], &c[a]);
+    for (int a = 0; a < k; ++a) {
+        const cdpr_vec3 u = w->unit[tw->cables[a]];
+        double qx, qy;
+        cdpr_tower_coupling_direction(m->tower_coupling, -u.x, -u.y, &qx, &qy);
+        for (int b = 0; b < k; ++b) Gp[a][b] = Cinf[a * K + b] * (c[b].gx * qx + c[b].gy * qy);
+    }
+    /* start: each cable's memory moved to its new chord, the elongation from the remembered tensions */
+    for (int a = 0; a < k; ++a) {
+        double e = 0.0;
+        for (int b = 0; b < k; ++b) {
+            const cdpr_catenary_memory *mb = &w->sag_memory[tw->cables[b]];
+            e += Gp[a][b] * (mb->valid ? mb->x.H : 0.0);
+        }
+        c[a].e = e;
+        sag_params(&c[a]);
+        c[a].x = cdpr_catenary_predict(&m->cables[tw->cables[a]].law, c[a].w, c[a].p, &w->sag_memory[tw->cables[a]]);
+    }
+    int it = sag_tower_newton(m, tw, k, Gp, c);
+    if (it < 0) { /* once more from cold guesses on the undeformed chords */
+        for (int a = 0; a < k; ++a) {
+            c[a].e = 0.0;
+            sag_params(&c[a]);
+            c[a].x = cdpr_catenary_guess(&m->cables[tw->cables[a]].law, c[a].w, c[a].l0, c[a].p[0], c[a].p[1]);
+        }
+        it = sag_tower_newton(m, tw, k, Gp, c);
+    }
+    if (it < 0) w->sag_failures++;
+    else w->tower_iterations += it;
+    cdpr_vec3 tip = cdpr_v3(0, 0, 0);
+    for (int a = 0; a < k; ++a) {
+        int i = tw->cables[a];
+        sag_publish(w, i, &c[a], it >= 0);
+        double dx = 0.0, dy = 0.0;
+        for (int b = 0; b < k; ++b) {
+            double Hb = it >= 0 ? c[b].x.H : 0.0;
+            dx += Cinf[a * K + b] * Hb * c[b].gx;
+            dy += Cinf[a * K + b] * Hb * c[b].gy;
+        }
+        w->anchor_disp[i] = cdpr_v3(dx, dy, 0.0);
+        double Ha = it >= 0 ? c[a].x.H : 0.0;
+        tip = cdpr_v3_add(tip, cdpr_v3(tw->tip_influence[a] * Ha * c[a].gx, tw->tip_influence[a] * Ha * c[a].gy, 0.0));
+    }
+    w->tower_tip[t] = tip;
+}
