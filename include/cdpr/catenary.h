@@ -41,6 +41,7 @@ typedef struct cdpr_catenary_lin {
     double r[3];         /**< residuals: x (m), z (m), law (N) */
     double step[3];      /**< the Newton step -J^-1 r on (H, V, stretch) */
     double S[3][3];      /**< sensitivity d(H, V, stretch) / d(span, rise, l0) of the solution, -J^-1 dr/dp */
+    double dxdf[3];      /**< d(H, V, stretch) / d(law force): the response to a change of the law's value (N) */
     double stretch_rate; /**< m/s, the stretch rate of the solution for the given rates of (span, rise, l0) */
     double tension_a;    /**< N, tension at the distal end, sqrt(H^2 + V^2) */
     double tension_b;    /**< N, tension at the proximal end, sqrt(H^2 + (V + w l0)^2) */
@@ -53,6 +54,7 @@ typedef struct cdpr_catenary_memory {
     cdpr_catenary_solution x; /**< the last solution */
     double p[3];              /**< span, rise, l0 it solved */
     double S[3][3];           /**< its sensitivity (cdpr_catenary_lin.S) */
+    double dxdf[3];           /**< its response to the law's value (cdpr_catenary_lin.dxdf) */
     int valid;                /**< 0 = nothing remembered: start cold */
 } cdpr_catenary_memory;
 
@@ -60,8 +62,9 @@ typedef struct cdpr_catenary_memory {
 static inline double cdpr_catenary_weight(double density, double area, double g) { return density * area * g; }
 
 /** Linearises the three equations at state x for a cable of law, weight per length w (N/m), rest length l0
- *  (m), span (m) and rise (m). rates = d(span, rise, l0)/dt (NULL = at rest): the stretch rate of the law is
- *  taken from the sensitivity of the solution, d(stretch)/dp . rates, and returned in out->stretch_rate. */
+ *  (m), span (m) and rise (m). With rates = d(span, rise, l0)/dt the stretch rate of the law is taken from
+ *  the sensitivity at x, d(stretch)/dp . rates (returned in out->stretch_rate); with rates NULL it is
+ *  x->stretch_rate as given. */
 CDPR_API void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
                                       const double rates[3], const cdpr_catenary_solution *x, cdpr_catenary_lin *out);
 
@@ -70,20 +73,23 @@ CDPR_API void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, doubl
 CDPR_API cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, double l0, double span,
                                                     double rise);
 
-/** The starting state from memory for new parameters p = (span, rise, l0): the last solution moved along its
- *  sensitivity (first order); a cold guess when the memory is empty. */
+/** The starting state from memory for new parameters p = (span, rise, l0) and their rates (NULL = at rest):
+ *  the last solution moved to first order along its sensitivity, with the stretch rate those rates give and
+ *  the change of the Voigt force that makes; a cold guess (at the rate 0) when the memory is empty. */
 CDPR_API cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law, double w, const double p[3],
-                                                      const cdpr_catenary_memory *mem);
+                                                      const double rates[3], const cdpr_catenary_memory *mem);
 
 /** Applies a Newton step to x, shortened so that H stays positive and the stretch moves by at most a few
- *  activation widths; returns 1 when the step was below the convergence tolerance (1e-10 of the tensions,
- *  1e-10 of the stretch + 1e-15 m): x is then the solution to rounding. */
-CDPR_API int cdpr_catenary_apply(const cdpr_cable_law *law, cdpr_catenary_solution *x, const double step[3],
-                                 double tension_scale);
+ *  activation widths; returns 1 when the step was below the convergence tolerance: 1e-6 of tension_scale
+ *  (N) on H and V, 1e-6 of |stretch| + tension_scale l0 / ES on the stretch (+ 1e-15 m). Newton converging quadratically, x is then within ~1e-12 of the tensions
+ *  of the solution (measured: the next step would be 2.5e-12 of them after a step of 1.5e-6). */
+CDPR_API int cdpr_catenary_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solution *x,
+                                 const double step[3], double tension_scale);
 
 /** Solves one cable (no tower) for span, rise, l0 with rates = d(span, rise, l0)/dt (NULL = at rest), from
- *  mem (updated; NULL = cold). Fills out and lin (either may be NULL). Returns the Newton iterations, or
- *  -1 when it does not converge (out is then the zero-force state). */
+ *  mem (updated; NULL = cold). Fills out and lin (either may be NULL; lin is the last linearisation, before
+ *  the last step). Returns the Newton iterations, or -1 when it does not converge (out is then the
+ *  zero-force state). */
 CDPR_API int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double span, double rise,
                                  const double rates[3], cdpr_catenary_memory *mem, cdpr_catenary_solution *out,
                                  cdpr_catenary_lin *lin);

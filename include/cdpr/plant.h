@@ -68,7 +68,8 @@ typedef struct cdpr_plant_work {
     int tower_iterations;  /**< Newton iterations of the last tower solve (all towers) */
     long tower_iterations_total; /**< Newton iterations of all tower solves (counter) */
     int tower_failures;    /**< tower solves that did not converge (counter, never reset by the plant) */
-    int sag_failures;      /**< catenary solves that did not converge, the cable then pulling nothing (counter) */
+    int sag_failures;      /**< catenary solves that did not converge, the cable then pulling nothing (counter; they
+                                are counted in tower_failures too) */
     long evaluations;      /**< right-hand-side evaluations (counter) */
 } cdpr_plant_work;
 

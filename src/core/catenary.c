@@ -2,6 +2,7 @@
 #include "cdpr/catenary.h"
 
 #include <math.h>
+#include <stddef.h>
 
 /* The rope from A over the rest length len, with pulls (H, V) at A: the end tensions, the horizontal and
  * vertical reach of the inextensible part, x_c = (H / w)(asinh(V_B / H) - asinh(V / H)) and
@@ -17,37 +18,48 @@ typedef struct segment {
     double mean;    /* N, mean tension over the rest length */
     double sigma;   /* m/N, (V_B / T_B - V / T_A) / w: d z_c / dV */
     double xi;      /* m/N, d x_c / dV = d z_c / dH */
+    double iTB;     /* 1/N, 1 / T_B */
 } segment;
+
+/* log1p(q) / q for q >= 0: below 0.02 by its series (ten terms: the first left out is below 1e-17), which
+ * is also the taut cable's range (q ~ w l0 / T) and costs no division. */
+static double log1p_over(double q)
+{
+    if (q < 0.02)
+        return 1.0 + q * (-1.0 / 2 + q * (1.0 / 3 + q * (-1.0 / 4 + q * (1.0 / 5 + q * (-1.0 / 6 + q * (1.0 / 7 + q * (-1.0 / 8 + q * (1.0 / 9 + q * (-1.0 / 10)))))))));
+    return log1p(q) / q;
+}
 
 static void rope_segment(double w, double len, double H, double V, segment *g)
 {
-    double VB = V + w * len;
-    double TA = sqrt(H * H + V * V), TB = sqrt(H * H + VB * VB);
-    double Ssum = V + VB, Tsum = TA + TB;
+    double VB = V + w * len, H2 = H * H;
+    double TA = sqrt(H2 + V * V), TB = sqrt(H2 + VB * VB);
+    double Ssum = V + VB, ratio = Ssum / (TA + TB);
     double m, inv_phi;
     if (Ssum >= 0.0) {
-        m = 1.0 + Ssum / Tsum;
-        inv_phi = V >= 0.0 ? 1.0 / (V + TA) : (TA - V) / (H * H);
+        m = 1.0 + ratio;
+        inv_phi = V >= 0.0 ? 1.0 / (V + TA) : (TA - V) / H2;
     } else {
-        m = 1.0 - Ssum / Tsum;
-        inv_phi = VB <= 0.0 ? 1.0 / (TB - VB) : (TB + VB) / (H * H);
+        m = 1.0 - ratio;
+        inv_phi = VB <= 0.0 ? 1.0 / (TB - VB) : (TB + VB) / H2;
     }
-    double q = w * len * m * inv_phi;
-    double lq = q > 0.0 ? log1p(q) / q : 1.0;
+    double a = len * m * inv_phi, lq = log1p_over(w * a);
+    double iTATB = 1.0 / (TA * TB), iTA = TB * iTATB;
     g->TA = TA;
     g->TB = TB;
-    g->zc = len * Ssum / Tsum;
-    g->xc_H = len * m * inv_phi * lq;
+    g->iTB = TA * iTATB;
+    g->zc = len * ratio;
+    g->xc_H = a * lq;
     g->xc = H * g->xc_H;
     /* mean tension: (1 / (2 w len)) [V T + H^2 asinh(V / H)] from A to B, without cancellation */
-    g->mean = 0.5 * (TB + V * Ssum / Tsum + (len > 0.0 ? H * g->xc / len : 0.0));
+    g->mean = 0.5 * (TB + V * ratio + H2 * m * inv_phi * lq);
     if (w * len == 0.0)
-        g->sigma = len * H * H / (TA * TA * TA);
+        g->sigma = len * H2 * iTA * iTA * iTA;
     else if (V * VB > 0.0) /* same sign: V_B T_A - V T_B = H^2 w len (V + V_B) / (V_B T_A + V T_B) */
-        g->sigma = len * H * H * Ssum / (TA * TB * (VB * TA + V * TB));
+        g->sigma = len * H2 * Ssum * iTATB / (VB * TA + V * TB);
     else /* opposite signs: the two terms add */
-        g->sigma = (VB / TB - V / TA) / w;
-    g->xi = -H * len * Ssum / (Tsum * TA * TB);
+        g->sigma = (VB * g->iTB - V * iTA) / w;
+    g->xi = -H * len * ratio * iTATB;
 }
 
 /* The law of eq. 3 x eq. 4 at stretch dl and rate: its value and slope d f / d(dl). Where the cable is taut
@@ -65,32 +77,27 @@ static double law_force(const cdpr_cable_law *law, double l0, double dl, double 
     return cdpr_cable_force_and_slope(law, l0, dl, rate, slope);
 }
 
-/* Gaussian elimination with partial pivoting on a 3 x 3 system with nrhs right-hand sides (columns of B). */
-static int solve3(double A[3][3], double B[3][5], int nrhs)
+/* The inverse of a 3 x 3 matrix by its cofactors; -1 when it is singular to double precision (the
+ * determinant below 1e-14 of the size of its terms). */
+static int inverse3(double A[3][3], double X[3][3])
 {
-    for (int col = 0; col < 3; ++col) {
-        int piv = col;
-        for (int r = col + 1; r < 3; ++r)
-            if (fabs(A[r][col]) > fabs(A[piv][col])) piv = r;
-        if (!(fabs(A[piv][col]) > 0.0)) return -1;
-        if (piv != col) {
-            for (int c = 0; c < 3; ++c) { double t = A[col][c]; A[col][c] = A[piv][c]; A[piv][c] = t; }
-            for (int c = 0; c < nrhs; ++c) { double t = B[col][c]; B[col][c] = B[piv][c]; B[piv][c] = t; }
-        }
-        for (int r = col + 1; r < 3; ++r) {
-            double f = A[r][col] / A[col][col];
-            for (int c = col; c < 3; ++c) A[r][c] -= f * A[col][c];
-            for (int c = 0; c < nrhs; ++c) B[r][c] -= f * B[col][c];
-        }
-    }
-    for (int col = 2; col >= 0; --col)
-        for (int c = 0; c < nrhs; ++c) {
-            double s = B[col][c];
-            for (int k = col + 1; k < 3; ++k) s -= A[col][k] * B[k][c];
-            B[col][c] = s / A[col][col];
-        }
-    /* a pivot tiny against the matrix's entries: singular to double precision */
-    return isfinite(B[0][0] + B[1][0] + B[2][0]) ? 0 : -1;
+    double c00 = A[1][1] * A[2][2] - A[1][2] * A[2][1];
+    double c01 = A[1][2] * A[2][0] - A[1][0] * A[2][2];
+    double c02 = A[1][0] * A[2][1] - A[1][1] * A[2][0];
+    double det = A[0][0] * c00 + A[0][1] * c01 + A[0][2] * c02;
+    double size = fabs(A[0][0] * c00) + fabs(A[0][1] * c01) + fabs(A[0][2] * c02);
+    if (!(fabs(det) > 1e-14 * size)) return -1;
+    double id = 1.0 / det;
+    X[0][0] = c00 * id;
+    X[1][0] = c01 * id;
+    X[2][0] = c02 * id;
+    X[0][1] = (A[0][2] * A[2][1] - A[0][1] * A[2][2]) * id;
+    X[1][1] = (A[0][0] * A[2][2] - A[0][2] * A[2][0]) * id;
+    X[2][1] = (A[0][1] * A[2][0] - A[0][0] * A[2][1]) * id;
+    X[0][2] = (A[0][1] * A[1][2] - A[0][2] * A[1][1]) * id;
+    X[1][2] = (A[0][2] * A[1][0] - A[0][0] * A[1][2]) * id;
+    X[2][2] = (A[0][0] * A[1][1] - A[0][1] * A[1][0]) * id;
+    return 0;
 }
 
 void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
@@ -99,18 +106,15 @@ void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, dou
     segment g;
     double H = x->H, V = x->V, dl = x->stretch;
     rope_segment(w, l0, H, V, &g);
-    double Tm = g.mean, lam = dl / Tm, Vm = V + 0.5 * w * l0;
+    double Tm = g.mean, iTm = 1.0 / Tm, lam = dl * iTm, Vm = V + 0.5 * w * l0, il0 = 1.0 / l0;
     /* d Tm / d(H, V, l0) = (x_c, z_c, T_B - Tm) / l0 */
-    double dTH = g.xc / l0, dTV = g.zc / l0, dTl = (g.TB - Tm) / l0;
-    double lamH = -lam / Tm * dTH, lamV = -lam / Tm * dTV, laml = -lam / Tm * dTl;
-    double k, c;
-    cdpr_cable_voigt_coefficients(law, l0, &k, &c);
-    (void)c;
+    double dTH = g.xc * il0, dTV = g.zc * il0, dTl = (g.TB - Tm) * il0;
+    double lamH = -lam * iTm * dTH, lamV = -lam * iTm * dTV, laml = -lam * iTm * dTl;
+    double inv_k = l0 / law->ES; /* the law's row in metres, like the two geometric rows */
     double fp, f = law_force(law, l0, dl, x->stretch_rate, &fp);
-    double inv_k = 1.0 / k; /* the law's row in metres, like the two geometric rows */
     double J[3][3] = {
-        {lam + H * lamH + g.xc_H - g.sigma, H * lamV + g.xi, H / Tm},
-        {Vm * lamH + g.xi, lam + Vm * lamV + g.sigma, Vm / Tm},
+        {lam + H * lamH + g.xc_H - g.sigma, H * lamV + g.xi, H * iTm},
+        {Vm * lamH + g.xi, lam + Vm * lamV + g.sigma, Vm * iTm},
         {-dTH * inv_k, -dTV * inv_k, fp * inv_k},
     };
     out->tension_a = g.TA;
@@ -119,33 +123,34 @@ void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, dou
     out->r[0] = lam * H + g.xc - span;
     out->r[1] = lam * Vm + g.zc - rise;
     out->r[2] = f - Tm;
-    /* right-hand sides: d r / d(span, rise, l0) (d f / d l0 taken as -f / l0, exact where taut), the residual at
-     * the rate of x, and the unit vector of the law's row (for the residual at the solution's own rate) */
-    double B[3][5] = {
-        {-1.0, 0.0, H * laml + H / g.TB, out->r[0], 0.0},
-        {0.0, -1.0, Vm * laml + lam * 0.5 * w + (V + w * l0) / g.TB, out->r[1], 0.0},
-        {0.0, 0.0, (-f / l0 - dTl) * inv_k, out->r[2] * inv_k, 1.0},
-    };
-    out->singular = solve3(J, B, 5) != 0;
+    /* d r / d l0 (d f / d l0 taken as -f / l0, exact where taut); d r / d span = -e0, d r / d rise = -e1 */
+    double P2[3] = {H * laml + H * g.iTB, Vm * laml + lam * 0.5 * w + (V + w * l0) * g.iTB, (-f * il0 - dTl) * inv_k};
+    double X[3][3];
+    out->singular = inverse3(J, X) != 0;
     if (out->singular) {
         for (int i = 0; i < 3; ++i) {
             out->step[i] = 0.0;
+            out->dxdf[i] = 0.0;
             for (int j = 0; j < 3; ++j) out->S[i][j] = 0.0;
         }
         out->stretch_rate = x->stretch_rate;
         return;
     }
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) out->S[i][j] = -B[i][j];
-    double rate = rates ? out->S[2][0] * rates[0] + out->S[2][1] * rates[1] + out->S[2][2] * rates[2] : 0.0;
-    out->stretch_rate = rate;
-    double df = 0.0;
-    if (rate != x->stretch_rate) {
-        double f_new = law_force(law, l0, dl, rate, &fp);
-        df = f_new - f;
-        out->r[2] = f_new - Tm;
+    for (int i = 0; i < 3; ++i) {
+        out->S[i][0] = X[i][0];
+        out->S[i][1] = X[i][1];
+        out->S[i][2] = -(X[i][0] * P2[0] + X[i][1] * P2[1] + X[i][2] * P2[2]);
+        out->dxdf[i] = -inv_k * X[i][2];
     }
-    for (int i = 0; i < 3; ++i) out->step[i] = -(B[i][3] + df * inv_k * B[i][4]);
+    double rate = x->stretch_rate;
+    if (rates) rate = out->S[2][0] * rates[0] + out->S[2][1] * rates[1] + out->S[2][2] * rates[2];
+    out->stretch_rate = rate;
+    if (rate != x->stretch_rate) {
+        f = law_force(law, l0, dl, rate, &fp);
+        out->r[2] = f - Tm;
+    }
+    double r2 = out->r[2] * inv_k;
+    for (int i = 0; i < 3; ++i) out->step[i] = -(X[i][0] * out->r[0] + X[i][1] * out->r[1] + X[i][2] * r2);
 }
 
 cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, double l0, double span, double rise)
@@ -177,28 +182,35 @@ cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, 
 }
 
 cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law, double w, const double p[3],
-                                             const cdpr_catenary_memory *mem)
+                                             const double rates[3], const cdpr_catenary_memory *mem)
 {
     if (!mem || !mem->valid) return cdpr_catenary_guess(law, w, p[2], p[0], p[1]);
     cdpr_catenary_solution x = mem->x;
     double d[3] = {p[0] - mem->p[0], p[1] - mem->p[1], p[2] - mem->p[2]};
-    x.H += mem->S[0][0] * d[0] + mem->S[0][1] * d[1] + mem->S[0][2] * d[2];
-    x.V += mem->S[1][0] * d[0] + mem->S[1][1] * d[1] + mem->S[1][2] * d[2];
-    x.stretch += mem->S[2][0] * d[0] + mem->S[2][1] * d[1] + mem->S[2][2] * d[2];
+    double rate = rates ? mem->S[2][0] * rates[0] + mem->S[2][1] * rates[1] + mem->S[2][2] * rates[2] : 0.0;
+    double k, c;
+    cdpr_cable_voigt_coefficients(law, p[2], &k, &c);
+    double df = c * (rate - mem->x.stretch_rate); /* the Voigt force's change where the law is linear */
+    x.H += mem->S[0][0] * d[0] + mem->S[0][1] * d[1] + mem->S[0][2] * d[2] + mem->dxdf[0] * df;
+    x.V += mem->S[1][0] * d[0] + mem->S[1][1] * d[1] + mem->S[1][2] * d[2] + mem->dxdf[1] * df;
+    x.stretch += mem->S[2][0] * d[0] + mem->S[2][1] * d[1] + mem->S[2][2] * d[2] + mem->dxdf[2] * df;
+    x.stretch_rate = rate;
     if (!(x.H >= 0.5 * mem->x.H)) x.H = 0.5 * mem->x.H;
     if (!isfinite(x.V) || !isfinite(x.stretch)) x = mem->x;
     return x;
 }
 
-int cdpr_catenary_apply(const cdpr_cable_law *law, cdpr_catenary_solution *x, const double step[3], double tension_scale)
+int cdpr_catenary_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solution *x, const double step[3],
+                        double tension_scale)
 {
     double t = 1.0;
     if (step[0] < 0.0 && x->H + step[0] < 0.1 * x->H) t = 0.9 * x->H / -step[0];
     double dmax = 8.0 / law->act_b + fabs(x->stretch);
     if (fabs(step[2]) * t > dmax) t = dmax / fabs(step[2]);
-    double tol = 1e-10 * tension_scale;
-    int converged = fabs(step[0]) <= tol && fabs(step[1]) <= tol &&
-                    fabs(step[2]) <= 1e-10 * fabs(x->stretch) + 1e-15;
+    double tol = 1e-6 * tension_scale;
+    /* the stretch's tolerance: the same fraction of the stretch, or of the stretch the tension scale makes */
+    double tol_dl = 1e-6 * (fabs(x->stretch) + tension_scale * l0 / law->ES) + 1e-15;
+    int converged = fabs(step[0]) <= tol && fabs(step[1]) <= tol && fabs(step[2]) <= tol_dl;
     x->H += t * step[0];
     x->V += t * step[1];
     x->stretch += t * step[2];
@@ -215,18 +227,24 @@ static double merit(const cdpr_cable_law *law, double l0, const cdpr_catenary_li
 }
 
 /* Damped Newton from x: the step shortened by cdpr_catenary_apply, and halved while it does not lower the
- * residual when it is large (a cold start far from the solution). */
+ * residual when it is large (a cold start far from the solution). The stretch rate is taken from the
+ * sensitivity while the steps are large and then held, so that the last iterations are Newton's on a fixed
+ * system (quadratic; updating it every time would make them a slow fixed point). */
 static int newton(const cdpr_cable_law *law, double w, double l0, double span, double rise, const double rates[3],
                   cdpr_catenary_solution *x, cdpr_catenary_lin *lin)
 {
+    static const double at_rest[3] = {0.0, 0.0, 0.0};
+    const double *rr = rates ? rates : at_rest;
+    int update_rate = 1;
     for (int it = 1; it <= 80; ++it) {
-        cdpr_catenary_linearize(law, w, l0, span, rise, rates, x, lin);
+        cdpr_catenary_linearize(law, w, l0, span, rise, update_rate ? rr : NULL, x, lin);
         if (lin->singular || !isfinite(lin->r[0] + lin->r[1] + lin->r[2])) return -1;
         x->stretch_rate = lin->stretch_rate;
         double scale = lin->tension_a + lin->tension_b;
         int big = fabs(lin->step[0]) + fabs(lin->step[1]) > 1e-3 * scale;
+        update_rate = big;
         if (!big) {
-            if (cdpr_catenary_apply(law, x, lin->step, scale)) return it;
+            if (cdpr_catenary_apply(law, l0, x, lin->step, scale)) return it;
             continue;
         }
         double m0 = merit(law, l0, lin), frac = 1.0;
@@ -235,8 +253,8 @@ static int newton(const cdpr_cable_law *law, double w, double l0, double span, d
         for (int half = 0; half < 30; ++half) {
             trial = *x;
             double st[3] = {frac * lin->step[0], frac * lin->step[1], frac * lin->step[2]};
-            cdpr_catenary_apply(law, &trial, st, scale);
-            cdpr_catenary_linearize(law, w, l0, span, rise, rates, &trial, &tl);
+            cdpr_catenary_apply(law, l0, &trial, st, scale);
+            cdpr_catenary_linearize(law, w, l0, span, rise, NULL, &trial, &tl);
             if (isfinite(tl.r[0] + tl.r[1] + tl.r[2]) && merit(law, l0, &tl) < m0) break;
             frac *= 0.5;
         }
@@ -252,7 +270,7 @@ int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double s
     double p[3] = {span, rise, l0};
     cdpr_catenary_lin scratch;
     if (!lin) lin = &scratch;
-    cdpr_catenary_solution x = cdpr_catenary_predict(law, w, p, mem);
+    cdpr_catenary_solution x = cdpr_catenary_predict(law, w, p, rates, mem);
     int it = newton(law, w, l0, span, rise, rates, &x, lin);
     if (it < 0 && mem && mem->valid) { /* from memory it failed: once more cold */
         x = cdpr_catenary_guess(law, w, l0, span, rise);
@@ -268,6 +286,7 @@ int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double s
         mem->x = x;
         for (int i = 0; i < 3; ++i) {
             mem->p[i] = p[i];
+            mem->dxdf[i] = lin->dxdf[i];
             for (int j = 0; j < 3; ++j) mem->S[i][j] = lin->S[i][j];
         }
         mem->valid = 1;

@@ -70,6 +70,7 @@ static void sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
     mem->x = c->x;
     for (int a = 0; a < 3; ++a) {
         mem->p[a] = c->p[a];
+        mem->dxdf[a] = c->lin.dxdf[a];
         for (int b = 0; b < 3; ++b) mem->S[a][b] = c->lin.S[a][b];
     }
     mem->valid = 1;
@@ -83,26 +84,35 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
     int it = cdpr_catenary_solve(&m->cables[i].law, c.w, c.l0, c.p[0], c.p[1], c.rates, &w->sag_memory[i], &c.x,
                                  &c.lin);
     w->anchor_disp[i] = cdpr_v3(0, 0, 0);
-    if (it < 0) w->sag_failures++;
-    else w->tower_iterations += it;
+    if (it < 0) {
+        w->sag_failures++;
+        w->tower_failures++;
+    } else {
+        w->tower_iterations += it;
+    }
     sag_publish(w, i, &c, it >= 0);
 }
 
-/* Joint Newton on the catenaries of one tower from the states in c[]; returns the iterations or -1. */
-static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c)
+/* Joint Newton on the catenaries of one tower from the states in c[]; returns the iterations or -1. Inlined
+ * with a constant k for the common k = 2 (an upper and a lower cable), so that its loops unroll. */
+static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_model *m, const cdpr_tower *tw, int k,
+                                                                    double Gp[K][K], sag_cable *c)
 {
+    int update_rate = 1; /* as in cdpr_catenary_solve: the stretch rates held once the steps are small */
     for (int it = 1; it <= 60; ++it) {
         double q[K][3], A[K][K], dH[K];
+        int big = 0;
         for (int a = 0; a < k; ++a) {
             sag_cable *ca = &c[a];
             double e = 0.0;
             for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
             ca->e = e;
             sag_params(ca);
-            cdpr_catenary_linearize(&m->cables[tw->cables[a]].law, ca->w, ca->l0, ca->p[0], ca->p[1], ca->rates, &ca->x,
-                                    &ca->lin);
+            cdpr_catenary_linearize(&m->cables[tw->cables[a]].law, ca->w, ca->l0, ca->p[0], ca->p[1],
+                                    update_rate ? ca->rates : NULL, &ca->x, &ca->lin);
             if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + ca->lin.r[2])) return -1;
             ca->x.stretch_rate = ca->lin.stretch_rate;
+            big = big || fabs(ca->lin.step[0]) + fabs(ca->lin.step[1]) > 1e-3 * (ca->lin.tension_a + ca->lin.tension_b);
             /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C per metre */
             for (int r = 0; r < 3; ++r) q[a][r] = (ca->span0 * ca->lin.S[r][0] + ca->rise0 * ca->lin.S[r][1]) / ca->C;
         }
@@ -112,13 +122,14 @@ static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, do
             dH[a] = c[a].lin.step[0];
         }
         if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
+        update_rate = big;
         int converged = 1;
         for (int a = 0; a < k; ++a) {
             double de = 0.0;
             for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
             double step[3];
             for (int r = 0; r < 3; ++r) step[r] = c[a].lin.step[r] - q[a][r] * de;
-            int ok = cdpr_catenary_apply(&m->cables[tw->cables[a]].law, &c[a].x, step,
+            int ok = cdpr_catenary_apply(&m->cables[tw->cables[a]].law, c[a].l0, &c[a].x, step,
                                          c[a].lin.tension_a + c[a].lin.tension_b);
             converged = converged && ok;
         }
@@ -132,6 +143,11 @@ static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, do
         }
     }
     return -1;
+}
+
+static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c)
+{
+    return k == 2 ? sag_tower_newton_k(m, tw, 2, Gp, c) : sag_tower_newton_k(m, tw, k, Gp, c);
 }
 
 void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
@@ -162,7 +178,8 @@ void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
         }
         c[a].e = e;
         sag_params(&c[a]);
-        c[a].x = cdpr_catenary_predict(&m->cables[tw->cables[a]].law, c[a].w, c[a].p, &w->sag_memory[tw->cables[a]]);
+        c[a].x = cdpr_catenary_predict(&m->cables[tw->cables[a]].law, c[a].w, c[a].p, c[a].rates,
+                                       &w->sag_memory[tw->cables[a]]);
     }
     int it = sag_tower_newton(m, tw, k, Gp, c);
     if (it < 0) { /* once more from cold guesses on the undeformed chords */
@@ -173,8 +190,12 @@ void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
         }
         it = sag_tower_newton(m, tw, k, Gp, c);
     }
-    if (it < 0) w->sag_failures++;
-    else w->tower_iterations += it;
+    if (it < 0) {
+        w->sag_failures++;
+        w->tower_failures++;
+    } else {
+        w->tower_iterations += it;
+    }
     cdpr_vec3 tip = cdpr_v3(0, 0, 0);
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];

@@ -3,7 +3,8 @@
  *   run         time, plant state, sample and row counters, counters (struct sim_run);
  *   signals     what the stages hand each other (cdpr_signals without its pointer);
  *   arrays      the cables' corrections and the held open-loop rest lengths;
- *   plant       the evaluation counters of the two plant work areas;
+ *   plant       the evaluation counters of the two plant work areas, and their sagging cables' warm starts
+ *               (a catenary solve starts from the last solution, so continuing needs it);
  *   integrator  its evolving state (cdpr_integrator_save);
  *   blocks      each block's state region, in the blocks' order.
  * Everything else of a simulation is set-up (read-only) or scratch (recomputed before use).
@@ -34,7 +35,7 @@ size_t cdpr_sim_compute_state_size(const cdpr_sim *s)
 {
     size_t n = (size_t)s->model->n_cables;
     size_t bytes = sizeof(state_header) + sizeof(sim_run) + sizeof(cdpr_signals) + 2 * n * sizeof(double) +
-                   sizeof(plant_counters) + cdpr_integrator_state_size(s->integ);
+                   sizeof(plant_counters) + 2 * n * sizeof(cdpr_catenary_memory) + cdpr_integrator_state_size(s->integ);
     for (int b = 0; b < s->n_blocks; ++b) bytes += block_state_size(&s->blocks[b]);
     return bytes;
 }
@@ -61,6 +62,10 @@ cdpr_status cdpr_sim_save(const cdpr_sim *s, void *buf, size_t size)
     p += n * sizeof(double);
     memcpy(p, &pc, sizeof pc);
     p += sizeof pc;
+    memcpy(p, s->work->sag_memory, n * sizeof(cdpr_catenary_memory));
+    p += n * sizeof(cdpr_catenary_memory);
+    memcpy(p, s->data->sag_memory, n * sizeof(cdpr_catenary_memory));
+    p += n * sizeof(cdpr_catenary_memory);
     cdpr_integrator_save(s->integ, p);
     p += cdpr_integrator_state_size(s->integ);
     for (int b = 0; b < s->n_blocks; ++b) {
@@ -96,7 +101,11 @@ cdpr_status cdpr_sim_restore(cdpr_sim *s, const void *buf, size_t size)
     plant_counters pc;
     memcpy(&pc, p, sizeof pc);
     p += sizeof pc;
+    const unsigned char *sag_work = p, *sag_data = p + n * sizeof(cdpr_catenary_memory);
+    p += 2 * n * sizeof(cdpr_catenary_memory);
+    memcpy(s->work->sag_memory, sag_work, n * sizeof(cdpr_catenary_memory));
     if (cdpr_integrator_restore(s->integ, p, s->run.t, s->run.y) != 0) return CDPR_ERR_SOLVER;
+    memcpy(s->work->sag_memory, sag_work, n * sizeof(cdpr_catenary_memory));
     p += cdpr_integrator_state_size(s->integ);
     for (int b = 0; b < s->n_blocks; ++b) {
         const cdpr_block *bl = &s->blocks[b];
@@ -105,7 +114,9 @@ cdpr_status cdpr_sim_restore(cdpr_sim *s, const void *buf, size_t size)
         p += k;
     }
     s->err[0] = '\0';
-    cdpr_sim_evaluate_data(s); /* the plant at the restored state; then the counters as they were saved */
+    memcpy(s->data->sag_memory, sag_data, n * sizeof(cdpr_catenary_memory));
+    cdpr_sim_evaluate_data(s); /* the plant at the restored state; then the counters and warm starts as saved */
+    memcpy(s->data->sag_memory, sag_data, n * sizeof(cdpr_catenary_memory));
     s->work->evaluations = pc.work_evaluations;
     s->work->tower_iterations_total = pc.work_iterations;
     s->data->evaluations = pc.data_evaluations;
