@@ -42,7 +42,7 @@ typedef struct cdpr_catenary_lin {
     double step[3];      /**< the Newton step -J^-1 r on (H, V, stretch) */
     double S[3][3];      /**< sensitivity d(H, V, stretch) / d(span, rise, l0) of the solution, -J^-1 dr/dp */
     double dxdf[3];      /**< d(H, V, stretch) / d(law force): the response to a change of the law's value (N) */
-    double stretch_rate; /**< m/s, the stretch rate of the solution for the given rates of (span, rise, l0) */
+    double stretch_rate; /**< m/s, the stretch rate used (the state's) */
     double tension_a;    /**< N, tension at the distal end, sqrt(H^2 + V^2) */
     double tension_b;    /**< N, tension at the proximal end, sqrt(H^2 + (V + w l0)^2) */
     double mean_tension; /**< N, Tm */
@@ -61,12 +61,16 @@ typedef struct cdpr_catenary_memory {
 /** Weight per rest length (N/m) of a rope of density (kg/m^3), cross-section area (m^2), under gravity g (m/s^2). */
 static inline double cdpr_catenary_weight(double density, double area, double g) { return density * area * g; }
 
-/** Linearises the three equations at state x for a cable of law, weight per length w (N/m), rest length l0
- *  (m), span (m) and rise (m). With rates = d(span, rise, l0)/dt the stretch rate of the law is taken from
- *  the sensitivity at x, d(stretch)/dp . rates (returned in out->stretch_rate); with rates NULL it is
- *  x->stretch_rate as given. */
+/** The stretch rate (m/s) the Voigt term of the law uses, for rates = d(span, rise, l0)/dt (NULL = at rest):
+ *  the straight chord's dC/dt - dl0/dt, plus the sag's share d(stretch)/dp . rates - that of the straight
+ *  cable, from the sensitivity remembered in mem (the last solution's; none without memory). */
+CDPR_API double cdpr_catenary_stretch_rate(double span, double rise, const double rates[3],
+                                           const cdpr_catenary_memory *mem);
+
+/** Linearises the three equations at state x (its stretch_rate used as given) for a cable of law, weight per
+ *  length w (N/m), rest length l0 (m), span (m) and rise (m). */
 CDPR_API void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
-                                      const double rates[3], const cdpr_catenary_solution *x, cdpr_catenary_lin *out);
+                                      const cdpr_catenary_solution *x, cdpr_catenary_lin *out);
 
 /** A starting state without memory: the straight cable's tension where the chord exceeds l0, else the
  *  parabolic sag of a rope of length l0 (Irvine's initial value). */

@@ -100,8 +100,22 @@ static int inverse3(double A[3][3], double X[3][3])
     return 0;
 }
 
+double cdpr_catenary_stretch_rate(double span, double rise, const double rates[3], const cdpr_catenary_memory *mem)
+{
+    if (!rates) return 0.0;
+    double C = sqrt(span * span + rise * rise);
+    double rate = (C > 0.0 ? (span * rates[0] + rise * rates[1]) / C : 0.0) - rates[2];
+    if (mem && mem->valid) { /* the sag's share, from the remembered sensitivity against the straight cable's */
+        double Cm = sqrt(mem->p[0] * mem->p[0] + mem->p[1] * mem->p[1]);
+        if (Cm > 0.0)
+            rate += (mem->S[2][0] - mem->p[0] / Cm) * rates[0] + (mem->S[2][1] - mem->p[1] / Cm) * rates[1] +
+                    (mem->S[2][2] + 1.0) * rates[2];
+    }
+    return rate;
+}
+
 void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
-                             const double rates[3], const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
+                             const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
 {
     segment g;
     double H = x->H, V = x->V, dl = x->stretch;
@@ -142,13 +156,7 @@ void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, dou
         out->S[i][2] = -(X[i][0] * P2[0] + X[i][1] * P2[1] + X[i][2] * P2[2]);
         out->dxdf[i] = -inv_k * X[i][2];
     }
-    double rate = x->stretch_rate;
-    if (rates) rate = out->S[2][0] * rates[0] + out->S[2][1] * rates[1] + out->S[2][2] * rates[2];
-    out->stretch_rate = rate;
-    if (rate != x->stretch_rate) {
-        f = law_force(law, l0, dl, rate, &fp);
-        out->r[2] = f - Tm;
-    }
+    out->stretch_rate = x->stretch_rate;
     double r2 = out->r[2] * inv_k;
     for (int i = 0; i < 3; ++i) out->step[i] = -(X[i][0] * out->r[0] + X[i][1] * out->r[1] + X[i][2] * r2);
 }
@@ -184,10 +192,14 @@ cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, 
 cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law, double w, const double p[3],
                                              const double rates[3], const cdpr_catenary_memory *mem)
 {
-    if (!mem || !mem->valid) return cdpr_catenary_guess(law, w, p[2], p[0], p[1]);
+    if (!mem || !mem->valid) {
+        cdpr_catenary_solution g = cdpr_catenary_guess(law, w, p[2], p[0], p[1]);
+        g.stretch_rate = cdpr_catenary_stretch_rate(p[0], p[1], rates, NULL);
+        return g;
+    }
     cdpr_catenary_solution x = mem->x;
     double d[3] = {p[0] - mem->p[0], p[1] - mem->p[1], p[2] - mem->p[2]};
-    double rate = rates ? mem->S[2][0] * rates[0] + mem->S[2][1] * rates[1] + mem->S[2][2] * rates[2] : 0.0;
+    double rate = cdpr_catenary_stretch_rate(p[0], p[1], rates, mem);
     double k, c;
     cdpr_cable_voigt_coefficients(law, p[2], &k, &c);
     double df = c * (rate - mem->x.stretch_rate); /* the Voigt force's change where the law is linear */
@@ -227,22 +239,17 @@ static double merit(const cdpr_cable_law *law, double l0, const cdpr_catenary_li
 }
 
 /* Damped Newton from x: the step shortened by cdpr_catenary_apply, and halved while it does not lower the
- * residual when it is large (a cold start far from the solution). The stretch rate is taken from the
- * sensitivity while the steps are large and then held, so that the last iterations are Newton's on a fixed
- * system (quadratic; updating it every time would make them a slow fixed point). */
-static int newton(const cdpr_cable_law *law, double w, double l0, double span, double rise, const double rates[3],
-                  cdpr_catenary_solution *x, cdpr_catenary_lin *lin)
+ * residual when it is large (a cold start far from the solution). The stretch rate is x's, held. */
+static int newton(const cdpr_cable_law *law, double w, double l0, double span, double rise, cdpr_catenary_solution *x,
+                  cdpr_catenary_lin *lin)
 {
-    static const double at_rest[3] = {0.0, 0.0, 0.0};
-    const double *rr = rates ? rates : at_rest;
-    int update_rate = 1;
     for (int it = 1; it <= 80; ++it) {
-        cdpr_catenary_linearize(law, w, l0, span, rise, update_rate ? rr : NULL, x, lin);
+        cdpr_catenary_linearize(law, w, l0, span, rise, x, lin);
         if (lin->singular || !isfinite(lin->r[0] + lin->r[1] + lin->r[2])) return -1;
-        x->stretch_rate = lin->stretch_rate;
         double scale = lin->tension_a + lin->tension_b;
-        int big = fabs(lin->step[0]) + fabs(lin->step[1]) > 1e-3 * scale;
-        update_rate = big;
+        /* large: above 1e-3 of the tensions, or of the stretch (the law's knee can make Newton cycle in it) */
+        int big = fabs(lin->step[0]) + fabs(lin->step[1]) > 1e-3 * scale ||
+                  fabs(lin->step[2]) > 1e-3 * (fabs(x->stretch) + scale * l0 / law->ES);
         if (!big) {
             if (cdpr_catenary_apply(law, l0, x, lin->step, scale)) return it;
             continue;
@@ -254,7 +261,7 @@ static int newton(const cdpr_cable_law *law, double w, double l0, double span, d
             trial = *x;
             double st[3] = {frac * lin->step[0], frac * lin->step[1], frac * lin->step[2]};
             cdpr_catenary_apply(law, l0, &trial, st, scale);
-            cdpr_catenary_linearize(law, w, l0, span, rise, NULL, &trial, &tl);
+            cdpr_catenary_linearize(law, w, l0, span, rise, &trial, &tl);
             if (isfinite(tl.r[0] + tl.r[1] + tl.r[2]) && merit(law, l0, &tl) < m0) break;
             frac *= 0.5;
         }
@@ -271,10 +278,12 @@ int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double s
     cdpr_catenary_lin scratch;
     if (!lin) lin = &scratch;
     cdpr_catenary_solution x = cdpr_catenary_predict(law, w, p, rates, mem);
-    int it = newton(law, w, l0, span, rise, rates, &x, lin);
+    int it = newton(law, w, l0, span, rise, &x, lin);
     if (it < 0 && mem && mem->valid) { /* from memory it failed: once more cold */
+        double rate = x.stretch_rate;
         x = cdpr_catenary_guess(law, w, l0, span, rise);
-        it = newton(law, w, l0, span, rise, rates, &x, lin);
+        x.stretch_rate = rate;
+        it = newton(law, w, l0, span, rise, &x, lin);
     }
     if (it < 0) {
         cdpr_catenary_solution zero = {0.0, 0.0, 0.0, 0.0};

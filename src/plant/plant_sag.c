@@ -93,54 +93,79 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
     sag_publish(w, i, &c, it >= 0);
 }
 
-/* Joint Newton on the catenaries of one tower from the states in c[]; returns the iterations or -1. Inlined
+/* Linearises every cable of the tower at its state, with the elongations of the states' tensions; returns
+ * the sum of the squared residuals (m^2, the law's row in metres), or -1 when one is not finite. */
+static inline __attribute__((always_inline)) double sag_tower_linearize(const cdpr_model *m, const cdpr_tower *tw,
+                                                                       int k, double Gp[K][K], sag_cable *c)
+{
+    double sum = 0.0;
+    for (int a = 0; a < k; ++a) {
+        sag_cable *ca = &c[a];
+        double e = 0.0;
+        for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
+        ca->e = e;
+        sag_params(ca);
+        const cdpr_cable_law *law = &m->cables[tw->cables[a]].law;
+        cdpr_catenary_linearize(law, ca->w, ca->l0, ca->p[0], ca->p[1], &ca->x, &ca->lin);
+        double r2 = ca->lin.r[2] * ca->l0 / law->ES;
+        if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + r2)) return -1.0;
+        sum += ca->lin.r[0] * ca->lin.r[0] + ca->lin.r[1] * ca->lin.r[1] + r2 * r2;
+    }
+    return sum;
+}
+
+/* Joint Newton on the catenaries of one tower from the states in c[]; returns the iterations or -1. A step
+ * that is large is halved until it lowers the residual (the law's knee can make plain Newton cycle). Inlined
  * with a constant k for the common k = 2 (an upper and a lower cable), so that its loops unroll. */
 static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_model *m, const cdpr_tower *tw, int k,
                                                                     double Gp[K][K], sag_cable *c)
 {
-    int update_rate = 1; /* as in cdpr_catenary_solve: the stretch rates held once the steps are small */
+    double merit = sag_tower_linearize(m, tw, k, Gp, c);
     for (int it = 1; it <= 60; ++it) {
-        double q[K][3], A[K][K], dH[K];
-        int big = 0;
-        for (int a = 0; a < k; ++a) {
-            sag_cable *ca = &c[a];
-            double e = 0.0;
-            for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
-            ca->e = e;
-            sag_params(ca);
-            cdpr_catenary_linearize(&m->cables[tw->cables[a]].law, ca->w, ca->l0, ca->p[0], ca->p[1],
-                                    update_rate ? ca->rates : NULL, &ca->x, &ca->lin);
-            if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + ca->lin.r[2])) return -1;
-            ca->x.stretch_rate = ca->lin.stretch_rate;
-            big = big || fabs(ca->lin.step[0]) + fabs(ca->lin.step[1]) > 1e-3 * (ca->lin.tension_a + ca->lin.tension_b);
-            /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C per metre */
-            for (int r = 0; r < 3; ++r) q[a][r] = (ca->span0 * ca->lin.S[r][0] + ca->rise0 * ca->lin.S[r][1]) / ca->C;
-        }
+        if (merit < 0.0) return -1;
+        double q[K][3], A[K][K], dH[K], step[K][3];
+        for (int a = 0; a < k; ++a) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
+            for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * c[a].lin.S[r][0] + c[a].rise0 * c[a].lin.S[r][1]) / c[a].C;
         /* condensed onto the horizontal tensions: (I + diag(q_H) G') dH = step_H */
         for (int a = 0; a < k; ++a) {
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
             dH[a] = c[a].lin.step[0];
         }
         if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
-        update_rate = big;
-        int converged = 1;
+        int converged = 1, big = 0;
         for (int a = 0; a < k; ++a) {
             double de = 0.0;
             for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
-            double step[3];
-            for (int r = 0; r < 3; ++r) step[r] = c[a].lin.step[r] - q[a][r] * de;
-            int ok = cdpr_catenary_apply(&m->cables[tw->cables[a]].law, c[a].l0, &c[a].x, step,
-                                         c[a].lin.tension_a + c[a].lin.tension_b);
-            converged = converged && ok;
+            for (int r = 0; r < 3; ++r) step[a][r] = c[a].lin.step[r] - q[a][r] * de;
+            const cdpr_cable_law *law = &m->cables[tw->cables[a]].law;
+            double scale = c[a].lin.tension_a + c[a].lin.tension_b;
+            cdpr_catenary_solution probe = c[a].x;
+            converged = cdpr_catenary_apply(law, c[a].l0, &probe, step[a], scale) && converged;
+            big = big || fabs(step[a][0]) + fabs(step[a][1]) > 1e-3 * scale ||
+                  fabs(step[a][2]) > 1e-3 * (fabs(c[a].x.stretch) + scale * c[a].l0 / law->ES);
         }
-        if (converged) {
-            for (int a = 0; a < k; ++a) { /* the elongation of the final tensions */
-                double e = 0.0;
-                for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
-                c[a].e = e;
+        cdpr_catenary_solution x0[K];
+        for (int a = 0; a < k; ++a) x0[a] = c[a].x;
+        double frac = 1.0, trial = -1.0;
+        for (int half = 0; half < (big ? 30 : 1); ++half, frac *= 0.5) {
+            for (int a = 0; a < k; ++a) {
+                double st[3] = {frac * step[a][0], frac * step[a][1], frac * step[a][2]};
+                c[a].x = x0[a];
+                cdpr_catenary_apply(&m->cables[tw->cables[a]].law, c[a].l0, &c[a].x, st,
+                                    c[a].lin.tension_a + c[a].lin.tension_b);
             }
-            return it;
+            if (converged) { /* the elongations of the final tensions; no further linearisation */
+                for (int a = 0; a < k; ++a) {
+                    double e = 0.0;
+                    for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
+                    c[a].e = e;
+                }
+                return it;
+            }
+            trial = sag_tower_linearize(m, tw, k, Gp, c);
+            if (trial >= 0.0 && trial < merit) break;
         }
+        merit = trial;
     }
     return -1;
 }
@@ -186,7 +211,9 @@ void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
         for (int a = 0; a < k; ++a) {
             c[a].e = 0.0;
             sag_params(&c[a]);
+            double rate = c[a].x.stretch_rate;
             c[a].x = cdpr_catenary_guess(&m->cables[tw->cables[a]].law, c[a].w, c[a].l0, c[a].p[0], c[a].p[1]);
+            c[a].x.stretch_rate = rate;
         }
         it = sag_tower_newton(m, tw, k, Gp, c);
     }
