@@ -1,5 +1,7 @@
 /* bench_sag.c — cost of the sagging cable (issue 14, item 1: "cost <= 3x today's right-hand side with sag on").
- * A program, not a test: it prints figures. Usage: bench_sag [repeats]
+ * A program, not a test: it prints figures. Usage: bench_sag [repeats]; `bench_sag rhs N none|irvine` only
+ * evaluates N right-hand sides at the start state (moving it by 1 nm each time), for callgrind:
+ * instructions per evaluation = (total at 2N - total at N) / N.
  *
  * The paper robot's right-hand side with sag none against sag irvine (12 mm Dyneema, 975 kg/m^3):
  *   - at one state (the start), evaluated again and again (the warm start is then the solution);
@@ -135,8 +137,32 @@ static double fixed(const setup *st, const double *y, const double *l0, long N)
     return acc == acc ? per : -1.0;
 }
 
+static int rhs_only(long N, int sag)
+{
+    setup st;
+    if (load(sag, &st) != 0) return 1;
+    cdpr_sim *s = NULL;
+    if (cdpr_sim_create(st.m, st.tr, &st.sc.simulation, &st.sc.output, &s, issue, NULL) != CDPR_OK) return 1;
+    double y[CDPR_NY], yd[CDPR_NY], acc = 0.0;
+    memcpy(y, cdpr_sim_state(s), sizeof y);
+    y[7] = 0.1;
+    cdpr_plant_work *w = cdpr_plant_work_create(st.m);
+    cdpr_plant_inputs in = {cdpr_sim_rest_lengths(s), NULL, {0, 0, 0}, {0, 0, 0}};
+    for (long k = 0; k < N; ++k) {
+        y[0] += 1e-9;
+        cdpr_plant_rhs(st.m, w, &in, y, yd);
+        acc += yd[9];
+    }
+    printf("%ld evaluations, checksum %.6g, failures %d\n", N, acc, w->sag_failures);
+    cdpr_plant_work_destroy(w);
+    cdpr_sim_destroy(s);
+    unload(&st);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc > 3 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]), strcmp(argv[3], "irvine") == 0);
     int repeats = argc > 1 ? atoi(argv[1]) : 3;
     if (repeats < 1) repeats = 1;
     setup none, sag;
