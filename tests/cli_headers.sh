@@ -8,7 +8,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
 flags="-std=c17 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Wdouble-promotion -Werror -fsyntax-only"
-core="math status random cable model model_error kinematics plant statics trajectory sensors estimator control filter wind damper fk distribution workspace modes interference version export"
+core="math status random cable catenary model model_error kinematics plant statics trajectory sensors estimator control filter wind damper fk distribution workspace modes interference version export"
 for h in "$src"/include/cdpr/*.h; do
   n=$(basename "$h" .h)
   printf '#include "cdpr/%s.h"\ntypedef int cdpr_header_test_unit;\n' "$n" > "$tmp/$n.c"

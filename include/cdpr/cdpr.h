@@ -20,6 +20,7 @@
 #include "cdpr/random.h"
 
 #include "cdpr/cable.h"
+#include "cdpr/catenary.h"
 #include "cdpr/model.h"
 #include "cdpr/model_error.h"
 #include "cdpr/kinematics.h"
