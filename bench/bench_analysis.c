@@ -33,6 +33,13 @@ static double cpu(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+static double process_cpu(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static void diag(void *u, const char *file, int line, int col, const char *path, const char *msg)
 {
     (void)u;
@@ -102,7 +109,7 @@ static void rigid_rates(const char *label, const cdpr_model *m)
     long n;
     cdpr_pose *P = grid(m, &n);
     cdpr_ws_point *o = malloc(sizeof *o * (size_t)n);
-    double best1 = HUGE_VAL, bestw = HUGE_VAL, bestall = HUGE_VAL;
+    double best1 = HUGE_VAL, bestw = HUGE_VAL, bestall = HUGE_VAL, busy = 0.0, cpu_all = 0.0;
     int threads = 0;
     long feasible = 0;
     for (int rep = 0; rep < 5; ++rep) {
@@ -121,16 +128,23 @@ static void rigid_rates(const char *label, const cdpr_model *m)
         cdpr_workspace_create(m, &def, &ws, err, sizeof err);
         threads = cdpr_workspace_threads(ws);
         w0 = wall();
+        double p0 = process_cpu();
         cdpr_workspace_eval(ws, P, n, o);
+        double p1 = process_cpu();
         w1 = wall();
+        if (w1 - w0 < bestall) {
+            busy = (p1 - p0) / (w1 - w0);
+            cpu_all = p1 - p0;
+        }
         bestall = fmin(bestall, w1 - w0);
         cdpr_workspace_destroy(ws);
     }
     for (long k = 0; k < n; ++k) feasible += (o[k].flags & CDPR_WS_FEASIBLE) != 0;
     printf("rigid_poses_per_core_s  %-8s %9.0f   (%ld poses, %ld feasible, 1 thread: %.3f s CPU, %.3f s wall; target >= 100000)\n",
            label, n / best1, n, feasible, best1, bestw);
-    printf("rigid_poses_all_cores_s %-8s %9.0f   (%d threads, %.3f s wall; %.2fx the one-thread wall time)\n", label,
-           n / bestall, threads, bestall, bestw / bestall);
+    printf("rigid_poses_all_cores_s %-8s %9.0f   (%d threads, %.3f s wall; %.2fx the one-thread wall time; the threads got "
+           "%.2f cores of %d (process CPU / wall) and did %.0f poses per CPU-second between them)\n",
+           label, n / bestall, threads, bestall, bestw / bestall, busy, threads, n / cpu_all);
     free(P);
     free(o);
 }
