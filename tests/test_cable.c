@@ -1,6 +1,9 @@
-/* test_cable.c — the cable law: activation (eq. 3) times the Voigt rod (eq. 4), its slope and its
- * inverse. References: hand values, limits of the logistic function, finite differences, round trips. */
+/* test_cable.c — the cable law: activation (eq. 3) times the smooth positive part of the Voigt rod
+ * (eq. 4), its slope and its inverse. References: hand values, limits of the logistic function, the
+ * paper's eq. 3 x eq. 4 written out where the cable is taut, finite differences, round trips; the law
+ * never pushes and never decreases with the stretch, at any rate. */
 #include <float.h>
+#include <stdlib.h>
 
 #include "cdpr/cable.h"
 #include "cdpr_test.h"
@@ -17,14 +20,80 @@ static cdpr_cable_law paper_law(void)
 static void test_hand_value(void **state)
 {
     (void)state;
-    /* ES = 1e6 N, etaS = 1e3 N*s, l0 = 2 m, dl = 1e-4 m, rate = 0.01 m/s:
-     * f_v = (1e6 * 1e-4 + 1e3 * 0.01) / 2 = 55 N; s = 1 / (1 + exp(5 - 2e5 * 1e-4)) = 1 / (1 + e^-15)
-     * f = 55 / (1 + e^-15) = 54.999983175377515 N */
+    /* ES = 1e6 N, etaS = 1e3 N*s, l0 = 2 m, dl = 1e-4 m, rate = 0.01 m/s: k = 5e5 N/m, eps = k / b = 2.5 N,
+     * f_v = (1e6 * 1e-4 + 1e3 * 0.01) / 2 = 55 N; s = 1 / (1 + exp(5 - 2e5 * 1e-4)) = 1 / (1 + e^-15);
+     * P = 55 + 2.5 ln(1 + e^-22); f = s P = 54.999983176074886 N (30 digits by mpmath) */
     cdpr_cable_law law = {1e6, 1e3, 5.0, 2e5};
-    assert_near(cdpr_cable_force(&law, 2.0, 1e-4, 0.01), 54.999983175377515, 1e-12);
-    /* at zero stretch and rate nothing; at zero stretch with rate the damper pulls s(0) * etaS rate / l0 */
-    assert_near(cdpr_cable_force(&law, 2.0, 0.0, 0.0), 0.0, 0.0);
+    assert_near(cdpr_cable_force(&law, 2.0, 1e-4, 0.01), 54.999983176074886, 1e-12);
+    /* at zero stretch and rate: s(0) eps ln 2 = 0.011597826870190179 N, pulling; with a rate of 1 m/s the
+     * damper pulls s(0) * etaS rate / l0 (f_v / eps = 200: P = f_v exactly) */
+    assert_near(cdpr_cable_force(&law, 2.0, 0.0, 0.0), 0.011597826870190179, 1e-17);
     assert_near(cdpr_cable_force(&law, 2.0, 0.0, 1.0), 500.0 * 0.0066928509242848554, 1e-13);
+}
+
+/* Where the paper's cable is taut (activation 1 and f_v > 36.8 eps) the law is eq. 3 x eq. 4 written
+ * out, (E S dl + eta S dl_rate) / l0 / (1 + exp(a - b dl)), to rounding; below, it departs from it by
+ * s eps ln(1 + exp(-f_v / eps)) < s eps exp(-f_v / eps), and by less than 1e-6 N above f_v = 20 eps. */
+static void test_reduces_to_eq3_eq4_when_taut(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = paper_law();
+    const double l0 = 13.7, k = law.ES / l0, eps = k / law.act_b;
+    double worst_taut = 0.0, worst_tail = 0.0;
+    int n_taut = 0;
+    for (int i = 0; i <= 400; ++i) {
+        double dl = 1e-7 * i * i / 4.0; /* 0 .. 4 mm, dense near 0 */
+        for (int j = -20; j <= 20; ++j) {
+            double rate = 0.05 * j / 20.0;
+            double fv = (law.ES * dl + law.etaS * rate) / l0;
+            double paper = fv / (1.0 + exp(law.act_a - law.act_b * dl));
+            double f = cdpr_cable_force(&law, l0, dl, rate);
+            if (law.act_a - law.act_b * dl < -36.8 && fv > 36.8 * eps) {
+                ++n_taut;
+                worst_taut = fmax(worst_taut, fabs(f - paper) / paper);
+            } else if (fv > 20.0 * eps) {
+                worst_tail = fmax(worst_tail, fabs(f - paper));
+            }
+        }
+    }
+    print_message("paper cable (eps = %.3f N): taut points %d, worst |f - eq.3 x eq.4| / f = %.3g; with f_v > 20 eps "
+                  "elsewhere, worst |f - eq.3 x eq.4| = %.3g N\n", eps, n_taut, worst_taut, worst_tail);
+    assert_true(n_taut > 1000);
+    assert_true(worst_taut <= 4.0 * DBL_EPSILON);
+    assert_true(worst_tail < 1e-6 * 20.0 * eps);
+}
+
+/* The cable never pushes, and its force never falls as the stretch grows, at any stretch rate: the
+ * two properties that make the tower equation's root unique (docs/model.md). A fast release (f_v of
+ * eq. 4 far below zero while the stretch is still positive) carries a small positive force. */
+static void test_never_pushes_and_monotone(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = paper_law();
+    const double l0 = 13.7, k = law.ES / l0;
+    double fmin = HUGE_VAL, slope_min = HUGE_VAL;
+    int decreasing = 0;
+    for (int j = -40; j <= 40; ++j) {
+        double rate = j == 0 ? 0.0 : copysign(pow(10.0, abs(j) / 8.0 - 4.0), (double)j); /* +-1e-4 .. +-10 m/s */
+        double prev = -1.0;
+        for (int i = -600; i <= 600; ++i) {
+            double dl = 1e-6 * i;
+            double slope, f = cdpr_cable_force_and_slope(&law, l0, dl, rate, &slope);
+            assert_true(isfinite(f) && isfinite(slope));
+            fmin = fmin < f ? fmin : f;
+            slope_min = slope_min < slope ? slope_min : slope;
+            if (f < prev) ++decreasing;
+            prev = f;
+        }
+    }
+    /* the example: 0.1 mm of stretch released at 1 m/s, f_v = k 1e-4 - c 1 = -718 N */
+    double fv = k * 1e-4 - law.etaS / l0 * 1.0, f = cdpr_cable_force(&law, l0, 1e-4, -1.0);
+    print_message("min force %.3g N, min slope %.3g N/m, decreasing steps %d; released at 1 m/s: f_v = %.1f N, f = %.3g N\n",
+                  fmin, slope_min, decreasing, fv, f);
+    assert_true(fmin >= 0.0);
+    assert_true(slope_min >= 0.0);
+    assert_int_equal(decreasing, 0);
+    assert_true(fv < -700.0 && f > 0.0 && f < 1e-3);
 }
 
 static void test_activation_limits(void **state)
@@ -61,18 +130,23 @@ static void test_slack_cable_carries_nothing(void **state)
 {
     (void)state;
     cdpr_cable_law law = paper_law();
-    /* -1 mm of stretch on a 10 m cable: f_v = -1470 N, s = 1 / (1 + e^205) ~ 1e-89 */
+    /* -1 mm of stretch on a 10 m cable: s = 1 / (1 + e^205) ~ 1e-89 */
     const double rates[] = {0.0, 1.0, -1.0, 10.0};
     double worst = 0.0;
     for (int k = 0; k < 4; ++k) {
         double f = cdpr_cable_force(&law, 10.0, -1e-3, rates[k]);
         if (fabs(f) > worst) worst = fabs(f);
-        assert_true(isfinite(f));
+        assert_true(isfinite(f) && f >= 0.0);
     }
     print_message("slack cable (-1 mm): largest |f| = %.3g N\n", worst);
     assert_true(worst < 1e-3);
     /* and its slope vanishes too */
     assert_true(fabs(cdpr_cable_force_slope(&law, 10.0, -1e-3, 0.0)) < 1e-3);
+    /* at rest a slack cable carries at most f(0, 0) = s(0) eps ln 2 (eps = ES / (l0 b)), the law being
+     * increasing: 25 mN for the paper's 12 mm rope on 10 m */
+    double bound = 1.0 / (1.0 + exp(law.act_a)) * law.ES / (10.0 * law.act_b) * log(2.0);
+    for (int i = 0; i <= 100; ++i) assert_true(cdpr_cable_force(&law, 10.0, -1e-6 * i, 0.0) <= bound * (1 + 1e-15));
+    assert_near(cdpr_cable_force(&law, 10.0, 0.0, 0.0), bound, 1e-15 * bound);
 }
 
 static void test_slope_finite_difference(void **state)
@@ -80,11 +154,11 @@ static void test_slope_finite_difference(void **state)
     (void)state;
     cdpr_cable_law law = paper_law();
     const double dls[] = {-2e-5, 0.0, 1e-5, 2.5e-5, 4e-5, 1e-4, 1e-3, 1e-2};
-    const double rates[] = {0.0, 0.05, -0.02};
+    const double rates[] = {0.0, 0.05, -0.02, -1.0, -0.1, 1.0};
     const double l0 = 12.0, h = 1e-9;
     double worst = 0.0;
     for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 3; ++j) {
+        for (int j = 0; j < 6; ++j) {
             double fd = (cdpr_cable_force(&law, l0, dls[i] + h, rates[j]) - cdpr_cable_force(&law, l0, dls[i] - h, rates[j])) /
                         (2 * h);
             double k = cdpr_cable_force_slope(&law, l0, dls[i], rates[j]);
@@ -133,6 +207,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_hand_value),
+        cmocka_unit_test(test_reduces_to_eq3_eq4_when_taut),
+        cmocka_unit_test(test_never_pushes_and_monotone),
         cmocka_unit_test(test_activation_limits),
         cmocka_unit_test(test_slack_cable_carries_nothing),
         cmocka_unit_test(test_slope_finite_difference),

@@ -331,6 +331,121 @@ static void test_three_cables_projected(void **state)
     three_cable_case(CDPR_TOWER_PROJECTED);
 }
 
+/* A cable released quickly on a bending tower (the issue that made cables push): the paper's upper cable
+ * (15 m tube of 0.6 m x 12 mm, anchor at the top, 17.45 m to the platform, 13.74 m of it horizontal) whose
+ * geometric length is 0.05 mm short of its rest length while it shortens at 0.2 m/s. Eq. 3 x eq. 4 taken
+ * literally, f = (k dl + c rate) s(dl), gives the tower equation T = f(g - G T) three roots, two of them
+ * compressive (the compression bends the tower back and keeps the cable "stretched"); the law of
+ * cdpr/cable.h is positive and increasing in dl, so T - f(g - G T) is strictly increasing and has one
+ * root, which the solve must find: checked against bisection on that scalar function. */
+static void fast_release_case(cdpr_tower_coupling coupling)
+{
+    test_robot r;
+    one_tower_robot(&r, 15.0, coupling);
+    r.towers[0].outer_diameter = 0.6;
+    r.towers[0].wall = 0.012;
+    add_cable(&r, 15.0, cdpr_v3(0, 0, 0));
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    const double hx = 13.742135623730951, L = 17.447314736113842, dz = sqrt(L * L - hx * hx);
+    const double g = -5e-5, rate = -0.2, l0v = L - g;
+    double y[CDPR_NY], l0[1] = {l0v};
+    cdpr_pose pose = {cdpr_v3(hx, 0, 15.0 - dz), {0, 0, 0}};
+    cdpr_vec3 u = cdpr_v3(-hx / L, 0, dz / L); /* distal -> proximal; the length rate is -u . v */
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3_scale(u, -rate), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    assert_near(w->length[0], L, 1e-12);
+    assert_near(w->length_rate[0], rate, 1e-15);
+    /* G of the rule: e = C(15, 15) T (h . q), h = hx / L, q = h / |h| (paper) or h (projected) */
+    double D = 0.6, d = 0.576, EI = 200e9 * TEST_PI / 64.0 * (D * D * D * D - d * d * d * d);
+    double h = hx / L, G = influence(EI, 15, 15) * (coupling == CDPR_TOWER_PAPER ? h : h * h);
+    const cdpr_cable_law *law = &m->cables[0].law;
+    double k = law->ES / l0v, c = law->etaS / l0v;
+    /* the literal eq. 3 x eq. 4: count sign changes of T - f_lit(g - G T) over -100 .. 100 N */
+    int roots_lit = 0, roots_new = 0;
+    double prev_lit = 0.0, prev_new = 0.0;
+    for (int i = 0; i <= 200000; ++i) {
+        double T = -100.0 + 1e-3 * i, s = g - G * T;
+        double lit = T - (k * s + c * rate) / (1.0 + exp(law->act_a - law->act_b * s));
+        double nw = T - cdpr_cable_force(law, l0v, s, rate);
+        if (i > 0 && (lit > 0.0) != (prev_lit > 0.0)) ++roots_lit;
+        if (i > 0 && (nw > 0.0) != (prev_new > 0.0)) ++roots_new;
+        prev_lit = lit;
+        prev_new = nw;
+    }
+    /* the unique root by bisection: R(T) = T - f(g - G T) is increasing, R(0) < 0 < R(f(g)) ... */
+    double lo = 0.0, hi = 1.0;
+    while (hi - cdpr_cable_force(law, l0v, g - G * hi, rate) <= 0.0) hi *= 2.0;
+    for (int it = 0; it < 200; ++it) {
+        double mid = 0.5 * (lo + hi);
+        if (mid - cdpr_cable_force(law, l0v, g - G * mid, rate) > 0.0) hi = mid; else lo = mid;
+    }
+    double T = w->tension[0], err = fabs(T - 0.5 * (lo + hi));
+    print_message("%s coupling, fast release: eq. 3 x eq. 4 literally has %d roots in -100..100 N, the law %d; "
+                  "T = %.6g N (bisection %.6g N), elongation %.3g m, failures %d\n",
+                  coupling == CDPR_TOWER_PAPER ? "paper" : "projected", roots_lit, roots_new, T, 0.5 * (lo + hi),
+                  w->elongation[0], w->tower_failures);
+    assert_true(roots_lit >= 3);
+    assert_int_equal(roots_new, 1);
+    assert_true(T > 0.0);
+    assert_true(err <= 1e-9 + 1e-10 * T);
+    assert_int_equal(w->tower_failures, 0);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+static void test_fast_release_paper(void **state)
+{
+    (void)state;
+    fast_release_case(CDPR_TOWER_PAPER);
+}
+
+static void test_fast_release_projected(void **state)
+{
+    (void)state;
+    fast_release_case(CDPR_TOWER_PROJECTED);
+}
+
+/* The square test robot (the paper's towers) over a grid of platform velocities and rest-length
+ * offsets that slacken its cables quickly (up to 2 m/s, +-3 mm): every tension is positive,
+ * consistent with the law at its stretch, and no solve fails. */
+static void test_square_robot_slackening_grid(void **state)
+{
+    (void)state;
+    test_robot r;
+    test_square_robot(&r, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose pose = {cdpr_v3(0.3, -0.2, 4), {0.01, -0.02, 0.03}};
+    double len[8], l0[8], y[CDPR_NY], worst_c = 0.0, tmin = HUGE_VAL;
+    cdpr_cable_vectors(m, pose, NULL, len);
+    int n = 0;
+    for (int a = -3; a <= 3; ++a)
+        for (int b = -3; b <= 3; ++b)
+            for (int vz = -4; vz <= 4; ++vz) {
+                for (int i = 0; i < 8; ++i) l0[i] = len[i] - (i < 4 ? 1e-3 * a : 1e-3 * b);
+                cdpr_vec3 v = cdpr_v3(0.1 * vz, -0.05 * vz, 0.5 * vz);
+                cdpr_plant_state_from_pose(m, pose, v, cdpr_v3(0.1 * vz, 0.05 * vz, -0.2 * vz), y);
+                cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+                assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+                for (int i = 0; i < 8; ++i) {
+                    double f = cdpr_cable_force(&m->cables[i].law, l0[i], w->stretch[i], w->length_rate[i]);
+                    worst_c = fmax(worst_c, fabs(w->tension[i] - f));
+                    tmin = fmin(tmin, w->tension[i]);
+                    assert_near(w->stretch[i], len[i] - l0[i] - w->elongation[i], 1e-13);
+                }
+                ++n;
+            }
+    print_message("square test robot, %d slackening states: min tension %.3g N, worst |T - law| %.2g N, %d failures, "
+                  "%ld Newton iterations\n", n, tmin, worst_c, w->tower_failures, w->tower_iterations_total);
+    assert_true(tmin >= 0.0);
+    assert_true(worst_c < 1e-6);
+    assert_int_equal(w->tower_failures, 0);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
 /* More than CDPR_MAX_CABLES_PER_TOWER cables on a tower whose index is large (4,500 of 5,000) is
  * refused by the validator and by cdpr_model_create, which never writes past a tower's fixed arrays
  * (the suite runs under AddressSanitizer in CI). */
@@ -418,6 +533,9 @@ int main(void)
         cmocka_unit_test(test_square_robot_towers),
         cmocka_unit_test(test_three_cables_paper),
         cmocka_unit_test(test_three_cables_projected),
+        cmocka_unit_test(test_fast_release_paper),
+        cmocka_unit_test(test_fast_release_projected),
+        cmocka_unit_test(test_square_robot_slackening_grid),
         cmocka_unit_test(test_too_many_cables_on_a_far_tower),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,11 +1,14 @@
 /* cdpr/cable.h — the cable law of the paper: tension-only activation (eq. 3) applied to a
- * Voigt viscoelastic rod (eq. 4).
+ * Voigt viscoelastic rod (eq. 4), kept non-negative as a whole.
  *
  *   stretch     dl  = L - l0 - e         (m; L geometric length, l0 rest length, e tower elongation)
- *   Voigt       f_v = E S dl / l0 + eta S dl_rate / l0                 (eq. 4)
+ *   Voigt       f_v = k dl + c dl_rate,  k = E S / l0, c = eta S / l0  (eq. 4)
  *   activation  s   = 1 / (1 + exp(a - b dl))                          (eq. 3)
- *   tension     f   = f_v s
- * a is dimensionless, b in 1/m. Pure functions; nothing allocates.
+ *   positive    P(f_v) = eps ln(1 + exp(f_v / eps)),  eps = k / b      (smooth max(0, f_v))
+ *   tension     f   = s P(f_v)
+ * a is dimensionless, b in 1/m. f > 0 always, and df/d(dl) > 0 at any rate; where the cable is taut
+ * (s = 1 and f_v > 36.8 eps, both to double precision) f = f_v exactly, eq. 3 x eq. 4. docs/model.md
+ * derives it. Pure functions; nothing allocates.
  */
 #ifndef CDPR_CABLE_H
 #define CDPR_CABLE_H
@@ -44,20 +47,31 @@ static inline void cdpr_cable_voigt_coefficients(const cdpr_cable_law *law, doub
     *c = law->etaS * inv_l0;
 }
 
+/** 1 when the law is exactly the linear Voigt rod f = f_v at stretch dl (m) with Voigt force f_v (N) of a
+ *  cable of stiffness k = E S / l0 (N/m): the activation is 1 (cdpr_cable_fully_active) and the smooth
+ *  positive part is the identity (f_v / eps > 36.8, eps = k / b), both to double precision. */
+static inline int cdpr_cable_taut(const cdpr_cable_law *law, double k, double dl, double fv)
+{
+    return cdpr_cable_fully_active(law, dl) && fv * law->act_b > -CDPR_ACTIVATION_SATURATED * k;
+}
+
 /** Activation of eq. 3: 1 / (1 + exp(a - b dl)), evaluated without overflow. */
 CDPR_API double cdpr_activation(double a, double b, double dl);
 
-/** Tension (N) of a cable of rest length l0 (m) at stretch dl (m) and stretch rate dl_rate (m/s). */
+/** Tension (N) of a cable of rest length l0 (m) at stretch dl (m) and stretch rate dl_rate (m/s): always
+ *  positive (it underflows to 0 far into slack), non-decreasing in dl. */
 CDPR_API double cdpr_cable_force(const cdpr_cable_law *law, double l0, double dl, double dl_rate);
 
-/** d(tension)/d(dl) at (dl, dl_rate), N/m; the chain rule through eq. 3 and eq. 4. */
+/** d(tension)/d(dl) at (dl, dl_rate), N/m; the chain rule through eq. 3, eq. 4 and the positive part;
+ *  never negative. */
 CDPR_API double cdpr_cable_force_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate);
 
 /** Tension and its slope d(tension)/d(dl) in one evaluation (one exponential); returns the tension. */
 CDPR_API double cdpr_cable_force_and_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate, double *slope);
 
 /** The static stretch (m) at which the cable carries tension f (N) with dl_rate = 0: the inverse
- *  of the law, activation included, by safeguarded Newton. f must be positive. */
+ *  of the law, activation included, by bracketed Newton (the law is strictly increasing in dl, so the
+ *  answer is unique). f must be positive. */
 CDPR_API double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double f);
 
 /** The rest length l0 (m) for which a cable of geometric length L (m), with no tower elongation,

@@ -1,4 +1,4 @@
-/* cable.c — eq. 3 (activation) and eq. 4 (Voigt rod) and their inverse. */
+/* cable.c — eq. 3 (activation) and eq. 4 (Voigt rod), kept non-negative, and their inverse. */
 #include "cdpr/cable.h"
 
 #include <math.h>
@@ -6,6 +6,7 @@
 double cdpr_activation(double a, double b, double dl)
 {
     double x = a - b * dl;
+    if (x > 746.0) return 0.0; /* exp(-x) underflows to 0: the same value, without the underflow path */
     if (x > 0.0) {
         double e = exp(-x);
         return e / (1.0 + e);
@@ -13,13 +14,40 @@ double cdpr_activation(double a, double b, double dl)
     return 1.0 / (1.0 + exp(x));
 }
 
-/* The one evaluation of the law: f = f_v s (eq. 3 x eq. 4) and df/d(dl) = k s + f_v b s (1 - s). */
+/* The smooth positive part of the Voigt force fv (N): P = eps ln(1 + exp(fv / eps)), eps = k / b, and its
+ * derivative dP/dfv = 1 / (1 + exp(-fv / eps)) in (0, 1). Beyond fv / eps = 36.8 the correction
+ * eps ln(1 + exp(-fv / eps)) is below half an ulp of fv, so P = fv exactly (cdpr_cable_taut). */
+static double positive_part(double fv, double k, double b, double *dP)
+{
+    if (fv * b > -CDPR_ACTIVATION_SATURATED * k) {
+        *dP = 1.0;
+        return fv;
+    }
+    double eps = k / b, z = fv / eps;
+    if (z > 0.0) {
+        double e = exp(-z);
+        *dP = 1.0 / (1.0 + e);
+        return fv + eps * log1p(e);
+    }
+    if (z < -746.0) { /* exp(z) underflows to 0: the same values, without the underflow path */
+        *dP = 0.0;
+        return 0.0;
+    }
+    double e = exp(z);
+    *dP = e / (1.0 + e);
+    return eps * log1p(e);
+}
+
+/* The one evaluation of the law: f = s P(f_v) (eq. 3 x eq. 4, kept positive) with f_v = k dl + c dl_rate,
+ * and df/d(dl) = b s (1 - s) P + s P' k, both terms non-negative. */
 double cdpr_cable_force_and_slope(const cdpr_cable_law *law, double l0, double dl, double dl_rate, double *slope)
 {
+    double k, c;
+    cdpr_cable_voigt_coefficients(law, l0, &k, &c);
     double s = cdpr_activation(law->act_a, law->act_b, dl);
-    double fv = (law->ES * dl + law->etaS * dl_rate) / l0;
-    *slope = law->ES / l0 * s + fv * law->act_b * s * (1.0 - s);
-    return fv * s;
+    double dP, P = positive_part(k * dl + c * dl_rate, k, law->act_b, &dP);
+    *slope = law->act_b * s * (1.0 - s) * P + s * dP * k;
+    return s * P;
 }
 
 double cdpr_cable_force(const cdpr_cable_law *law, double l0, double dl, double dl_rate)
@@ -37,23 +65,27 @@ double cdpr_cable_force_slope(const cdpr_cable_law *law, double l0, double dl, d
 
 double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double f)
 {
-    /* Start from the linear law (activation 1), which is above the answer's activation-free
-     * stretch; f(dl) is increasing for dl > 0, so Newton converges from the right. */
-    double dl = f * l0 / law->ES;
-    if (dl < 0.0) dl = 0.0;
-    /* taut: when 1 - activation is below double precision at the linear answer, it is the answer */
-    if (cdpr_cable_fully_active(law, dl)) return dl;
-    double lo = 0.0, hi = dl;
-    /* bracket: grow hi until force(hi) >= f */
-    for (int i = 0; i < 200 && cdpr_cable_force(law, l0, hi, 0.0) < f; ++i) hi = 2.0 * hi + 1e-9;
+    double k, c;
+    cdpr_cable_voigt_coefficients(law, l0, &k, &c);
+    (void)c;
+    /* taut: when the linear answer is in the range where the law is exactly linear, it is the answer */
+    double dl = f / k;
+    if (cdpr_cable_taut(law, k, dl, k * dl)) return dl;
+    /* f(dl) is strictly increasing from 0 (dl -> -inf) to +inf: bracket the unique root, then Newton
+     * safeguarded by bisection */
+    double unit = 1.0 / law->act_b, lo = -unit, hi = dl > unit ? dl : unit;
+    for (int i = 0; i < 200 && cdpr_cable_force(law, l0, hi, 0.0) < f; ++i) hi = 2.0 * hi;
+    for (int i = 0; i < 200 && cdpr_cable_force(law, l0, lo, 0.0) >= f; ++i) lo = 2.0 * lo;
     dl = hi;
-    for (int it = 0; it < 100; ++it) {
-        double r = cdpr_cable_force(law, l0, dl, 0.0) - f;
+    for (int it = 0; it < 200; ++it) {
+        double slope, r = cdpr_cable_force_and_slope(law, l0, dl, 0.0, &slope) - f;
         if (r > 0.0) hi = dl; else lo = dl;
-        double k = cdpr_cable_force_slope(law, l0, dl, 0.0);
-        double next = (k > 0.0) ? dl - r / k : 0.5 * (lo + hi);
+        double next = (slope > 0.0) ? dl - r / slope : 0.5 * (lo + hi);
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (fabs(next - dl) <= 1e-15 * (1.0 + fabs(dl)) || hi - lo <= 1e-16) { dl = next; break; }
+        if (fabs(next - dl) <= 1e-15 * (unit + fabs(dl)) || !(hi - lo > 1e-16 * (unit + fabs(dl)))) {
+            dl = next;
+            break;
+        }
         dl = next;
     }
     return dl;

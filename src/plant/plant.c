@@ -89,11 +89,36 @@ static void free_cable_tension(const cdpr_model *m, cdpr_plant_work *w, const cd
     w->tension[i] = cdpr_cable_force(&c->law, l0, dl, w->length_rate[i] - rest_rate(in, i));
 }
 
+/* Residual of one tower's equations at tensions T: r_a = f_a(g_a - (G T)_a) - T_a, and the Newton matrix
+ * A = I + diag(df_a/d(dl)) G (row-major, K apart). Returns 0.5 |r|^2. */
+static inline __attribute__((always_inline)) double tower_residual(const cdpr_model *m, const cdpr_tower *tw,
+                                                                   const cdpr_plant_inputs *in, int k,
+                                                                   double G[][CDPR_MAX_CABLES_PER_TOWER],
+                                                                   const double *g, const double *grate,
+                                                                   const double *T, double *r,
+                                                                   double A[][CDPR_MAX_CABLES_PER_TOWER])
+{
+    double half_sq = 0.0;
+    for (int a = 0; a < k; ++a) {
+        int i = tw->cables[a];
+        double e = 0.0;
+        for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
+        double fp, f = cdpr_cable_force_and_slope(&m->cables[i].law, in->rest_length[i], g[a] - e, grate[a], &fp);
+        r[a] = f - T[a];
+        half_sq += 0.5 * r[a] * r[a];
+        for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + fp * G[a][b];
+    }
+    return half_sq;
+}
+
 /* One tower: unknown tensions T_j of its k cables. Cable m sees the elongation e = G T of its tower's
  * bending (core/tower.h: eq. 7 superposed, the coupling rule), so its stretch is g_m - e_m with g_m the
- * geometric length minus the rest length. Newton on T_m - f_m(g_m - e_m(T)) = 0, from the exact
- * solution of the fully active (linear) law. Inlined with a constant k for the common k = 2 (an upper
- * and a lower cable) so that the compiler unrolls its small loops. */
+ * geometric length minus the rest length. The root of T_m = f_m(g_m - e_m(T)) is unique (f_m increasing
+ * in the stretch, G = D G_s with D diagonal positive and G_s positive semi-definite: docs/model.md), and
+ * the Newton matrix I + diag(f') G is never singular. It starts from the exact solution of the linear
+ * (taut) law and, when some cable is not taut there, runs Newton with a backtracking line search on
+ * |r|^2 (the Newton step is always a descent direction), which converges from any start. Inlined with a
+ * constant k for the common k = 2 (an upper and a lower cable) so that the compiler unrolls its loops. */
 static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model *m, cdpr_plant_work *w,
                                                                 const cdpr_plant_inputs *in, int t, int k)
 {
@@ -110,8 +135,8 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
         cdpr_cable_voigt_coefficients(&m->cables[i].law, in->rest_length[i], &kel[a], &cel[a]);
     }
     for (int a = 0; a < k; ++a) cdpr_tower_coupling_row(m->tower_coupling, k, C + a * K, hx, hy, a, G[a]);
-    /* Exact solution of the fully active law (eq. 4 alone): (I + K G) T = K g + c grate. When every
-     * cable is fully active there (cdpr_cable_fully_active) and pulls, this is the answer. */
+    /* Exact solution of the linear law f = k dl + c dl_rate: (I + K G) T = K g + c grate. When every
+     * cable is taut there (cdpr_cable_taut: the law is exactly linear), this is the answer. */
     int taut = 1;
     {
         double A[K][K];
@@ -124,34 +149,43 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
         for (int a = 0; a < k && taut; ++a) {
             double e = 0.0;
             for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
-            taut = cdpr_cable_fully_active(&m->cables[tw->cables[a]].law, g[a] - e) && T[a] > 0.0;
+            taut = cdpr_cable_taut(&m->cables[tw->cables[a]].law, kel[a], g[a] - e, T[a]);
         }
         if (!taut)
             for (int a = 0; a < k; ++a)
-                if (T[a] < 0.0) T[a] = 0.0;
+                if (!(T[a] > 0.0)) T[a] = 0.0;
     }
-    /* otherwise Newton on the full law (eq. 3 x eq. 4) from there */
+    /* otherwise damped Newton on the full law from there */
     int it = 0, converged = taut;
-    for (; it < 60 && !converged; ++it) {
-        double A[K][K], r[K];
-        for (int a = 0; a < k; ++a) {
-            const cdpr_cable *c = &m->cables[tw->cables[a]];
-            double l0 = in->rest_length[tw->cables[a]];
-            double e = 0.0;
-            for (int b = 0; b < k; ++b) e += G[a][b] * T[b];
-            double fp, f = cdpr_cable_force_and_slope(&c->law, l0, g[a] - e, grate[a], &fp);
-            r[a] = f - T[a];
-            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + fp * G[a][b];
+    if (!converged) {
+        double r[K], A[K][K], rn[K], An[K][K], Tn[K], step[K];
+        double phi = tower_residual(m, tw, in, k, G, g, grate, T, r, A);
+        for (; it < 100 && !converged; ++it) {
+            for (int a = 0; a < k; ++a) step[a] = r[a];
+            if (cdpr_dense_solve_strided(k, &A[0][0], K, step) != 0) break;
+            /* converged when the full Newton update is below 1e-7 N + 1e-10 T: far below any effect, above
+             * the rounding of the law (~1e-9 N); the update is then applied whole */
+            converged = 1;
+            for (int a = 0; a < k; ++a) converged = converged && fabs(step[a]) <= 1e-7 + 1e-10 * fabs(T[a]);
+            if (converged) {
+                for (int a = 0; a < k; ++a) T[a] += step[a];
+                break;
+            }
+            /* backtracking: Armijo on 0.5 |r|^2, whose slope along the Newton step is -|r|^2 */
+            double lambda = 1.0, phin = phi;
+            for (int ls = 0; ls < 40; ++ls) {
+                for (int a = 0; a < k; ++a) Tn[a] = T[a] + lambda * step[a];
+                phin = tower_residual(m, tw, in, k, G, g, grate, Tn, rn, An);
+                if (phin <= (1.0 - 1e-4 * lambda) * phi) break;
+                lambda *= 0.5;
+            }
+            phi = phin;
+            for (int a = 0; a < k; ++a) {
+                T[a] = Tn[a];
+                r[a] = rn[a];
+                for (int b = 0; b < k; ++b) A[a][b] = An[a][b];
+            }
         }
-        if (cdpr_dense_solve_strided(k, &A[0][0], K, r) != 0) break;
-        double big = 0.0;
-        for (int a = 0; a < k; ++a) {
-            T[a] += r[a];
-            /* 1e-7 N is far below any effect and above the rounding of E S dl / l0 */
-            double tol = 1e-7 + 1e-10 * fabs(T[a]);
-            if (fabs(r[a]) / tol > big) big = fabs(r[a]) / tol;
-        }
-        converged = big <= 1.0;
     }
     w->tower_iterations += it;
     if (!converged) w->tower_failures++;
@@ -191,6 +225,13 @@ static void tower_solve(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plan
 static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
 {
     w->tower_iterations = 0;
+    /* eq. 4 needs a positive rest length (k = E S / l0): a controller that reels a cable in past zero
+     * leaves the law undefined, which the evaluation reports as non-finite tensions */
+    for (int i = 0; i < m->n_cables; ++i)
+        if (!(in->rest_length[i] > 0.0)) {
+            for (int j = 0; j < m->n_cables; ++j) w->tension[j] = (double)NAN;
+            return;
+        }
     for (int i = 0; i < m->n_cables; ++i)
         if (m->cables[i].def.tower < 0) {
             if (m->cables[i].def.sag == CDPR_SAG_IRVINE) cdpr_plant_sag_cable(m, w, in, i);
