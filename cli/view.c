@@ -159,7 +159,10 @@ static int parse_row(const view_data *d, char *line, long lineno, double *vals, 
         errno = 0;
         vals[k] = strtod(p, &end);
         char want = k + 1 < d->n_cols ? ',' : '\n';
-        if (end == p || errno == ERANGE || (*end != want && !(want == '\n' && *end == 0))) {
+        /* ERANGE on underflow is a valid value (a slack cable's tension decays to subnormals); on
+         * overflow it is not a number the run wrote */
+        int overflow = errno == ERANGE && fabs(vals[k]) > 1.0;
+        if (end == p || overflow || (*end != want && !(want == '\n' && *end == 0))) {
             fprintf(stderr, "%s:%ld:%ld: %s: %s\n", d->series, lineno, (long)(p - line) + 1, d->names[k],
                     end == p || (*end != ',' && *end != '\n' && *end) ? "not a number"
                     : *end == ','                                    ? "more fields than the header's"

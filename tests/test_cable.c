@@ -203,6 +203,22 @@ static void test_inverse_round_trips(void **state)
     assert_true(worst_lin < 1e-15);
 }
 
+/* A cable with no elastic stiffness left (E S underflowed to 0, e.g. E = 4.9e-324 from a key walk): the
+ * positive part is its limit max(0, f_v), finite, and no finite static stretch carries a tension. */
+static void test_no_stiffness_is_finite(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = {0.0, 1e4, 5.0, 2e5};
+    double l0 = 10.0, c = 1e4 / l0, s = cdpr_activation(5.0, 2e5, 1e-3);
+    double up = cdpr_cable_force(&law, l0, 1e-3, 0.1), down = cdpr_cable_force(&law, l0, 1e-3, -0.1);
+    double slope = cdpr_cable_force_slope(&law, l0, 1e-3, 0.1);
+    /* f = s max(0, c rate); df/d(dl) = b s (1 - s) P with k = 0 */
+    assert_true(fabs(up - s * c * 0.1) <= 1e-15 * up);
+    assert_true(down == 0.0);
+    assert_true(fabs(slope - 2e5 * s * (1.0 - s) * c * 0.1) <= 1e-12 * slope);
+    assert_true(cdpr_cable_stretch_for_force(&law, l0, 100.0) == HUGE_VAL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -213,6 +229,7 @@ int main(void)
         cmocka_unit_test(test_slack_cable_carries_nothing),
         cmocka_unit_test(test_slope_finite_difference),
         cmocka_unit_test(test_inverse_round_trips),
+        cmocka_unit_test(test_no_stiffness_is_finite),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

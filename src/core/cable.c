@@ -24,6 +24,10 @@ static double positive_part(double fv, double k, double b, double *dP)
         return fv;
     }
     double eps = k / b, z = fv / eps;
+    if (!(eps > 0.0)) { /* no elastic stiffness left (E S / l0 underflowed to 0): the limit max(0, fv) */
+        *dP = fv > 0.0 ? 1.0 : 0.0;
+        return fv > 0.0 ? fv : 0.0;
+    }
     if (z > 0.0) {
         double e = exp(-z);
         *dP = 1.0 / (1.0 + e);
@@ -70,6 +74,7 @@ double cdpr_cable_stretch_for_force(const cdpr_cable_law *law, double l0, double
     (void)c;
     /* taut: when the linear answer is in the range where the law is exactly linear, it is the answer */
     double dl = f / k;
+    if (!(dl < HUGE_VAL)) return dl; /* k = 0 (or f / k overflows): no finite static stretch carries f */
     if (cdpr_cable_taut(law, k, dl, k * dl)) return dl;
     /* f(dl) is strictly increasing from 0 (dl -> -inf) to +inf: bracket the unique root, then Newton
      * safeguarded by bisection */

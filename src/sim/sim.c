@@ -119,6 +119,15 @@ static int initial_state(cdpr_sim *s, cdpr_issue_sink *sink)
     cdpr_plant_state_from_pose(m, guess, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), yt);
     cdpr_plant_inputs in;
     cdpr_sim_fill_inputs(s, 0.0, yt, s->l0_data, s->l0_rate_data, &in);
+    for (int i = 0; i < m->n_cables; ++i)
+        if (!(in.rest_length[i] > 0.0 && in.rest_length[i] < HUGE_VAL)) {
+            /* eq. 4 has no law there (k = E S / l0); e.g. a cable so soft that no stretch carries its
+             * pre-tension */
+            cdpr_issue_report(sink, "simulation.rest_lengths",
+                              "the cables cannot hold the platform at the start: cable %d's rest length there is not a "
+                              "positive length", i + 1);
+            return 1;
+        }
     double res = 0.0;
     cdpr_status st = cdpr_static_equilibrium(m, s->data, in.rest_length, in.force, in.moment, guess, &eq, &res);
     s->run.stats.init_residual = res;
