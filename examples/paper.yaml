@@ -8,7 +8,7 @@ robot:
   damping:
     linear: 10      # air drag of a ~1 m body at walking speeds: small (paper: "viscosities of media", eq. 5)
     angular: 2      # the same drag acting on the platform's rotation, small
-  tower_coupling: paper   # paper, III.B: cable elongation = tower deflection of eq. 7
+  tower_coupling: paper   # paper, III.B: cable elongation = tower deflection of eq. 7 (robot files default to reciprocal, docs/model.md)
 
   towers:           # paper: H = 15 m, c = d = 20 m, steel E = 200 GPa
     - base: [-10, -10, 0]

@@ -23,6 +23,7 @@
 # workspace --step 1`), an:fk:* (the rigid FK of ik's lengths), an:td:yaw (the yaw mode, Hz) and the
 # blocks analyses-methods (statics at 3,-2,4 by every method), analyses-modes, analyses-workspace;
 # the figures docs/figures/workspace_slice_z4.png and workspace_cloud.png from that workspace.
+# modes:LABEL:KEY: the linearised plant of examples/paper.yaml (`cdpr modes --json`; see below).
 #
 # Typical use after a change of the physics:
 #   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
@@ -35,7 +36,7 @@ while [ $# -gt 0 ]; do
     case "$1" in
     --check) check=1 ;;
     --cdpr) cdpr=$2; shift ;;
-    -h | --help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "update-docs.sh: unknown option '$1'" >&2; exit 2 ;;
     *) [ -z "$dir" ] || { echo "update-docs.sh: one directory only" >&2; exit 2; }; dir=$1 ;;
     esac
@@ -101,6 +102,47 @@ for k in stiffness damping; do
     v=$(sed -n "/^damper:/,/^[a-z]/s/^  $k: *\([-0-9.e+]*\).*/\1/p" "$root/examples/paper.yaml")
     printf 'yaml:%s\t%s\n' "$k" "$v" >>"$tmp/values"
 done
+# the linearised plant (`cdpr modes --json` on examples/paper.yaml): modes:LABEL:KEY for
+#   paper       the robot of the compensated runs (damper.enabled=false), the paper's coupling
+#   damper      examples/paper.yaml as it is (the damper and its 50 kg mounted), the paper's coupling
+#   reciprocal  as paper, with robot.tower_coupling=reciprocal (the default of robot files)
+# KEY: sag (mm below the target at the start), kzz (vertical stiffness, kN/m), asym (max |K_ij - K_ji| /
+# max |K_ij|, %), f_DOF and zeta_DOF (natural frequency in Hz and damping ratio of the mode dominated by
+# DOF: x y z roll pitch yaw damper; for the repeated x/y and roll/pitch pairs the first), wmax and
+# zeta_wmax (the fastest mode: natural frequency in rad/s, damping ratio); 3 significant digits.
+modes() { # LABEL ARGS...
+    local label=$1
+    shift
+    "$cdpr" modes "$root/examples/paper.yaml" --json "$@" >"$tmp/modes.json" ||
+        { echo "update-docs.sh: cdpr modes examples/paper.yaml $* failed" >&2; exit 1; }
+    python3 - "$label" "$tmp/modes.json" >>"$tmp/values" <<'PY' || { echo "update-docs.sh: cdpr modes $*: unreadable JSON" >&2; exit 1; }
+import json, math, sys
+label, path = sys.argv[1], sys.argv[2]
+d = json.load(open(path))
+def g3(v):
+    a = abs(v)
+    s = "%.0f" % v if a >= 99.95 else ("%.1f" % v if a >= 9.995 else "%#.3g" % v)
+    return s.rstrip(".")
+out = {"sag": g3(1e3 * (d["target"][2] - d["pose"][2])), "kzz": g3(d["stiffness"][2][2] / 1e3),
+       "asym": g3(100.0 * d["stiffness_asymmetry"])}
+seen = set()
+for m in d["modes"]:
+    k = m["dominant"]
+    if k in seen or m["rigid_body"]:
+        continue
+    seen.add(k)
+    out["f_" + k] = g3(m["frequency_hz"])
+    out["zeta_" + k] = g3(m["damping_ratio"])
+fast = max((m for m in d["modes"] if not m["rigid_body"]), key=lambda m: m["frequency_hz"])
+out["wmax"] = g3(2 * math.pi * fast["frequency_hz"])
+out["zeta_wmax"] = g3(fast["damping_ratio"])
+for k, v in out.items():
+    print("modes:%s:%s\t%s" % (label, k, v))
+PY
+}
+modes paper --set damper.enabled=false
+modes damper
+modes reciprocal --set damper.enabled=false --set robot.tower_coupling=reciprocal
 # the paper's trajectory: duration from `cdpr check`, cruise time from the profile's ramps 2V/A
 ychk=$("$cdpr" check "$root/examples/paper.yaml" 2>&1) || { echo "update-docs.sh: cdpr check examples/paper.yaml: $ychk" >&2; exit 1; }
 tkey() { sed -n "/^trajectory:/,/^[a-z]/s/^  $1: *\([-0-9.e+]*\).*/\1/p" "$root/examples/paper.yaml"; }

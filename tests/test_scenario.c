@@ -402,7 +402,19 @@ static void test_robot_only(void **state)
     assert_true(sc.trajectory.max_speed == td.max_speed && sc.trajectory.kind == td.kind);
     assert_true(sc.output.rate == cdpr_default_output_def().rate);
     assert_int_equal(sc.robot.damper.enabled, 0);
+    /* a robot file that names no tower coupling gets the reciprocal one (docs/model.md) */
+    assert_int_equal(sc.robot.tower_coupling, CDPR_TOWER_RECIPROCAL);
     cdpr_scenario_free(&sc);
+    /* each rule by its name */
+    const char *names[3] = {"reciprocal", "paper", "projected"};
+    const cdpr_tower_coupling rules[3] = {CDPR_TOWER_RECIPROCAL, CDPR_TOWER_PAPER, CDPR_TOWER_PROJECTED};
+    for (int c = 0; c < 3; ++c) {
+        char buf[512];
+        snprintf(buf, sizeof buf, "tower_coupling: %s\n%s", names[c], text);
+        assert_int_equal(load(buf, NULL, 0, &sc, &log), CDPR_OK);
+        assert_int_equal(sc.robot.tower_coupling, rules[c]);
+        cdpr_scenario_free(&sc);
+    }
     /* errors in a robot file carry the robot.* paths */
     expect_fail("towers:\n  - {base: [0, 0, 0], height: 10, I: 1e-4}\nplatform: {mass: 10, inertia: [1, 1, 1]}\n"
                 "cables:\n  - {tower: 1, height: 9, distal: [0, 0]}\n",

@@ -76,13 +76,19 @@ typedef struct cdpr_damper_def {
     double transverse_inertia; /**< kg*m^2, about axes normal to z through the CoM, added to the platform's */
 } cdpr_damper_def;
 
-/** How tower bending enters the cables (section III.B). */
+/** How tower bending enters the cables (section III.B; docs/model.md). */
 typedef enum cdpr_tower_coupling {
     /** The paper: the cable's elongation equals the anchor's horizontal deflection along the
-     *  horizontal direction of the cable (eq. 7's dx for a single cable). */
+     *  horizontal direction of the cable (eq. 7's dx for a single cable). Not derivable from an energy
+     *  when a tower carries several cables (its stiffness is not symmetric). */
     CDPR_TOWER_PAPER = 0,
-    /** First order geometry: the anchor displacement projected on the cable's unit vector. */
-    CDPR_TOWER_PROJECTED = 1
+    /** First order geometry: the anchor displacement projected on the cable's unit vector; the force on
+     *  the platform along the undeformed cable. */
+    CDPR_TOWER_PROJECTED = 1,
+    /** From one energy (the default): the cable's stretch is its length to the displaced anchor to first
+     *  order, L + u . d, and the tower stores 1/2 d^T C^-1 d; the force on the platform is the gradient,
+     *  T (u + (d - (u . d) u) / L). Forces and stiffness are reciprocal (symmetric) by construction. */
+    CDPR_TOWER_RECIPROCAL = 2
 } cdpr_tower_coupling;
 
 /** Everything that defines a robot. Arrays are owned by the caller; the model copies them. */
@@ -99,7 +105,7 @@ typedef struct cdpr_robot_def {
     cdpr_tower_coupling tower_coupling; /**< how tower deflection becomes cable elongation */
 } cdpr_robot_def;
 
-/** Defaults: an empty robot, standard gravity, no damping, paper coupling. */
+/** Defaults: an empty robot, standard gravity, no damping, reciprocal coupling. */
 CDPR_API cdpr_robot_def cdpr_default_robot_def(void);
 /** Defaults for one tower: 15 m steel tube, 0.6 m x 12 mm. */
 CDPR_API cdpr_tower_def cdpr_default_tower_def(void);

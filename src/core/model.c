@@ -18,7 +18,7 @@ cdpr_robot_def cdpr_default_robot_def(void)
     d.platform.inertia = cdpr_cylinder_inertia(350.0, 0.4, 0.5);
     d.damper = cdpr_default_damper_def();
     d.gravity = cdpr_v3(0.0, 0.0, -9.81);
-    d.tower_coupling = CDPR_TOWER_PAPER;
+    d.tower_coupling = CDPR_TOWER_RECIPROCAL;
     return d;
 }
 
@@ -225,6 +225,9 @@ int cdpr_robot_validate(const cdpr_robot_def *def, const char *prefix, cdpr_issu
         if (!(d->transverse_inertia >= 0.0) || !isfinite(d->transverse_inertia))
             cdpr_issue_report(&s, "damper.transverse_inertia", "must be zero or positive, in kg*m^2");
     }
+    if (def->tower_coupling != CDPR_TOWER_PAPER && def->tower_coupling != CDPR_TOWER_PROJECTED &&
+        def->tower_coupling != CDPR_TOWER_RECIPROCAL)
+        cdpr_issue_report(&s, "tower_coupling", "must be paper, projected or reciprocal (got %d)", (int)def->tower_coupling);
     if (!finite3(def->gravity)) cdpr_issue_report(&s, "gravity", "must be finite");
     if (!(def->damping_linear >= 0.0) || !isfinite(def->damping_linear)) cdpr_issue_report(&s, "damping.linear", "must be zero or positive, in N*s/m");
     if (!(def->damping_angular >= 0.0) || !isfinite(def->damping_angular)) cdpr_issue_report(&s, "damping.angular", "must be zero or positive, in N*m*s/rad");

@@ -7,8 +7,12 @@
  * anchor of cable a then moves by d_a = sum_b C_ab T_b h_b (C: the cantilever influence coefficients,
  * cdpr_cantilever_influence), and cable a sees the elongation e_a = d_a . q_a, where q_a is
  *   - the unit horizontal direction of h_a for the paper's rule (CDPR_TOWER_PAPER), or
- *   - h_a itself, the projection of the displacement on the cable (CDPR_TOWER_PROJECTED).
- * So e = G T with G_ab = C_ab (h_b . q_a).
+ *   - h_a itself, the projection of the displacement on the cable (CDPR_TOWER_PROJECTED, and
+ *     CDPR_TOWER_RECIPROCAL, whose stretch L + u . d - l0 is the same; it differs from PROJECTED in the
+ *     force on the platform, docs/model.md).
+ * So e = G T with G_ab = C_ab (h_b . q_a): G is the elongation cable a sees per N of cable b's tension
+ * on the same tower. For PROJECTED and RECIPROCAL it is symmetric positive semi-definite; for PAPER it
+ * is diag(1 / |h_a|) times that matrix.
  */
 #ifndef CDPR_CORE_TOWER_H
 #define CDPR_CORE_TOWER_H

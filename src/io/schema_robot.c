@@ -44,8 +44,9 @@ static cdpr_scenario *scenario_of(io_binder *b) { return b->sc; }
 
 /* ---- enumerations ---- */
 
-static const schema_enum_value coupling_values[] = {{"paper", CDPR_TOWER_PAPER}, {"projected", CDPR_TOWER_PROJECTED}};
-static const schema_enum coupling_enum = {coupling_values, 2};
+static const schema_enum_value coupling_values[] = {
+    {"reciprocal", CDPR_TOWER_RECIPROCAL}, {"paper", CDPR_TOWER_PAPER}, {"projected", CDPR_TOWER_PROJECTED}};
+static const schema_enum coupling_enum = {coupling_values, 3};
 static const schema_enum_value role_values[] = {{"upper", CDPR_ROLE_UPPER}, {"lower", CDPR_ROLE_LOWER}, {"other", CDPR_ROLE_OTHER}};
 static const schema_enum role_enum = {role_values, 3};
 static const schema_enum_value sag_values[] = {{"none", CDPR_SAG_NONE}, {"irvine", CDPR_SAG_IRVINE}};
@@ -612,7 +613,9 @@ static const schema_field robot_fields[] = {
      .doc = "gravitational acceleration, world frame"},
     {.key = "damping", .type = ST_MAP, .offset = 0, .unit = "", .doc = "media damping D of eq. 5", .aux = &damping_table},
     {.key = "tower_coupling", .type = ST_ENUM, .offset = offsetof(cdpr_robot_def, tower_coupling), .unit = "",
-     .doc = "how tower bending becomes cable elongation: the paper's III.B rule, or the projection on the cable",
+     .doc = "how tower bending enters the cables: reciprocal (from one energy: symmetric stiffness, energy conserved), "
+            "paper (III.B: elongation = deflection along the cable's horizontal direction; examples/paper.yaml), "
+            "or projected (the reciprocal stretch, the force along the undeformed cable); docs/model.md",
      .aux = &coupling_enum},
     {.key = "towers", .type = ST_CUSTOM, .unit = "", .doc = "the towers, numbered from 1 in this order", .aux = &towers_custom},
     {.key = "platform", .type = ST_MAP, .offset = offsetof(cdpr_robot_def, platform), .flags = SF_REQUIRED, .unit = "",

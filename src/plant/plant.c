@@ -244,13 +244,25 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
     w->tower_iterations_total += w->tower_iterations;
 }
 
-/* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ---- */
+/* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ----
+ * Each cable pulls its distal anchor with T along u; under the reciprocal coupling along
+ * u + (d - (u . d) u) / L, the force derived from the energy whose stretch is L + u . d - l0 (d the
+ * anchor's displacement), so that forces and stiffness are symmetric. */
 
 static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
 {
     cdpr_vec3 F = cdpr_v3(0, 0, 0), M = cdpr_v3(0, 0, 0);
+    int reciprocal = m->tower_coupling == CDPR_TOWER_RECIPROCAL;
     for (int i = 0; i < m->n_cables; ++i) {
-        cdpr_vec3 f = cdpr_v3_scale(w->tangent[i], w->tension[i]);
+        cdpr_vec3 dir = w->tangent[i];
+        int tw = m->cables[i].def.tower;
+        if (reciprocal && tw >= 0 && !m->towers[tw].has_sag) {
+            /* minus the gradient of the stretch L + u . d - l0 in the distal anchor (docs/model.md); a
+             * tower with a sagging cable keeps the catenary's end tangents (plant_sag.c) */
+            cdpr_vec3 d = w->anchor_disp[i];
+            dir = cdpr_v3_axpy(dir, 1.0 / w->length[i], cdpr_v3_axpy(d, -cdpr_v3_dot(dir, d), dir));
+        }
+        cdpr_vec3 f = cdpr_v3_scale(dir, w->tension[i]);
         if (in->cable_drag > 0.0) { /* wind drag on the straight cable; the platform carries half of it */
             double D = cdpr_cable_diameter(m->cables[i].def.area);
             cdpr_vec3 drag = cdpr_cable_drag(in->air_density, in->cable_drag, D, in->wind_velocity,
