@@ -42,7 +42,7 @@ robot:
 
   cable_defaults:
     E: 130e9                # paper: Dyneema, 130 GPa
-    eta: 1e8                # loss factor eta*omega/E ~ 0.05 near the 10 Hz vertical mode, as reported for HMPE ropes
+    eta: 1e8                # loss factor eta*omega/E = <!--gen:modes:paper:loss_z-->0.0223<!--/gen--> at the <!--gen:modes:paper:f_z-->4.62<!--/gen--> Hz vertical mode (cdpr modes)
     diameter: 0.012         # a common 12 mm HMPE rope: E*S = 1.47e7 N, 2 kN stretches a 14 m cable by ~2 mm
     activation_a: 5         # eq. 3: with b below, half-activation at 25 um of stretch
     activation_b: 2e5       # half-activation at a/b = 25 um, ~1 % of the working stretch: sharp but smooth for ode45
@@ -127,7 +127,7 @@ simulation:
   rest_table_rate: 50       # the rest lengths change slowly (0.15 m/s): 50 Hz interpolated table is ample
 
 output:
-  rate: 100                 # resolves the ~10 Hz vertical mode with 10 points per period
+  rate: 100                 # above twice the fastest mode, <!--gen:modes:paper:f_roll-->18.8<!--/gen--> Hz (roll/pitch; vertical <!--gen:modes:paper:f_z-->4.62<!--/gen--> Hz, cdpr modes)
   precision: 10             # enough digits for um-scale errors on 10 m coordinates
 
 # The paper's final configuration (Figs. 10-11): compensation with filtered errors under wind
@@ -154,7 +154,7 @@ wind:
   spectrum: white           # the paper: white noise, band-limited
   mean_speed: 5             # a moderate breeze on a construction site
   turbulence_intensity: 0.15  # typical of open terrain
-  cutoff_hz: 2              # above the 1.8 Hz yaw mode, below the 8.5 Hz vertical mode
+  cutoff_hz: 2              # above the <!--gen:modes:paper:f_yaw-->1.80<!--/gen--> Hz yaw mode, below the <!--gen:modes:paper:f_z-->4.62<!--/gen--> Hz vertical mode (cdpr modes)
 
 filter:
   enabled: true             # section III.E: both regulators see filtered errors

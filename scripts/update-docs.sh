@@ -6,6 +6,7 @@
 #   - the blocks between `<!-- begin generated: NAME ... -->` and `<!-- end generated: NAME -->`
 #     (results tables from DIR/results.md, the tune-damper table from `cdpr tune-damper --json`);
 #   - the numbers written as `<!--gen:KEY-->VALUE<!--/gen-->` in the prose (keys below);
+#   - the same numbers in the comments of examples/paper.yaml;
 # and copies DIR/fig01.png ... fig11.png to docs/figures/. With --check it changes nothing, prints
 # what differs and exits 1 if anything does (tests/cli_docs.sh runs it on a fresh `cdpr paper`).
 #
@@ -108,14 +109,16 @@ done
 #   reciprocal  as paper, with robot.tower_coupling=reciprocal (the default of robot files)
 # KEY: sag (mm below the target at the start), kzz (vertical stiffness, kN/m), asym (max |K_ij - K_ji| /
 # max |K_ij|, %), f_DOF and zeta_DOF (natural frequency in Hz and damping ratio of the mode dominated by
-# DOF: x y z roll pitch yaw damper; for the repeated x/y and roll/pitch pairs the first), wmax and
-# zeta_wmax (the fastest mode: natural frequency in rad/s, damping ratio); 3 significant digits.
+# DOF: x y z roll pitch yaw damper; for the repeated x/y and roll/pitch pairs the first), wz (the
+# vertical mode in rad/s), Q_z = 1 / (2 zeta_z), loss_z (the cables' loss factor eta omega / E at the
+# vertical mode), wmax and zeta_wmax (the fastest mode: natural frequency in rad/s, damping ratio);
+# 3 significant digits.
 modes() { # LABEL ARGS...
     local label=$1
     shift
     "$cdpr" modes "$root/examples/paper.yaml" --json "$@" >"$tmp/modes.json" ||
         { echo "update-docs.sh: cdpr modes examples/paper.yaml $* failed" >&2; exit 1; }
-    python3 - "$label" "$tmp/modes.json" >>"$tmp/values" <<'PY' || { echo "update-docs.sh: cdpr modes $*: unreadable JSON" >&2; exit 1; }
+    python3 - "$label" "$tmp/modes.json" "$root/examples/paper.yaml" >>"$tmp/values" <<'PY' || { echo "update-docs.sh: cdpr modes $*: unreadable JSON" >&2; exit 1; }
 import json, math, sys
 label, path = sys.argv[1], sys.argv[2]
 d = json.load(open(path))
@@ -133,6 +136,16 @@ for m in d["modes"]:
     seen.add(k)
     out["f_" + k] = g3(m["frequency_hz"])
     out["zeta_" + k] = g3(m["damping_ratio"])
+# the cables' loss factor eta omega / E at the vertical mode (examples/paper.yaml's cable_defaults)
+import re
+txt = open(sys.argv[3]).read()
+cd = txt[txt.index("\n  cable_defaults:"):]
+E = float(re.search(r"\n    E: *([-0-9.e+]+)", cd).group(1))
+eta = float(re.search(r"\n    eta: *([-0-9.e+]+)", cd).group(1))
+zm = next(m for m in d["modes"] if m["dominant"] == "z")
+out["wz"] = g3(2 * math.pi * zm["frequency_hz"])
+out["Q_z"] = g3(1.0 / (2.0 * zm["damping_ratio"]))
+out["loss_z"] = g3(eta * 2 * math.pi * zm["frequency_hz"] / E)
 fast = max((m for m in d["modes"] if not m["rigid_body"]), key=lambda m: m["frequency_hz"])
 out["wmax"] = g3(2 * math.pi * fast["frequency_hz"])
 out["zeta_wmax"] = g3(fast["damping_ratio"])
@@ -261,7 +274,7 @@ awk '/^  "(rigid|compliant|estimator|interference_free)": \{/ { c = $1; gsub(/["
 
 # ---- rewrite the docs (into $tmp/new/, then compare or copy) ----
 status=0
-docs=("$root/README.md" "$root"/docs/*.md)
+docs=("$root/README.md" "$root"/docs/*.md "$root/examples/paper.yaml") # the scenario: numbers in its comments
 for doc in "${docs[@]}"; do
     rel=${doc#"$root"/}
     mkdir -p "$tmp/new/$(dirname "$rel")"
