@@ -116,11 +116,15 @@ static void test_shape_closes_and_tensions_balance(void **state)
 }
 
 /* The inextensible limit: a level span l with a rope of length L0 hangs with L0 = (2H/w) sinh(w l / 2H)
- * and sags by (H/w)(cosh(w l / 2H) - 1) at mid-span (H from this equation by bisection). */
+ * and sags by (H/w)(cosh(w l / 2H) - 1) at mid-span (H from this equation by bisection). Inextensible
+ * means every stretch the law gives at these tensions is far below 1e-8 l: E S large, and the law's
+ * transition into slack sharp too. The tension-only law carries T at a stretch of about
+ * -(ln(eps ln 2 / T) - a) / b below its knee (eps = k / b): with E S = 1e20 and b = 2e5 that is -0.1 mm,
+ * so b = 1e12 here (the offset of order 1e-11 m). */
 static void test_inextensible_limit(void **state)
 {
     (void)state;
-    cdpr_cable_law law = {1e20, 0.0, 5.0, 2e5};
+    cdpr_cable_law law = {1e20, 0.0, 5.0, 1e12};
     double w = rope_weight(975.0);
     const double l = 20.0, L0s[] = {20.01, 20.5, 25.0, 40.0};
     for (int k = 0; k < 4; ++k) {
