@@ -3,6 +3,7 @@
 #define CDPR_CLI_H
 
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 
 #include "cdpr/model.h"
@@ -63,6 +64,9 @@ typedef struct cli_run_opts {
     int progress;      /* draw a progress bar on stderr */
     cdpr_scenario_world *world; /* set up already (cli_prepare): run it instead of setting up again; NULL = set up here.
                                  * The caller keeps it and frees it after the run. */
+    int quiet;         /* one run of a study (any thread): nothing on stderr, no signal handlers, problems in
+                          res->message; dir may be NULL (no file written); res->summary_json receives summary.json */
+    const atomic_int *stop; /* quiet runs: stop as interrupted when *stop != 0 (NULL = never) */
 } cli_run_opts;
 
 typedef struct cli_run_result {
@@ -74,6 +78,8 @@ typedef struct cli_run_result {
     int n_cols;
     char message[300];
     char series[64];       /* the time series' file name in the directory ("timeseries.csv"; "" for format none) */
+    char *summary_json;    /* quiet runs that ended well or were stopped: the text of summary.json (caller frees via
+                              cli_run_result_free) */
 } cli_run_result;
 
 /* Runs a scenario into opts->dir: timeseries.csv (or .npy, or none: output.format), summary.json, resolved.yaml. */
@@ -128,5 +134,6 @@ int cmd_fk(int argc, char **argv);
 int cmd_statics(int argc, char **argv);
 int cmd_modes(int argc, char **argv);
 int cmd_workspace(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
 
 #endif

@@ -22,6 +22,7 @@ static const command commands[] = {
     {"tune-damper", cmd_tune_damper, "the platform's yaw frequency and the Den Hartog damper for it"},
     {"schema", cmd_schema, "print the reference of every scenario key (Markdown)"},
     {"paper", cmd_paper, "run the paper's scenarios and draw its figures 1-11 with a results table"},
+    {"sweep", cmd_sweep, "run a study: many runs of a scenario with varied keys, on every core or over MPI"},
     {"plot", cmd_plot, "draw the standard figures of a finished run with gnuplot"},
     {"view", cmd_view, "write a finished run's 3D replay, DIR/replay.html (opens offline in a browser)"},
 };

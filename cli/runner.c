@@ -32,6 +32,35 @@ static void progress(const char *label, double t, double T, int done)
     fflush(stderr);
 }
 
+/* Quiet runs: the first problem as "path: message" in the result, and their number. */
+typedef struct capture {
+    cli_run_result *res;
+    int count;
+} capture;
+
+static void capture_diag(void *user, const char *file, int line, int col, const char *path, const char *message)
+{
+    capture *c = user;
+    if (c->count++ == 0)
+        snprintf(c->res->message, sizeof c->res->message, "%s%s%s", path ? path : "", path && path[0] ? ": " : "",
+                 message);
+}
+
+/* The text of summary.json in memory (quiet runs), or NULL when out of memory. */
+static char *summary_text(const summary_ctx *ctx)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return NULL;
+    int rc = write_summary(f, ctx);
+    if (fclose(f) != 0 || rc != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
 static char **copy_names(int n, const char *const *names)
 {
     char **c = calloc((size_t)n + 1, sizeof *c);
@@ -51,19 +80,34 @@ void cli_run_result_free(cli_run_result *res)
         for (int i = 0; i < res->n_cols; ++i) free((char *)res->names[i]);
         free((void *)res->names);
     }
+    free(res->summary_json);
     res->summary = NULL;
     res->names = NULL;
+    res->summary_json = NULL;
 }
 
 int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res)
 {
     memset(res, 0, sizeof *res);
+    const int quiet = opts->quiet;
     cli_world w;
     cdpr_sim *sim = NULL;
     cdpr_status st;
-    if (opts->world) { /* set up by the caller, which frees it */
+    cdpr_scenario_world own = {0}; /* quiet runs set up here: every check of cdpr_scenario_setup, problems captured */
+    const cdpr_scenario_world *world = opts->world;
+    if (quiet && !world) {
+        capture cap = {res, 0};
+        st = cdpr_scenario_setup(sc, 1, &own, capture_diag, &cap);
+        if (st != CDPR_OK) {
+            if (cap.count == 0)
+                snprintf(res->message, sizeof res->message, "the simulation could not be set up: %s", cdpr_status_string(st));
+            return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
+        }
+        world = &own;
+    }
+    if (world) { /* set up by the caller (which frees it) or just above */
         memset(&w, 0, sizeof w);
-        sim = opts->world->sim;
+        sim = world->sim;
     } else {
         if (cli_build_world(sc, &w) != CLI_OK) return res->exit_code = CLI_BAD_INPUT;
         cli_diag d = {0, sc};
@@ -87,19 +131,24 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     char ts_tmp[4096] = "", ts_fin[4096] = "";
     cdpr_series *ts = NULL;
     cdpr_status ts_st = CDPR_OK;
-    if (ext) {
+    if (ext && opts->dir) {
         snprintf(ts_tmp, sizeof ts_tmp, "%s/timeseries.%s.partial", opts->dir, ext);
         snprintf(ts_fin, sizeof ts_fin, "%s/timeseries.%s", opts->dir, ext);
         snprintf(res->series, sizeof res->series, "timeseries.%s", ext);
         if (res->names) ts_st = cdpr_series_open(ts_tmp, &sc->output, nc, res->names, &ts);
     }
     if (!row || !res->summary || !res->names || ts_st != CDPR_OK) {
-        fprintf(stderr, "%s: cannot write the results: %s\n", opts->dir,
-                ts_st == CDPR_ERR_IO ? strerror(errno) : "out of memory");
+        if (quiet)
+            snprintf(res->message, sizeof res->message, "cannot write the results: %s",
+                     ts_st == CDPR_ERR_IO ? strerror(errno) : "out of memory");
+        else
+            fprintf(stderr, "%s: cannot write the results: %s\n", opts->dir,
+                    ts_st == CDPR_ERR_IO ? strerror(errno) : "out of memory");
         cdpr_series_close(ts);
         if (ts_tmp[0]) remove(ts_tmp);
         free(row);
-        if (!opts->world) cdpr_sim_destroy(sim);
+        if (!world) cdpr_sim_destroy(sim);
+        cdpr_scenario_world_free(&own);
         cli_free_world(&w);
         return res->exit_code = CLI_FAILED;
     }
@@ -109,15 +158,16 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
      * for a long run) nothing has been computed that could be kept, and the library cannot be asked to
      * stop, so `cdpr run` leaves SIGINT/SIGTERM their default action there: the process ends at once
      * (cdpr paper installs the handlers before its first run, to finish results.md). */
-    cli_install_signal_handlers();
+    if (!quiet) cli_install_signal_handlers();
     double t0 = cli_now(), last_draw = -1.0, T = cdpr_sim_duration(sim);
     const char *status = "complete";
     res->exit_code = CLI_OK;
     for (;;) {
-        if (cli_stop_signal) {
+        int sig = quiet ? (opts->stop ? atomic_load(opts->stop) : 0) : (int)cli_stop_signal;
+        if (sig) {
             status = "interrupted";
-            res->exit_code = cli_exit_for_signal(cli_stop_signal);
-            snprintf(res->message, sizeof res->message, "stopped by signal %d at t = %.3f s", (int)cli_stop_signal,
+            res->exit_code = cli_exit_for_signal(sig);
+            snprintf(res->message, sizeof res->message, "stopped by signal %d at t = %.3f s", sig,
                      cdpr_sim_get_stats(sim).t);
             break;
         }
@@ -148,9 +198,11 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     res->stats = cdpr_sim_get_stats(sim);
     if (opts->progress) progress(opts->label, res->stats.t, T, 1);
     int io_fail = cdpr_series_close(ts) != 0;
-    if (res->exit_code == CLI_FAILED) {
+    if (res->exit_code == CLI_FAILED && !opts->dir) {
+        /* a study's run without files: the message says it all */
+    } else if (res->exit_code == CLI_FAILED) {
         /* keep the rows for debugging under a name that does not look finished, and say why */
-        fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
+        if (!quiet) fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
         char p[4096];
         snprintf(p, sizeof p, "%s/error.txt", opts->dir);
         FILE *e = fopen(p, "w");
@@ -160,7 +212,10 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         }
     } else {
         if (io_fail || (ts_tmp[0] && rename(ts_tmp, ts_fin) != 0)) {
-            fprintf(stderr, "%s: cannot finish writing the results\n", opts->dir);
+            if (quiet)
+                snprintf(res->message, sizeof res->message, "%s: cannot finish writing the results", opts->dir);
+            else
+                fprintf(stderr, "%s: cannot finish writing the results\n", opts->dir);
             res->exit_code = CLI_FAILED;
         }
         cdpr_run_info info;
@@ -178,14 +233,22 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         info.extra_names = extra_names;
         info.extra_values = extra_values;
         summary_ctx ctx = {res->summary, &info};
-        if (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
-            cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0) {
-            fprintf(stderr, "%s: cannot write the summary\n", opts->dir);
+        if (opts->dir && (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
+                          cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0)) {
+            if (quiet)
+                snprintf(res->message, sizeof res->message, "%s: cannot write the summary", opts->dir);
+            else
+                fprintf(stderr, "%s: cannot write the summary\n", opts->dir);
+            res->exit_code = CLI_FAILED;
+        }
+        if (quiet && res->exit_code != CLI_FAILED && !(res->summary_json = summary_text(&ctx))) {
+            snprintf(res->message, sizeof res->message, "out of memory writing the summary");
             res->exit_code = CLI_FAILED;
         }
     }
     free(row);
-    if (!opts->world) cdpr_sim_destroy(sim);
+    if (!world) cdpr_sim_destroy(sim);
+    cdpr_scenario_world_free(&own);
     cli_free_world(&w);
     return res->exit_code;
 }

@@ -165,6 +165,28 @@ typedef struct cdpr_key_info {
  *  lists expanded for the entries sc holds (robot.towers[1].height ... robot.cables[8].E,
  *  trajectory.waypoints[1], ...), in the schema's order. Returns the number of keys. */
 CDPR_API int cdpr_scenario_keys(const cdpr_scenario *sc, void (*fn)(void *user, const cdpr_key_info *key), void *user);
+/** Kinds of node of a YAML document read by cdpr_yaml_read. */
+typedef enum cdpr_yaml_kind { CDPR_YAML_SCALAR = 0, CDPR_YAML_MAP = 1, CDPR_YAML_LIST = 2 } cdpr_yaml_kind;
+
+/** One node of a YAML document read by cdpr_yaml_read (owned by the document's root). */
+typedef struct cdpr_yaml_node {
+    cdpr_yaml_kind kind;                /**< scalar, mapping or list */
+    int line, col;                      /**< 1-based position of the node's first character */
+    int plain;                          /**< scalar written without quotes (only plain scalars are numbers) */
+    const char *text;                   /**< scalar text, NUL-terminated (NULL for collections) */
+    int n;                              /**< entries of a mapping or list */
+    const struct cdpr_yaml_node *keys;  /**< mapping keys (n scalars, in source order, duplicates kept); NULL for lists */
+    const struct cdpr_yaml_node *vals;  /**< mapping values or list items (n) */
+} cdpr_yaml_node;
+
+/** Reads one YAML document (a file other than a scenario, e.g. a study) with the scenario loader's
+ *  strictness: aliases, anchors, tags, complex keys and a second document are refused, every problem
+ *  reported through diag as name:line:col. Returns CDPR_OK with *root (NULL for an empty document; free
+ *  with cdpr_yaml_free), CDPR_ERR_INPUT after reporting, or CDPR_ERR_NOMEM. */
+CDPR_API cdpr_status cdpr_yaml_read(const char *name, const char *text, size_t length, cdpr_yaml_node **root,
+                                    cdpr_diag_fn diag, void *user);
+/** Frees a document read by cdpr_yaml_read (NULL is fine). */
+CDPR_API void cdpr_yaml_free(cdpr_yaml_node *root);
 /** Frees what the scenario owns and zeroes it. */
 CDPR_API void cdpr_scenario_free(cdpr_scenario *sc);
 
