@@ -163,29 +163,36 @@ sed 's/seed: 3/seed: 4/' "$T/lhs.yaml" >"$T/lhs4.yaml"
 "$CDPR" sweep "$T/lhs4.yaml" --dry-run >"$T/lhs4" 2>/dev/null
 cmp -s "$T/lhs" "$T/lhs4" && fail "another study seed drew the same values"
 
-# 7. failed and invalid runs are recorded, the study goes on; per-run outputs only for the first K
-cat >"$T/mixed.yaml" <<'EOF'
-scenario: ../../examples/small.yaml
-set: {simulation.duration: 1}
-vary:
-  simulation.initial_state:
-    - {pose: [0, 0, 4, 0, 0, 0], twist: [0, 0, 0, 0, 0, 0]}
-    - {pose: [0, 0, 4, 0, 0, 0], twist: [1e300, 0, 0, 0, 0, 0]}
+# 7. failed and invalid runs are recorded, the study goes on; per-run outputs only for the first K. The
+#    unstable case is cli_errors.sh's numerical failure (a vertical gain of 1000, nothing limiting it); the
+#    scenario path is relative to the study file's folder
+mkdir -p "$T/a/b" "$T/examples" && cp examples/paper.yaml "$T/examples/"
+cat >"$T/a/b/mixed.yaml" <<'EOF'
+scenario: ../../examples/paper.yaml
+set: {simulation.duration: 3, wind.duration: 1}
+cases:
+  - {name: fine, set: {}}
+  - name: unstable
+    set:
+      control.vertical_pid: {kp: 1000, out_min: 0, out_max: 0, rate_max: 0}
+      control.winch: {tau: 0, speed_max: 0}
+  - {name: too fast, set: {simulation.initial_state: {pose: [0, 0, 4, 0, 0, 0], twist: [1e300, 0, 0, 0, 0, 0]}}}
 per_run: full
-per_run_first: 1
+per_run_first: 2
 EOF
-mkdir -p "$T/a/b" && mv "$T/mixed.yaml" "$T/a/b/"
-mkdir -p "$T/examples" && cp examples/small.yaml "$T/examples/"
 "$CDPR" sweep "$T/a/b/mixed.yaml" -o "$T/mixed" --quiet >/dev/null 2>"$T/err" || fail "mixed study: exit $?: $(head -3 "$T/err")"
 python3 - "$T/mixed/runs.csv" <<'EOF' || fail "mixed study: $(cat "$T/mixed/runs.csv")"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert [r["status"] for r in rows] == ["complete", "failed"], [r["status"] for r in rows]
-assert rows[0]["simulation.initial_state"] == "{pose: [0, 0, 4, 0, 0, 0], twist: [0, 0, 0, 0, 0, 0]}"
-assert rows[1]["message"].startswith("t = ") and rows[1]["ez_rms"] == "" and rows[0]["ez_rms"] != ""
+assert [r["status"] for r in rows] == ["complete", "failed", "invalid"], [r["status"] for r in rows]
+assert [r["case"] for r in rows] == ["fine", "unstable", "too fast"]
+assert rows[1]["message"].startswith("t = ") and "integrator failed" in rows[1]["message"], rows[1]["message"]
+assert rows[2]["message"].startswith("simulation.initial_state.twist"), rows[2]["message"]
+assert rows[0]["ez_rms"] != "" and rows[1]["ez_rms"] == "" and rows[2]["ez_rms"] == ""
 EOF
 [ -f "$T/mixed/runs/00000/timeseries.csv" ] && [ -f "$T/mixed/runs/00000/summary.json" ] || fail "per_run full: run 0 has no outputs"
-[ -e "$T/mixed/runs/00001" ] && fail "per_run_first 1: run 1 kept outputs"
+[ -f "$T/mixed/runs/00001/error.txt" ] && [ ! -e "$T/mixed/runs/00001/summary.json" ] || fail "per_run full: the failed run's folder"
+[ -e "$T/mixed/runs/00002" ] && fail "per_run_first 2: run 2 kept outputs"
 
 # 8. a folder of another study is refused (and --restart takes it); a foreign non-empty folder is refused
 "$CDPR" sweep "$T/grid.yaml" -o "$T/min2" --quiet >/dev/null 2>"$T/err"
