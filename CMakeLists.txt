@@ -128,6 +128,7 @@ target_include_directories(cdpr_core_obj PRIVATE ${PROJECT_BINARY_DIR}/generated
 
 # ---- the command-line tool ----
 file(GLOB CDPR_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
+list(FILTER CDPR_CLI_SOURCES EXCLUDE REGEX "/sweep_mpi\\.c$") # added below when MPI is found
 add_executable(cdpr_cli ${CDPR_CLI_SOURCES})
 set_target_properties(cdpr_cli PROPERTIES OUTPUT_NAME cdpr)
 target_include_directories(cdpr_cli PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/cli)
@@ -135,6 +136,19 @@ target_compile_options(cdpr_cli PRIVATE ${CDPR_WARNINGS})
 target_compile_definitions(cdpr_cli PRIVATE CDPR_VERSION_STRING="${PROJECT_VERSION}"
   CDPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdpr_cli PRIVATE cdpr Threads::Threads)
+# `mpirun -n K cdpr sweep`: optional; without MPI the command says so when started by an MPI launcher
+option(CDPR_MPI "cdpr sweep across MPI ranks when CMake finds MPI" ON)
+if(CDPR_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(MPI_C_FOUND)
+  message(STATUS "cdpr sweep: MPI ${MPI_C_VERSION} found: mpirun -n K cdpr sweep STUDY.yaml")
+  target_sources(cdpr_cli PRIVATE ${PROJECT_SOURCE_DIR}/cli/sweep_mpi.c)
+  target_compile_definitions(cdpr_cli PRIVATE CDPR_HAVE_MPI)
+  target_link_libraries(cdpr_cli PRIVATE MPI::MPI_C)
+else()
+  message(STATUS "cdpr sweep: no MPI (install libopenmpi-dev for mpirun -n K cdpr sweep): threads only")
+endif()
 
 if(CDPR_BUILD_TESTS)
   enable_testing()

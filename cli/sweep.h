@@ -140,6 +140,7 @@ enum { SWEEP_M_ERROR = 0, SWEEP_M_WARNINGS = 1, SWEEP_M_OTHER = 2 };
 typedef struct sweep_where {
     int rank;
     const char *host;
+    long pid;      /* of the process running it (0: this process) */
 } sweep_where;
 
 /* Runs one run of the study and returns its record's JSON text (malloc'd), or NULL when it was stopped
@@ -186,6 +187,8 @@ typedef struct sweep_queue {
     long in_flight;      /* dispatched, not yet done */
     int alone_running;   /* a run that must be alone is in flight */
     long done, failed, crashed, invalid; /* finished in this process (by status) */
+    int io_errors;       /* records that could not be stored */
+    sweep_where where;   /* where runs are dispatched from (rank 0's host): attempt markers name it */
     long skipped;        /* already recorded when the study started */
     long total;
 } sweep_queue;
@@ -226,6 +229,38 @@ typedef struct sweep_timing {
 /* Runs every pending run on opts->jobs threads. Returns CLI_OK when every run has a record, or the
  * signal's exit status. */
 int sweep_execute(const sweep_spec *spec, const sweep_opts *opts, sweep_timing *timing);
+
+/* Where a pool of worker threads takes its runs from; both called with the pool's lock held. next: 1 and
+ * *index, 0 when none is left, -1 when one may come later; done: the record text (NULL: stopped), taken. */
+typedef struct sweep_source {
+    int (*next)(void *ctx, long *index);
+    void (*done)(void *ctx, long index, char *text);
+    void *ctx;
+} sweep_source;
+typedef struct sweep_pool sweep_pool;
+/* Starts jobs worker threads (SIGINT and SIGTERM blocked in them). */
+sweep_pool *sweep_pool_start(const sweep_spec *spec, const char *dir, int jobs, const sweep_source *src,
+                             const sweep_where *where);
+void sweep_pool_lock(sweep_pool *p);
+void sweep_pool_unlock(sweep_pool *p);
+/* Wakes the workers (the source has something new). Lock held. */
+void sweep_pool_notify(sweep_pool *p);
+/* Waits up to seconds for a change (lock held). */
+void sweep_pool_wait(sweep_pool *p, double seconds);
+/* Passes a caught signal to the workers (lock held): runs in flight stop unrecorded. */
+void sweep_pool_check_signal(sweep_pool *p);
+int sweep_pool_live(const sweep_pool *p);
+int sweep_pool_workers(const sweep_pool *p);
+/* The signal that stopped the pool (0: none). */
+int sweep_pool_stopped(const sweep_pool *p);
+/* Joins the workers (all of them must have ended) and frees the pool. */
+void sweep_pool_finish(sweep_pool *p);
+/* The queue as a pool's source. */
+sweep_source sweep_queue_source(sweep_queue *q);
+/* CPU time of the process so far, s. */
+double sweep_process_cpu(void);
+/* Says how the execution ended; returns the exit status (CLI_OK when every run is recorded). */
+int sweep_finish_message(const sweep_queue *q, int sig, const char *dir);
 
 /* Progress line state (stderr). */
 typedef struct sweep_progress {

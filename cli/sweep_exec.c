@@ -256,7 +256,7 @@ int sweep_queue_next(sweep_queue *q, long *index, const sweep_where *where)
     m.attempts++;
     m.alone = alone;
     m.rank = where ? where->rank : 0;
-    m.pid = (long)getpid();
+    m.pid = where && where->pid ? where->pid : (long)getpid();
     snprintf(m.host, sizeof m.host, "%s", where && where->host && where->host[0] ? where->host : "-");
     write_marker(q->spec, q->dir, i, &m); /* best effort: a marker only helps to name a crash */
     q->next++;
@@ -334,42 +334,131 @@ void sweep_progress_draw(sweep_progress *p, const sweep_queue *q, int final)
 
 /* ---- threads ---- */
 
-typedef struct exec_ctx {
+struct sweep_pool {
     const sweep_spec *spec;
-    const sweep_opts *opts;
-    sweep_queue q;
+    const char *dir;
+    sweep_source src;
     pthread_mutex_t mu;
     pthread_cond_t cv;
     atomic_int stop;
-    int live;       /* workers still running */
-    int io_errors;
+    int live; /* workers still running */
+    int started;
+    pthread_t *tid;
     sweep_where where;
-} exec_ctx;
+};
 
 static void *worker(void *arg)
 {
-    exec_ctx *x = arg;
-    pthread_mutex_lock(&x->mu);
+    sweep_pool *p = arg;
+    pthread_mutex_lock(&p->mu);
     for (;;) {
         long index = -1;
         int r = 0;
-        while (!atomic_load(&x->stop) && (r = sweep_queue_next(&x->q, &index, &x->where)) < 0)
-            pthread_cond_wait(&x->cv, &x->mu);
-        if (atomic_load(&x->stop) || r == 0) break;
-        pthread_mutex_unlock(&x->mu);
-        char *text = sweep_run_one(x->spec, index, x->opts->dir, &x->stop, &x->where);
-        pthread_mutex_lock(&x->mu);
-        if (sweep_queue_done(&x->q, index, text) != 0) x->io_errors++;
-        free(text);
-        pthread_cond_broadcast(&x->cv);
+        while (!atomic_load(&p->stop) && (r = p->src.next(p->src.ctx, &index)) < 0) pthread_cond_wait(&p->cv, &p->mu);
+        if (atomic_load(&p->stop) || r == 0) break;
+        pthread_mutex_unlock(&p->mu);
+        char *text = sweep_run_one(p->spec, index, p->dir, &p->stop, &p->where);
+        pthread_mutex_lock(&p->mu);
+        p->src.done(p->src.ctx, index, text); /* takes text */
+        pthread_cond_broadcast(&p->cv);
     }
-    x->live--;
-    pthread_cond_broadcast(&x->cv);
-    pthread_mutex_unlock(&x->mu);
+    p->live--;
+    pthread_cond_broadcast(&p->cv);
+    pthread_mutex_unlock(&p->mu);
     return NULL;
 }
 
-static double process_cpu(void)
+sweep_pool *sweep_pool_start(const sweep_spec *spec, const char *dir, int jobs, const sweep_source *src,
+                             const sweep_where *where)
+{
+    sweep_pool *p = calloc(1, sizeof *p);
+    if (!p) return NULL;
+    p->spec = spec;
+    p->dir = dir;
+    p->src = *src;
+    p->where = *where;
+    pthread_mutex_init(&p->mu, NULL);
+    pthread_cond_init(&p->cv, NULL);
+    atomic_init(&p->stop, 0);
+    p->tid = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *p->tid);
+    /* the signals go to the calling thread only: the workers see them through the stop flag */
+    sigset_t block, old;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &block, &old);
+    for (int i = 0; p->tid && i < jobs; ++i) {
+        pthread_mutex_lock(&p->mu);
+        p->live++;
+        pthread_mutex_unlock(&p->mu);
+        if (pthread_create(&p->tid[i], NULL, worker, p) != 0) {
+            pthread_mutex_lock(&p->mu);
+            p->live--;
+            pthread_mutex_unlock(&p->mu);
+            break;
+        }
+        p->started++;
+    }
+    pthread_sigmask(SIG_SETMASK, &old, NULL);
+    return p;
+}
+
+void sweep_pool_lock(sweep_pool *p) { pthread_mutex_lock(&p->mu); }
+void sweep_pool_unlock(sweep_pool *p) { pthread_mutex_unlock(&p->mu); }
+void sweep_pool_notify(sweep_pool *p) { pthread_cond_broadcast(&p->cv); }
+int sweep_pool_live(const sweep_pool *p) { return p->live; }
+int sweep_pool_workers(const sweep_pool *p) { return p->started; }
+int sweep_pool_stopped(const sweep_pool *p) { return atomic_load(&p->stop); }
+
+void sweep_pool_wait(sweep_pool *p, double seconds)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    long ns = ts.tv_nsec + (long)(seconds * 1e9);
+    ts.tv_sec += ns / 1000000000L;
+    ts.tv_nsec = ns % 1000000000L;
+    pthread_cond_timedwait(&p->cv, &p->mu, &ts);
+}
+
+void sweep_pool_check_signal(sweep_pool *p)
+{
+    if (cli_stop_signal && !atomic_load(&p->stop)) {
+        atomic_store(&p->stop, (int)cli_stop_signal);
+        pthread_cond_broadcast(&p->cv);
+    }
+}
+
+void sweep_pool_finish(sweep_pool *p)
+{
+    if (!p) return;
+    for (int i = 0; i < p->started; ++i) pthread_join(p->tid[i], NULL);
+    free(p->tid);
+    pthread_cond_destroy(&p->cv);
+    pthread_mutex_destroy(&p->mu);
+    free(p);
+}
+
+/* The queue as the pool's source (one process; rank 0 under MPI). */
+static int queue_next_cb(void *ctx, long *index)
+{
+    sweep_queue *q = ctx;
+    return sweep_queue_next(q, index, &q->where);
+}
+
+static void queue_done_cb(void *ctx, long index, char *text)
+{
+    sweep_queue *q = ctx;
+    if (sweep_queue_done(q, index, text) != 0) q->io_errors++;
+    free(text);
+}
+
+sweep_source sweep_queue_source(sweep_queue *q)
+{
+    sweep_source s = {queue_next_cb, queue_done_cb, q};
+    return s;
+}
+
+double sweep_process_cpu(void)
 {
     struct rusage ru;
     if (getrusage(RUSAGE_SELF, &ru) != 0) return NAN;
@@ -377,93 +466,61 @@ static double process_cpu(void)
            1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
-int sweep_execute(const sweep_spec *spec, const sweep_opts *opts, sweep_timing *timing)
+int sweep_finish_message(const sweep_queue *q, int sig, const char *dir)
 {
-    exec_ctx *x = calloc(1, sizeof *x);
-    if (!x) return CLI_FAILED;
-    x->spec = spec;
-    x->opts = opts;
-    char host[128] = "";
-    gethostname(host, sizeof host - 1);
-    x->where.rank = 0;
-    x->where.host = host;
-    memset(timing, 0, sizeof *timing);
-    double t0 = cli_now(), c0 = process_cpu();
-    int rc = sweep_queue_init(&x->q, spec, opts->dir, opts->quiet);
-    if (rc != CLI_OK) {
-        free(x);
-        return rc;
-    }
-    if (x->q.n_pending > 0) remove_results(opts->dir);
-    pthread_mutex_init(&x->mu, NULL);
-    pthread_cond_init(&x->cv, NULL);
-    atomic_init(&x->stop, 0);
-    int jobs = opts->jobs;
-    if (jobs > x->q.n_pending) jobs = (int)(x->q.n_pending > 0 ? x->q.n_pending : 0);
-    pthread_t *tid = calloc((size_t)(jobs > 0 ? jobs : 1), sizeof *tid);
-    /* the signals go to this thread only: the workers see them through x->stop */
-    cli_install_signal_handlers();
-    sigset_t block, old;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &block, &old);
-    int started = 0;
-    for (int i = 0; tid && i < jobs; ++i) {
-        pthread_mutex_lock(&x->mu);
-        x->live++;
-        pthread_mutex_unlock(&x->mu);
-        if (pthread_create(&tid[i], NULL, worker, x) != 0) {
-            pthread_mutex_lock(&x->mu);
-            x->live--;
-            pthread_mutex_unlock(&x->mu);
-            break;
-        }
-        started++;
-    }
-    pthread_sigmask(SIG_SETMASK, &old, NULL);
-    sweep_progress prog = {opts->progress, opts->quiet || (!opts->progress && x->q.n_pending == 0), t0, t0,
-                           x->q.total, x->q.skipped};
-    pthread_mutex_lock(&x->mu);
-    while (x->live > 0) {
-        struct timespec ts;
-        clock_gettime(CLOCK_REALTIME, &ts);
-        ts.tv_nsec += 200000000L;
-        if (ts.tv_nsec >= 1000000000L) {
-            ts.tv_sec++;
-            ts.tv_nsec -= 1000000000L;
-        }
-        pthread_cond_timedwait(&x->cv, &x->mu, &ts);
-        if (cli_stop_signal && !atomic_load(&x->stop)) {
-            atomic_store(&x->stop, (int)cli_stop_signal);
-            pthread_cond_broadcast(&x->cv);
-        }
-        sweep_progress_draw(&prog, &x->q, 0);
-    }
-    pthread_mutex_unlock(&x->mu);
-    for (int i = 0; i < started; ++i) pthread_join(tid[i], NULL);
-    free(tid);
-    if (x->q.n_pending > 0) sweep_progress_draw(&prog, &x->q, 1);
-    timing->wall_time = cli_now() - t0;
-    timing->cpu_time = process_cpu() - c0;
-    timing->workers = started;
-    timing->ranks = 1;
-    timing->computed = x->q.done;
-    int sig = atomic_load(&x->stop);
-    long recorded = x->q.skipped + x->q.done;
+    long recorded = q->skipped + q->done;
     if (sig) {
         fprintf(stderr, "sweep: interrupted: %ld of %ld runs recorded in %s/runs; run the same command again to "
-                        "resume\n", recorded, x->q.total, opts->dir);
-        rc = cli_exit_for_signal(sig);
-    } else if (recorded < x->q.total) {
-        fprintf(stderr, "sweep: %ld of %ld runs recorded (%d records could not be written); run the same command "
-                        "again to resume\n", recorded, x->q.total, x->io_errors);
-        rc = CLI_FAILED;
+                        "resume\n", recorded, q->total, dir);
+        return cli_exit_for_signal(sig);
     }
-    pthread_cond_destroy(&x->cv);
-    pthread_mutex_destroy(&x->mu);
-    sweep_queue_free(&x->q);
-    free(x);
+    if (recorded < q->total) {
+        fprintf(stderr, "sweep: %ld of %ld runs recorded (%d records could not be written); run the same command "
+                        "again to resume\n", recorded, q->total, q->io_errors);
+        return CLI_FAILED;
+    }
+    return CLI_OK;
+}
+
+int sweep_execute(const sweep_spec *spec, const sweep_opts *opts, sweep_timing *timing)
+{
+    memset(timing, 0, sizeof *timing);
+    double t0 = cli_now(), c0 = sweep_process_cpu();
+    sweep_queue q;
+    char host[128] = "";
+    gethostname(host, sizeof host - 1);
+    int rc = sweep_queue_init(&q, spec, opts->dir, 0);
+    if (rc != CLI_OK) return rc;
+    q.where.rank = 0;
+    q.where.host = host;
+    if (q.n_pending > 0) remove_results(opts->dir);
+    int jobs = opts->jobs;
+    if (jobs > q.n_pending) jobs = (int)q.n_pending;
+    cli_install_signal_handlers();
+    sweep_source src = sweep_queue_source(&q);
+    sweep_pool *pool = sweep_pool_start(spec, opts->dir, jobs, &src, &q.where);
+    if (!pool) {
+        sweep_queue_free(&q);
+        return CLI_FAILED;
+    }
+    sweep_progress prog = {opts->progress, opts->quiet || q.n_pending == 0, t0, t0, q.total, q.skipped};
+    sweep_pool_lock(pool);
+    while (sweep_pool_live(pool) > 0) {
+        sweep_pool_wait(pool, 0.2);
+        sweep_pool_check_signal(pool);
+        sweep_progress_draw(&prog, &q, 0);
+    }
+    sweep_pool_unlock(pool);
+    int sig = sweep_pool_stopped(pool);
+    timing->workers = sweep_pool_workers(pool);
+    sweep_pool_finish(pool);
+    if (q.n_pending > 0) sweep_progress_draw(&prog, &q, 1);
+    timing->wall_time = cli_now() - t0;
+    timing->cpu_time = sweep_process_cpu() - c0;
+    timing->ranks = 1;
+    timing->computed = q.done;
+    rc = sweep_finish_message(&q, sig, opts->dir);
+    sweep_queue_free(&q);
     return rc;
 }
 
