@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libsundials-dev libyaml-dev libcmocka-dev gnuplot-nox fonts-dejavu-core
           python3-numpy # numpy: tests/cli_output.sh loads a timeseries.npy
+          time # GNU time: bench/bench_memory.sh reads the peak RSS
           libopenmpi-dev openmpi-bin # optional: mpirun -n K cdpr sweep (libsundials-dev brings them anyway)
           libjs-three chromium-headless-shell # three.js: cdpr view embeds it; the browser: tests/cli_view_browser.sh
           python3-cffi python3-pytest python3-matplotlib) # the Python package (python/, docs/python.md) and its tests

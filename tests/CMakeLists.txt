@@ -29,3 +29,10 @@ if(NOT CDPR_SANITIZE)
   set_tests_properties(python PROPERTIES ENVIRONMENT
     "CDPR_LIBRARY=$<TARGET_FILE:cdpr_io_shared>;CDPR_CLI=$<TARGET_FILE:cdpr_cli>;CDPR_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
+# Long runs (label `long`: `ctest -LE long` leaves them out): tests/long_<name>.sh, as the CLI tests.
+file(GLOB CDPR_LONG_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/long_*.sh)
+foreach(sh ${CDPR_LONG_TESTS})
+  get_filename_component(name ${sh} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${sh} $<TARGET_FILE:cdpr_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS long TIMEOUT 1800)
+endforeach()

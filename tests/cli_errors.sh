@@ -154,8 +154,6 @@ t0=$(now_ms)
 "$CDPR" check base.yaml --set simulation.duration=1e7 >"$T/out" 2>"$T/err" || fail "duration 1e7 (the documented limit) refused: $(head -2 "$T/err")"
 [ $(($(now_ms) - t0)) -le 2000 ] || fail "duration 1e7: the check took $(($(now_ms) - t0)) ms"
 grep -q "10000000.0 s to simulate" "$T/out" || fail "duration 1e7: $(cat "$T/out")"
-expect_bad "a run longer than the wind record allows" 10 "^--set:1:21: simulation\.duration: with wind the run lasts at most 52427 s at wind\.cutoff_hz = 2 Hz" \
-    "$CDPR" check --set simulation.duration=1e5
 expect_bad "negative hold" 10 "^--set:1:23: trajectory\.hold_start: " "$CDPR" check base.yaml --set trajectory.hold_start=-1
 # zero is documented as "the trajectory's duration": 0 s for a hold without hold times, one row
 checks=$((checks + 1))

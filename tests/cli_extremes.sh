@@ -52,7 +52,7 @@ grep -q "rest_table_rate" "$T/err" && fail "radius 1e20: blames the rest-length 
 # in range, but the path so long that the run's tables cannot hold it: blamed on the key given, which says why
 expect 2 2 "radius 1000" "^--set:1:21: trajectory\.radius_x: with this value, simulation\.rest_table_rate: the rest-length table over the 2\.668e\+04 s of the trajectory at 50 Hz would need 1\.334e\+06 nodes for 8 cables" \
     "$CDPR" check paper.yaml --set trajectory.radius_x=1000
-expect 2 2 "radius 10 km" "^--set:1:21: trajectory\.radius_x: with this value, trajectory\.max_speed: with wind the run lasts at most 52427 s" \
+expect 2 2 "radius 10 km" "^--set:1:21: trajectory\.radius_x: with this value, simulation\.rest_table_rate: the rest-length table over the 2\.667e\+05 s" \
     "$CDPR" check paper.yaml --set trajectory.radius_x=1e4
 # a phase of 1.8e308 once emptied the path's table (and printed a target at (-nan, -nan)): it is an angle
 expect 0 2 "phase 1.8e308" "^paper\.yaml: valid: 4 towers, 8 cables, 265\.3 s to simulate" \
@@ -61,13 +61,11 @@ expect 2 2 "a thin ellipse" "^--set:1:21: trajectory\.radius_y: 1e-300 m is less
     "$CDPR" check paper.yaml --set trajectory.radius_y=1e-300
 
 # ---- durations: the documented limit is the one enforced, at once, at the key given ----
-expect 2 2 "duration 1e5 with wind (once 20 s, then blamed wind.duration)" \
-    "^--set:1:21: simulation\.duration: with wind the run lasts at most 52427 s at wind\.cutoff_hz = 2 Hz .*this run would last 1e\+05 s" \
+# with wind a run once lasted at most 52,427 s (the wind record was one table): now the record is streamed
+expect 0 2 "duration 1e5 with wind (once refused: the wind record's length)" "^paper\.yaml: valid: 4 towers, 8 cables, 100000\.0 s to simulate" \
     "$CDPR" check paper.yaml --set simulation.duration=100000
-grep -q "wind\.duration" "$T/err" && fail "duration 1e5: blames wind.duration"
-expect 2 2 "duration 1e5 (run)" "^--set:1:21: simulation\.duration: with wind the run lasts at most" \
-    "$CDPR" run paper.yaml -o "$T/never" --quiet --set simulation.duration=100000
-[ -e "$T/never" ] && fail "duration 1e5 (run): the refused run created its output directory"
+expect 0 2 "duration 1e7 with wind" "^paper\.yaml: valid: 4 towers, 8 cables, 10000000\.0 s to simulate" \
+    "$CDPR" check paper.yaml --set simulation.duration=1e7
 expect 0 2 "duration 1e7 without wind" "valid: 4 towers, 8 cables, 10000000\.0 s to simulate" \
     "$CDPR" check paper.yaml --set simulation.duration=1e7 --set wind.enabled=false
 expect 2 2 "hold_end 1e7 on a duration of 0" "^--set:1:21: trajectory\.hold_end: the run would last 1\.000026e\+07 s \(the trajectory along 37\.85 m of path" \

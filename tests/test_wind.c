@@ -454,6 +454,39 @@ static void test_cable_drag(void **state)
     assert_near(cdpr_v3_norm(F), 0.0, 0.0);
 }
 
+/* A span past one table streams the record: it never repeats, every value depends on t alone (queries
+ * backwards give the same bytes as forwards, across the segments' fades), the variance stays that of one
+ * record (cos^2 + sin^2 = 1), and the fades are continuous. */
+static void test_streamed_record(void **state)
+{
+    (void)state;
+    const double s0 = 3.0, fc = 2.0;
+    cdpr_wind_def d = white_force_def(s0, fc, 600.0);
+    d.span = 6000.0; /* 240,000 points: past CDPR_WIND_STREAM_POINTS */
+    cdpr_wind *w = make(&d);
+    assert_true(cdpr_wind_period(w) == HUGE_VAL);
+    const double var = cdpr_wind_gust_variance(w);
+    assert_near(var, s0 * fc, 1e-9 * s0 * fc); /* white force PSD s0 up to fc */
+    const long n = 60000; /* every 0.1 s over 6000 s */
+    double *fw = malloc(sizeof(double) * (size_t)n);
+    double sum = 0.0, sum2 = 0.0;
+    for (long i = 0; i < n; ++i) {
+        fw[i] = cdpr_wind_gust(w, 0.1 * (double)i + 0.013);
+        sum += fw[i];
+        sum2 += fw[i] * fw[i];
+    }
+    for (long i = n - 1; i >= 0; --i) assert_true(cdpr_wind_gust(w, 0.1 * (double)i + 0.013) == fw[i]);
+    /* about 2 fc T = 24,000 independent values: the variance's relative standard error is ~1 %, 5 % is 5 of them */
+    double mean = sum / (double)n, v = sum2 / (double)n - mean * mean;
+    assert_near(v, var, 0.05 * var);
+    /* the first fade ends at half a segment's period (409.6 s at 2 Hz): no jump there */
+    double S = 0.5 * (double)CDPR_WIND_STREAM_POINTS / (CDPR_WIND_GRID_PER_CUTOFF * fc), e = 1e-7;
+    double jump = fabs(cdpr_wind_gust(w, S + e) - cdpr_wind_gust(w, S - e));
+    assert_true(jump < 1e-3 * sqrt(var));
+    free(fw);
+    cdpr_wind_destroy(w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -466,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_force_mode_velocity_and_disabled),
         cmocka_unit_test(test_validation),
         cmocka_unit_test(test_cable_drag),
+        cmocka_unit_test(test_streamed_record),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -43,6 +43,17 @@ CDPR_API double cdpr_condensed_yaw_stiffness(const double K[36]);
  *  cable above its f_max, or failing that with cables held at their floors), -1 when out of memory. */
 CDPR_API int cdpr_tension_distribution(const cdpr_model *model, cdpr_pose pose, const double *T_ref, double *T);
 
+/** cdpr_tension_distribution prepared for many poses with the same T_ref (copied): allocates here, nothing
+ *  when solving. NULL when out of memory or for more than CDPR_TD_MAX_CABLES cables; free with
+ *  cdpr_tension_solver_destroy. */
+typedef struct cdpr_tension_solver cdpr_tension_solver;
+CDPR_API cdpr_tension_solver *cdpr_tension_solver_create(const cdpr_model *model, const double *T_ref);
+/** The tensions of cdpr_tension_distribution at pose (the same numbers): 0, or -2 when none exist (T is then
+ *  not the attempt that shows why). */
+CDPR_API int cdpr_tension_solver_solve(cdpr_tension_solver *solver, cdpr_pose pose, double *T);
+/** Frees a solver (NULL is fine). */
+CDPR_API void cdpr_tension_solver_destroy(cdpr_tension_solver *solver);
+
 /** Rest lengths at which the cables carry tensions T at pose when the towers are rigid (eq. 3-4 inverted). */
 CDPR_API void cdpr_rest_lengths_for_tensions(const cdpr_model *model, cdpr_pose pose, const double *T, double *l0);
 

@@ -22,8 +22,17 @@
  *    evaluated at any t by cubic Hermite interpolation (C1). Evaluation is stateless: the wind seen at
  *    time t depends only on the definition and t, never on the output rate, the integrator's steps or
  *    the order of queries. The signal repeats with the period T (cdpr_wind_period).
+ *  - Long records in constant memory: when a span longer than duration asks for more than
+ *    CDPR_WIND_STREAM_POINTS table points (span x 20 f_c: 819 s at 2 Hz) and more than duration's own
+ *    record, the record is streamed instead (a simulation's run longer than wind.duration): independent
+ *    segments of that many points (period P, from sub-streams of the seed), each faded in and out over
+ *    half a period, u = cos(theta) a_j + sin(theta) a_j+1, theta from 0 to pi/2 with zero slope at the
+ *    ends; the variance is that of one record at every instant, the signal is C1 and never repeats.
+ *    Segments are synthesised when first needed into WIND_SLOTS = 3 tables (1.5 MB whatever the span).
+ *    The values depend only on the definition and t, as for one table.
  * Ownership: cdpr_wind_create allocates the table; cdpr_wind_destroy frees it. Evaluation never
- * allocates and only reads the object, so one wind may be shared by several threads.
+ * allocates. A one-table wind is only read, so it may be shared by several threads; a streamed one
+ * writes its segment tables when evaluated and belongs to one thread.
  */
 #ifndef CDPR_WIND_H
 #define CDPR_WIND_H
@@ -41,8 +50,10 @@ extern "C" {
 
 /** Table points per period of the cut-off frequency (the table's Nyquist frequency is 10 f_c). */
 #define CDPR_WIND_GRID_PER_CUTOFF 20
-/** Largest table size (points); a definition needing more is rejected (32 MB of table). */
+/** Largest table size (points) of a record of wind.duration; a definition needing more is rejected. */
 #define CDPR_WIND_MAX_GRID (1L << 21)
+/** Largest single table (points, 512 KB): a record that must cover a longer span is streamed (cdpr_wind.h). */
+#define CDPR_WIND_STREAM_POINTS (1L << 15)
 /** Default integral length (m) of the Davenport spectrum (his 1200 m). */
 #define CDPR_WIND_DAVENPORT_LENGTH 1200.0
 /** Default integral length parameter L_u (m) of the Kaimal spectrum (IEC 61400-1: 8.1 x 42 m). */
@@ -73,6 +84,8 @@ typedef struct cdpr_wind_def {
     double cutoff_hz;            /**< Hz, band limit f_c of the gust; typical 2 */
     double length_scale;         /**< m, integral length of Davenport/Kaimal; 0 = the spectrum's default */
     double duration;             /**< s, shortest period of the synthesised record; typical 600 */
+    double span;                 /**< s, time the record must cover without repeating when longer than duration
+                                      (a simulation sets its run's length); 0 = duration */
     double eccentricity;         /**< m, e: centre of pressure to the right of the reference, M_z = e F; 0.1 */
     double pressure_height;      /**< m, h: centre of pressure above the reference; roll/pitch moment h F; 0 */
     int linearized;              /**< 1 = F = F_mean + rho C_d A U u; 0 = quadratic drag (default) */
@@ -110,7 +123,8 @@ CDPR_API cdpr_vec3 cdpr_wind_velocity(const cdpr_wind *w, double t);
 /** The gust signal at time t (s): u (m/s) in the physical mode, F - F_mean (N) in the force-PSD mode. */
 CDPR_API double cdpr_wind_gust(const cdpr_wind *w, double t);
 
-/** Period (s) after which the wind repeats (>= duration; a power of two times the table step). */
+/** Period (s) after which the wind repeats (>= duration; a power of two times the table step), or HUGE_VAL
+ *  for a streamed record, which never repeats. */
 CDPR_API double cdpr_wind_period(const cdpr_wind *w);
 
 /** Table step (s) of the synthesised record: 1 / (CDPR_WIND_GRID_PER_CUTOFF f_c). */

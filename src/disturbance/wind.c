@@ -16,12 +16,22 @@
 /* Sub-stream of cdpr_rng used for the wind, so the same seed elsewhere gives unrelated numbers. */
 #define WIND_RNG_STREAM 0x57494e44ULL /* "WIND" */
 
+/* A streamed record's segments: WIND_SLOTS tables of n points each, by segment index (-1: empty). */
+#define WIND_SLOTS 3
+typedef struct wind_stream {
+    long index[WIND_SLOTS];
+    double *val[WIND_SLOTS], *der[WIND_SLOTS];
+    double *c, *s; /* the FFT's twiddle factors, n / 2 each */
+    long next;     /* the slot to reuse next */
+} wind_stream;
+
 struct cdpr_wind {
     cdpr_wind_def def;
     long n;          /* table points (power of two), 0 when disabled */
     double dt;       /* s, table step */
-    double period;   /* s, n dt */
+    double period;   /* s, n dt (a streamed record: one segment's table; the record never repeats) */
     double variance; /* variance of the gust signal (sum of the bin energies) */
+    wind_stream *stream; /* NULL: one table (val, der) over the whole period */
     cdpr_vec3 dir;   /* unit wind direction */
     double half_rca; /* 1/2 rho C_d A, kg/m */
     double k_lin;    /* rho C_d A U, N s/m: dF/du at the mean speed */
@@ -136,14 +146,19 @@ static double wind_force_bound(const cdpr_wind_def *d)
 }
 
 
-static long grid_points(const cdpr_wind_def *d)
+static long points_for(const cdpr_wind_def *d, double duration)
 {
-    double need = ceil(d->duration * CDPR_WIND_GRID_PER_CUTOFF * d->cutoff_hz);
+    double need = ceil(duration * CDPR_WIND_GRID_PER_CUTOFF * d->cutoff_hz);
     if (!(need <= (double)CDPR_WIND_MAX_GRID)) return -1;
     long n = 16;
     while ((double)n < need) n *= 2;
     return n;
 }
+
+static long grid_points(const cdpr_wind_def *d) { return points_for(d, d->duration); }
+
+/* The time the record covers without repeating: duration, or the longer span a simulation asks for. */
+static double cover_of(const cdpr_wind_def *d) { return d->span > d->duration ? d->span : d->duration; }
 
 cdpr_status cdpr_wind_validate(const cdpr_wind_def *d, char *err, size_t err_size)
 {
@@ -159,6 +174,7 @@ cdpr_status cdpr_wind_validate(const cdpr_wind_def *d, char *err, size_t err_siz
         {"cutoff_hz", d->cutoff_hz, 0.0, 1},
         {"length_scale", d->length_scale, 0.0, 0},
         {"duration", d->duration, 0.0, 1},
+        {"span", d->span, 0.0, 0},
         {"eccentricity", d->eccentricity, -HUGE_VAL, 0},
         {"pressure_height", d->pressure_height, -HUGE_VAL, 0},
     };
@@ -236,28 +252,19 @@ static void inverse_fft(double *re, double *im, long n, const double *c, const d
     }
 }
 
-/* Fills w->val (gust) and w->der (its time derivative) from random phases and bin energies.
+/* Fills val (gust) and der (its time derivative), n points, from random phases of the rng sub-stream
+ * `stream` and the bin energies; c, s: twiddles. Returns the variance (the sum of the bin energies).
  * Bin k (frequency k df) carries the spectrum's energy in [(k-1/2) df, (k+1/2) df] clipped to
  * (0, f_c]; the first bin also takes (0, df/2], so the variance is exactly the CDF at f_c. */
-static cdpr_status synthesise(cdpr_wind *w)
+static double synthesise_into(const cdpr_wind *w, uint64_t stream, double *val, double *der, const double *c,
+                              const double *s)
 {
     long n = w->n;
     double df = 1.0 / w->period;
-    double *c = malloc(sizeof(double) * (size_t)(n / 2));
-    double *s = malloc(sizeof(double) * (size_t)(n / 2));
-    if (!c || !s) {
-        free(c);
-        free(s);
-        return CDPR_ERR_NOMEM;
-    }
-    for (long j = 0; j < n / 2; ++j) {
-        c[j] = cos(2.0 * WIND_PI * (double)j / (double)n);
-        s[j] = sin(2.0 * WIND_PI * (double)j / (double)n);
-    }
-    for (long j = 0; j < n; ++j) w->val[j] = w->der[j] = 0.0;
+    for (long j = 0; j < n; ++j) val[j] = der[j] = 0.0;
 
     cdpr_rng rng;
-    cdpr_rng_seed(&rng, w->def.seed, WIND_RNG_STREAM);
+    cdpr_rng_seed(&rng, w->def.seed, stream);
     double total = 0.0;
     for (long k = 1; k < n / 2 && ((double)k - 0.5) * df < w->def.cutoff_hz; ++k) {
         double lo = k == 1 ? 0.0 : ((double)k - 0.5) * df;
@@ -270,16 +277,85 @@ static cdpr_status synthesise(cdpr_wind *w)
         /* X = amp/2 e^{i phase}, D = i omega X; slot k holds X + i D, slot n-k conj(X) + i conj(D). */
         double xr = 0.5 * amp * cos(phase), xi = 0.5 * amp * sin(phase);
         double dr = -omega * xi, di = omega * xr;
-        w->val[k] += xr - di;
-        w->der[k] += xi + dr;
-        w->val[n - k] += xr + di;
-        w->der[n - k] += -xi + dr;
+        val[k] += xr - di;
+        der[k] += xi + dr;
+        val[n - k] += xr + di;
+        der[n - k] += -xi + dr;
     }
-    inverse_fft(w->val, w->der, n, c, s);
+    inverse_fft(val, der, n, c, s);
+    return total;
+}
+
+static void twiddles(long n, double *c, double *s)
+{
+    for (long j = 0; j < n / 2; ++j) {
+        c[j] = cos(2.0 * WIND_PI * (double)j / (double)n);
+        s[j] = sin(2.0 * WIND_PI * (double)j / (double)n);
+    }
+}
+
+/* The rng sub-stream of a streamed record's segment j (segments are independent records). */
+static uint64_t segment_stream(long j) { return WIND_RNG_STREAM ^ (0x9E3779B97F4A7C15ULL * (uint64_t)(j + 1)); }
+
+static cdpr_status synthesise(cdpr_wind *w)
+{
+    long n = w->n;
+    double *c = malloc(sizeof(double) * (size_t)(n / 2));
+    double *s = malloc(sizeof(double) * (size_t)(n / 2));
+    if (!c || !s) {
+        free(c);
+        free(s);
+        return CDPR_ERR_NOMEM;
+    }
+    twiddles(n, c, s);
+    w->variance = synthesise_into(w, WIND_RNG_STREAM, w->val, w->der, c, s);
     free(c);
     free(s);
-    w->variance = total;
     return CDPR_OK;
+}
+
+static void stream_free(wind_stream *st)
+{
+    if (!st) return;
+    for (int k = 0; k < WIND_SLOTS; ++k) {
+        free(st->val[k]);
+        free(st->der[k]);
+    }
+    free(st->c);
+    free(st->s);
+    free(st);
+}
+
+static cdpr_status stream_create(cdpr_wind *w)
+{
+    wind_stream *st = w->stream = calloc(1, sizeof *st);
+    if (!st) return CDPR_ERR_NOMEM;
+    size_t bytes = sizeof(double) * (size_t)w->n;
+    for (int k = 0; k < WIND_SLOTS; ++k) {
+        st->index[k] = -1;
+        if (!(st->val[k] = malloc(bytes)) || !(st->der[k] = malloc(bytes))) return CDPR_ERR_NOMEM;
+    }
+    if (!(st->c = malloc(bytes / 2)) || !(st->s = malloc(bytes / 2))) return CDPR_ERR_NOMEM;
+    twiddles(w->n, st->c, st->s);
+    /* segment 0 now (its variance is every segment's: the same bin energies, other phases) */
+    w->variance = synthesise_into(w, segment_stream(0), st->val[0], st->der[0], st->c, st->s);
+    st->index[0] = 0;
+    st->next = 1;
+    return CDPR_OK;
+}
+
+/* The slot holding segment j, synthesised into a slot holding neither j nor `keep` when absent. */
+static int segment_slot(const cdpr_wind *w, long j, long keep)
+{
+    wind_stream *st = w->stream;
+    for (int k = 0; k < WIND_SLOTS; ++k)
+        if (st->index[k] == j) return k;
+    int k = (int)st->next;
+    while (st->index[k] == keep) k = (k + 1) % WIND_SLOTS;
+    st->next = (k + 1) % WIND_SLOTS;
+    synthesise_into(w, segment_stream(j), st->val[k], st->der[k], st->c, st->s);
+    st->index[k] = j;
+    return k;
 }
 
 cdpr_status cdpr_wind_create(const cdpr_wind_def *def, cdpr_wind **out, char *err, size_t err_size)
@@ -297,11 +373,20 @@ cdpr_status cdpr_wind_create(const cdpr_wind_def *def, cdpr_wind **out, char *er
     w->f_mean = w->half_rca * d->mean_speed * d->mean_speed;
     w->dt = 1.0 / (CDPR_WIND_GRID_PER_CUTOFF * d->cutoff_hz);
     if (d->enabled) {
-        w->n = grid_points(d);
-        w->period = (double)w->n * w->dt;
-        w->val = malloc(sizeof(double) * (size_t)w->n);
-        w->der = malloc(sizeof(double) * (size_t)w->n);
-        st = (w->val && w->der) ? synthesise(w) : CDPR_ERR_NOMEM;
+        /* one table for wind.duration's record (whatever its size, as asked), and for a longer span up to
+         * CDPR_WIND_STREAM_POINTS; past that the record is streamed */
+        long own = grid_points(d), one = own > CDPR_WIND_STREAM_POINTS ? own : CDPR_WIND_STREAM_POINTS;
+        w->n = points_for(d, cover_of(d)); /* -1: beyond CDPR_WIND_MAX_GRID */
+        if (w->n < 0 || w->n > one) { /* streamed: segments of CDPR_WIND_STREAM_POINTS on demand */
+            w->n = CDPR_WIND_STREAM_POINTS;
+            w->period = (double)w->n * w->dt;
+            st = stream_create(w);
+        } else {
+            w->period = (double)w->n * w->dt;
+            w->val = malloc(sizeof(double) * (size_t)w->n);
+            w->der = malloc(sizeof(double) * (size_t)w->n);
+            st = (w->val && w->der) ? synthesise(w) : CDPR_ERR_NOMEM;
+        }
         if (st != CDPR_OK) {
             long n = w->n;
             cdpr_wind_destroy(w);
@@ -318,19 +403,20 @@ void cdpr_wind_destroy(cdpr_wind *w)
     if (!w) return;
     free(w->val);
     free(w->der);
+    stream_free(w->stream);
     free(w);
 }
 
 const cdpr_wind_def *cdpr_wind_get_def(const cdpr_wind *w) { return &w->def; }
-double cdpr_wind_period(const cdpr_wind *w) { return w->period; }
+double cdpr_wind_period(const cdpr_wind *w) { return w->stream ? HUGE_VAL : w->period; }
 double cdpr_wind_grid_step(const cdpr_wind *w) { return w->dt; }
 double cdpr_wind_gust_variance(const cdpr_wind *w) { return w->variance; }
 
 /* ---- evaluation ---- */
 
-double cdpr_wind_gust(const cdpr_wind *w, double t)
+/* One periodic table (val, der of n points, step dt) at t by cubic Hermite interpolation. */
+static double table_at(const cdpr_wind *w, const double *val, const double *der, double t)
 {
-    if (w->n == 0 || !isfinite(t)) return 0.0;
     double tm = fmod(t, w->period);
     if (tm < 0.0) tm += w->period;
     double x = tm / w->dt;
@@ -342,7 +428,31 @@ double cdpr_wind_gust(const cdpr_wind *w, double t)
     /* cubic Hermite basis on [t_i, t_i + dt] */
     double h00 = (1.0 + 2.0 * th) * om * om, h10 = th * om * om;
     double h01 = th * th * (3.0 - 2.0 * th), h11 = -th * th * om;
-    return h00 * w->val[i] + h01 * w->val[j] + w->dt * (h10 * w->der[i] + h11 * w->der[j]);
+    return h00 * val[i] + h01 * val[j] + w->dt * (h10 * der[i] + h11 * der[j]);
+}
+
+/* A streamed record: on [j S, (j + 1) S), S half a segment's period, u = cos(theta) a_j + sin(theta) a_j+1 with
+ * independent segments a_j and theta rising from 0 to pi/2 with zero slope at both ends (3 tau^2 - 2 tau^3):
+ * the variance is that of one segment at every instant (cos^2 + sin^2 = 1), the signal is C1, and no stretch
+ * of it repeats. */
+static double streamed_at(const cdpr_wind *w, double t)
+{
+    double S = 0.5 * w->period, q = floor(t / S);
+    long j = (long)q;
+    double tau = t / S - q;
+    if (tau < 0.0) tau = 0.0;
+    if (tau > 1.0) tau = 1.0;
+    double theta = 0.5 * WIND_PI * tau * tau * (3.0 - 2.0 * tau);
+    int ka = segment_slot(w, j, j + 1), kb = segment_slot(w, j + 1, j);
+    const wind_stream *st = w->stream;
+    return cos(theta) * table_at(w, st->val[ka], st->der[ka], t) + sin(theta) * table_at(w, st->val[kb], st->der[kb], t);
+}
+
+double cdpr_wind_gust(const cdpr_wind *w, double t)
+{
+    if (w->n == 0 || !isfinite(t)) return 0.0;
+    if (w->stream) return streamed_at(w, t);
+    return table_at(w, w->val, w->der, t);
 }
 
 /* Signed force (N) along the wind direction for a gust value g. */

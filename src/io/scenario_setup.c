@@ -403,19 +403,7 @@ static int check_run_length(setup *s, const cdpr_trajectory *traj)
                cdpr_trajectory_length(traj), sc->trajectory.max_speed, sc->trajectory.max_accel, CDPR_SCENARIO_MAX_TIME);
         return 1;
     }
-    if (!sc->wind.enabled) return 0;
-    /* the wind record is raised to the run's length (no repetition within the run): its table must fit */
-    cdpr_wind_def wd = sc->wind;
-    if (wd.duration >= T + 1.0) return 0; /* wind.duration itself was checked while loading */
-    wd.duration = T + 1.0;
-    char err[256] = "";
-    if (cdpr_wind_validate(&wd, err, sizeof err) == CDPR_OK) return 0;
-    double longest = (double)CDPR_WIND_MAX_GRID / (CDPR_WIND_GRID_PER_CUTOFF * sc->wind.cutoff_hz) - 1.0;
-    report(s, duration_key(sc, traj),
-           "with wind the run lasts at most %.0f s at wind.cutoff_hz = %g Hz (the wind record covers the run without "
-           "repeating, at most %ld table points); this run would last %.4g s: shorten it or lower wind.cutoff_hz",
-           floor(longest), sc->wind.cutoff_hz, (long)CDPR_WIND_MAX_GRID, T);  /* T is finite here */
-    return 1;
+    return 0; /* the wind covers any length of run: beyond one table it is streamed (cdpr/wind.h) */
 }
 
 /* ---- the closed loop ---- */

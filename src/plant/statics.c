@@ -257,12 +257,19 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
     return rc;
 }
 
-/* The closest tensions to T_ref within [lo, hi] (the CLOSEST method of cdpr/distribution.h); 0, -2 when
- * none exist, -1 when out of memory. */
-static int closest_within(const cdpr_model *m, cdpr_pose pose, const double *T_ref, const double *lo, const double *hi,
-                          double *T)
+/* The closest tensions to T_ref within [lo, hi] (the CLOSEST method of cdpr/distribution.h) by the prepared
+ * object d: 0, or -2 when none exist. Allocates nothing. */
+static int closest_by(cdpr_distribution *d, const cdpr_model *m, cdpr_pose pose, double *T)
 {
     double w[6];
+    cdpr_gravity_wrench(m, pose, w);
+    cdpr_td_result res;
+    cdpr_distribution_solve(d, pose, w, 0, T, &res);
+    return res.status == CDPR_TD_OK ? 0 : -2;
+}
+
+static cdpr_distribution *closest_create(const cdpr_model *m, const double *T_ref, const double *lo, const double *hi)
+{
     cdpr_distribution_def dd = cdpr_default_distribution_def();
     dd.method = CDPR_TD_CLOSEST;
     dd.f_min = lo;
@@ -270,12 +277,56 @@ static int closest_within(const cdpr_model *m, cdpr_pose pose, const double *T_r
     dd.reference = T_ref;
     cdpr_distribution *d = NULL;
     char err[160];
-    if (cdpr_distribution_create(m, &dd, &d, err, sizeof err) != CDPR_OK) return -1;
-    cdpr_gravity_wrench(m, pose, w);
-    cdpr_td_result res;
-    cdpr_distribution_solve(d, pose, w, 0, T, &res);
+    return cdpr_distribution_create(m, &dd, &d, err, sizeof err) == CDPR_OK ? d : NULL;
+}
+
+/* The closest tensions to T_ref within [lo, hi]; 0, -2 when none exist, -1 when out of memory. */
+static int closest_within(const cdpr_model *m, cdpr_pose pose, const double *T_ref, const double *lo, const double *hi,
+                          double *T)
+{
+    cdpr_distribution *d = closest_create(m, T_ref, lo, hi);
+    if (!d) return -1;
+    int rc = closest_by(d, m, pose, T);
     cdpr_distribution_destroy(d);
-    return res.status == CDPR_TD_OK ? 0 : -2;
+    return rc;
+}
+
+/* The tension floors max(f_min, 1 N) and ceilings f_max (+inf when unbounded) of the distribution. */
+static void tension_bounds(const cdpr_model *m, double *lo, double *hi)
+{
+    for (int i = 0; i < m->n_cables; ++i) {
+        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
+        hi[i] = m->cables[i].def.f_max > 0.0 ? m->cables[i].def.f_max : (double)INFINITY;
+    }
+}
+
+struct cdpr_tension_solver {
+    const cdpr_model *model;
+    cdpr_distribution *d;
+};
+
+cdpr_tension_solver *cdpr_tension_solver_create(const cdpr_model *m, const double *T_ref)
+{
+    if (m->n_cables > CDPR_TD_MAX_CABLES) return NULL;
+    double lo[CDPR_TD_MAX_CABLES], hi[CDPR_TD_MAX_CABLES];
+    tension_bounds(m, lo, hi);
+    cdpr_tension_solver *s = calloc(1, sizeof *s);
+    if (!s) return NULL;
+    s->model = m;
+    if (!(s->d = closest_create(m, T_ref, lo, hi))) {
+        free(s);
+        return NULL;
+    }
+    return s;
+}
+
+int cdpr_tension_solver_solve(cdpr_tension_solver *s, cdpr_pose pose, double *T) { return closest_by(s->d, s->model, pose, T); }
+
+void cdpr_tension_solver_destroy(cdpr_tension_solver *s)
+{
+    if (!s) return;
+    cdpr_distribution_destroy(s->d);
+    free(s);
 }
 
 int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
@@ -285,11 +336,8 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
     /* the exact QP closest to T_ref with the floors max(f_min, 1 N) and the ceilings f_max, also where J^T is
      * singular or nearly so */
     double lo[CDPR_TD_MAX_CABLES], hi[CDPR_TD_MAX_CABLES], inf[CDPR_TD_MAX_CABLES];
-    for (int i = 0; i < n; ++i) {
-        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
-        hi[i] = m->cables[i].def.f_max > 0.0 ? m->cables[i].def.f_max : (double)INFINITY;
-        inf[i] = (double)INFINITY;
-    }
+    tension_bounds(m, lo, hi);
+    for (int i = 0; i < n; ++i) inf[i] = (double)INFINITY;
     int rc = closest_within(m, pose, T_ref, lo, hi, T);
     if (rc != -2) return rc;
     /* none: leave in T the attempt that shows why (callers name the cable): without the ceilings, a cable

@@ -102,7 +102,14 @@ static cdpr_status sample_phase(cdpr_sim *s)
     return CDPR_OK;
 }
 
-static double sample_time(const cdpr_sim *s, long k) { return (double)k * (1.0 / s->def.sample_rate); }
+/* The instants of a run come from integer counters: sample k at k / f_s, row r at r / f_out, each one
+ * correctly rounded division of the exact quotient. Two instants that are the same rational number are
+ * therefore the same double (sample 16,384,000 at 1 kHz and row 1,638,400 at 100 Hz are both 16384.0), and
+ * rounding is monotone, so comparing the doubles orders the instants exactly: no tolerance, no gap of an ulp
+ * between a row and the sample that falls on it at any time of a run. (k * (1 / f_s) was not: it landed one
+ * ulp after the row from t = 16,384 s on, where an ulp exceeds any fixed absorption, and the integrator was
+ * asked for a step of one ulp.) */
+static double sample_time(const cdpr_sim *s, long k) { return (double)k / s->def.sample_rate; }
 
 static double row_time(const cdpr_sim *s, long r) { return (double)r / s->out.rate; }
 
@@ -110,10 +117,9 @@ static cdpr_status advance(cdpr_sim *s, double t_target)
 {
     if (s->run.failed) return CDPR_ERR_SOLVER;
     if (!s->sampled) return integrate_to(s, t_target);
-    double dt = 1.0 / s->def.sample_rate;
     for (;;) {
         double ts = sample_time(s, s->run.sample_index);
-        if (ts > t_target + 1e-9 * dt) break;
+        if (ts > t_target) break; /* a sample at the target itself comes first */
         cdpr_status st = integrate_to(s, ts);
         if (st == CDPR_OK) st = sample_phase(s);
         if (st != CDPR_OK) return st;
@@ -166,7 +172,7 @@ cdpr_status cdpr_sim_next_row(cdpr_sim *s, double *row)
     double t = row_time(s, s->run.row_index);
     cdpr_status st = advance(s, t);
     if (st != CDPR_OK) return st;
-    /* inputs at the row's time (a sample instant may lie an ulp after it: see sample_time) */
+    /* the inputs at the row's time */
     cdpr_sim_evaluate_data_at(s, t);
     if (!s->closes_loop) dispatch_samples(s); /* the blocks observe once per row */
     record(s, t, row);
@@ -191,8 +197,11 @@ cdpr_status cdpr_sim_step(cdpr_sim *s)
     double t;
     if (s->sampled) {
         t = sample_time(s, s->run.sample_index);
-    } else { /* the next instant of the sample grid after now */
-        long k = (long)floor(s->run.t * s->def.sample_rate * (1.0 + 1e-12)) + 1;
+    } else { /* the next instant of the sample grid after now, found by exact comparisons of grid instants */
+        long k = (long)floor(s->run.t * s->def.sample_rate);
+        if (k < 0) k = 0;
+        while (k > 0 && sample_time(s, k - 1) > s->run.t) k--;
+        while (sample_time(s, k) <= s->run.t) k++;
         t = sample_time(s, k);
     }
     if (t > s->duration) {

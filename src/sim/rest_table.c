@@ -6,9 +6,31 @@
 #include "cdpr/statics.h"
 #include "sim/sim_internal.h"
 
-/** Most entries (nodes times cables) of the rest-length table: 10 million (160 MB with the rates, about 30 s of
- *  set-up for 8 cables; a node costs three tension distributions). */
+/** Most entries (nodes times cables) of the rest-length table: 10 million. Set-up computes every node once (a
+ *  tension distribution, ~8 us; three for a table kept whole), so this bounds the set-up time (~10 s for 8
+ *  cables), not the memory: past CDPR_REST_TABLE_WINDOW nodes only a window is kept. */
 #define CDPR_REST_TABLE_MAX_ENTRIES 10000000L
+
+/* The mutable part of a table: the nodes held (all, or a window of CDPR_REST_TABLE_WINDOW) and, for a window,
+ * what computing a node needs, with its scratch. */
+struct rest_window {
+    long first, cap;   /* nodes first .. first + cap - 1 are held (first = -1: none yet) */
+    double *l0, *rate; /* cap * n_cables each, node-major */
+    const cdpr_model *model;
+    const cdpr_trajectory *traj;
+    const cdpr_sim_def *def;
+    cdpr_tension_solver *solver; /* the pre-tension distribution, prepared (NULL: rigid mode, or too many cables) */
+    double *scratch;             /* 3 n doubles (T, l0(t + h), l0(t - h)) */
+};
+
+/* The pre-tensions by role: T_ref of the distribution. */
+static void pretensions(const cdpr_model *m, const cdpr_sim_def *def, double *tref)
+{
+    for (int i = 0; i < m->n_cables; ++i) {
+        cdpr_cable_role r = m->cables[i].def.role;
+        tref[i] = r == CDPR_ROLE_UPPER ? def->pretension_upper : (r == CDPR_ROLE_LOWER ? def->pretension_lower : def->pretension_other);
+    }
+}
 
 int cdpr_rest_lengths_for_pose(const cdpr_model *m, const cdpr_sim_def *def, cdpr_pose pose, double *l0)
 {
@@ -23,13 +45,24 @@ int cdpr_rest_lengths_for_pose(const cdpr_model *m, const cdpr_sim_def *def, cdp
         tt = malloc(sizeof(double) * (size_t)n);
         if (!tref || !tt) { free(tref); free(tt); return -1; }
     }
-    for (int i = 0; i < n; ++i) {
-        cdpr_cable_role r = m->cables[i].def.role;
-        tref[i] = r == CDPR_ROLE_UPPER ? def->pretension_upper : (r == CDPR_ROLE_LOWER ? def->pretension_lower : def->pretension_other);
-    }
+    pretensions(m, def, tref);
     int rc = cdpr_tension_distribution(m, pose, tref, tt);
     if (rc == 0) cdpr_rest_lengths_for_tensions(m, pose, tt, l0);
     if (tref != Tref) { free(tref); free(tt); }
+    return rc;
+}
+
+/* cdpr_rest_lengths_at with the window's prepared distribution (the same numbers; nothing allocated), or
+ * without one (rigid mode; more cables than the prepared distribution takes: allocates). */
+static int rest_lengths_by(const rest_window *w, double t, double *l0)
+{
+    if (!w->solver) return cdpr_rest_lengths_at(w->model, w->traj, w->def, t, l0);
+    cdpr_traj_sample ts;
+    cdpr_trajectory_eval(w->traj, t, &ts);
+    cdpr_pose pose = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
+    double *tt = w->scratch;
+    int rc = cdpr_tension_solver_solve(w->solver, pose, tt);
+    if (rc == 0) cdpr_rest_lengths_for_tensions(w->model, pose, tt, l0);
     return rc;
 }
 
@@ -84,6 +117,44 @@ int cdpr_rest_lengths_at(const cdpr_model *m, const cdpr_trajectory *traj, const
     return cdpr_rest_lengths_for_pose(m, def, pose, l0);
 }
 
+/* Node k: its rest lengths (exact) and their rates (central difference of the exact function over +-1 ms;
+ * one-sided, or zero, where a neighbouring pose cannot be held). Scratch from w; allocates nothing. */
+static int node_values(const rest_window *w, double dt, long k, double *l0, double *rt)
+{
+    int n = w->model->n_cables;
+    double *lp = w->scratch + n, *lm = lp + n;
+    const double h = 1e-3, t = (double)k * dt;
+    int rc = rest_lengths_by(w, t, l0);
+    if (rc != 0) return rc;
+    int rp = rest_lengths_by(w, t + h, lp);
+    int rm = rest_lengths_by(w, t - h, lm);
+    for (int i = 0; i < n; ++i) {
+        double hi = rp == 0 ? lp[i] : l0[i], lo = rm == 0 ? lm[i] : l0[i];
+        double span = (rp == 0 ? h : 0.0) + (rm == 0 ? h : 0.0);
+        rt[i] = span > 0.0 ? (hi - lo) / span : 0.0;
+    }
+    return 0;
+}
+
+/* Holds nodes from `first` on (as many as fit in the window and the table). */
+static void fill_window(rest_window *w, const cdpr_rest_table *tab, long first)
+{
+    int n = tab->n_cables;
+    w->first = first;
+    for (long j = 0; j < w->cap && first + j < tab->n_nodes; ++j)
+        node_values(w, tab->dt, first + j, w->l0 + j * n, w->rate + j * n); /* feasible: checked at set-up */
+}
+
+static void window_free(rest_window *w)
+{
+    if (!w) return;
+    free(w->l0);
+    free(w->rate);
+    free(w->scratch);
+    cdpr_tension_solver_destroy(w->solver);
+    free(w);
+}
+
 cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, const cdpr_trajectory *traj,
                                   const cdpr_sim_def *def, double duration, cdpr_issue_fn fn, void *user)
 {
@@ -103,38 +174,52 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, con
         return CDPR_ERR_INPUT;
     }
     long nodes = want < 2.0 ? 2 : (long)want;
-    duration = span;
     tab->n_cables = n;
-    tab->n_nodes = (int)nodes;
-    tab->dt = duration / (double)(nodes - 1);
+    tab->n_nodes = nodes;
+    tab->dt = span / (double)(nodes - 1);
     if (!(tab->dt > 0)) tab->dt = 1.0;
-    tab->l0 = malloc(sizeof(double) * (size_t)(nodes * n));
-    tab->rate = malloc(sizeof(double) * (size_t)(nodes * n));
-    double *lp = malloc(sizeof(double) * (size_t)n), *lm = malloc(sizeof(double) * (size_t)n);
-    if (!tab->l0 || !tab->rate || !lp || !lm) {
-        free(lp); free(lm);
-        return CDPR_ERR_NOMEM;
+    rest_window *w = tab->win = calloc(1, sizeof *w);
+    if (!w) return CDPR_ERR_NOMEM;
+    w->model = m;
+    w->traj = traj;
+    w->def = def;
+    w->scratch = malloc(sizeof(double) * 3 * (size_t)(n > 0 ? n : 1));
+    if (!w->scratch) return CDPR_ERR_NOMEM;
+    if (def->rest_mode != CDPR_REST_RIGID) {
+        pretensions(m, def, w->scratch);
+        w->solver = cdpr_tension_solver_create(m, w->scratch); /* NULL past CDPR_TD_MAX_CABLES: the whole table */
     }
-    /* node values exact; node derivatives by a central difference of the exact function */
-    const double h = 1e-3;
+    /* a window needs nodes computed during the run without allocating: rigid mode, or the prepared distribution */
+    int windowed = nodes > CDPR_REST_TABLE_WINDOW && (def->rest_mode == CDPR_REST_RIGID || w->solver);
+    w->cap = windowed ? CDPR_REST_TABLE_WINDOW : nodes;
+    w->l0 = malloc(sizeof(double) * (size_t)(w->cap * n));
+    w->rate = malloc(sizeof(double) * (size_t)(w->cap * n));
+    if (!w->l0 || !w->rate) return CDPR_ERR_NOMEM;
+    /* every node is computed once here: the whole table is kept, or (a window) every node's pose is checked
+     * so that a pose the cables cannot hold is reported now, at the trajectory, not in the middle of the run */
+    double *l0 = w->l0, *rt = w->rate;
     for (long k = 0; k < nodes; ++k) {
-        double t = (double)k * tab->dt;
-        double *l0 = tab->l0 + k * n, *rt = tab->rate + k * n;
-        int rc = cdpr_rest_lengths_at(m, traj, def, t, l0);
-        if (rc == 0) rc = cdpr_rest_lengths_at(m, traj, def, t + h, lp);
-        if (rc == 0) rc = cdpr_rest_lengths_at(m, traj, def, t - h, lm);
+        int rc;
+        if (nodes <= w->cap) {
+            rc = node_values(w, tab->dt, k, l0 + k * n, rt + k * n);
+        } else {
+            rc = rest_lengths_by(w, (double)k * tab->dt, l0);
+        }
         if (rc != 0) {
             char path[64] = "trajectory", msg[512];
-            infeasible_message(m, traj, def, t, path, sizeof path, msg, sizeof msg);
+            infeasible_message(m, traj, def, (double)k * tab->dt, path, sizeof path, msg, sizeof msg);
             if (fn) fn(user, path, msg);
-            free(lp); free(lm);
             return CDPR_ERR_INPUT;
         }
-        for (int i = 0; i < n; ++i) rt[i] = (lp[i] - lm[i]) / (2.0 * h);
     }
-    free(lp);
-    free(lm);
+    if (nodes <= w->cap) w->first = 0;
+    else fill_window(w, tab, 0);
     return CDPR_OK;
+}
+
+size_t cdpr_rest_table_bytes(const cdpr_rest_table *tab)
+{
+    return tab->win ? 2 * sizeof(double) * (size_t)(tab->win->cap * tab->n_cables) : 0;
 }
 
 void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate)
@@ -142,15 +227,18 @@ void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, doub
     int n = tab->n_cables;
     double u = t / tab->dt;
     if (u < 0.0) u = 0.0;
-    int k = (int)u;
+    long k = u < (double)tab->n_nodes ? (long)u : tab->n_nodes;
     if (k > tab->n_nodes - 2) k = tab->n_nodes - 2;
     double s = u - (double)k;
     if (s > 1.0) s = 1.0;
+    rest_window *w = tab->win;
+    if (k < w->first || k + 1 >= w->first + w->cap) /* outside the window: hold from a node before k on */
+        fill_window(w, tab, k >= 2 ? k - 2 : 0);
     double s2 = s * s, s3 = s2 * s, h = tab->dt;
     /* written as a + h01 (b - a) + ... (h00 = 1 - h01) so that constant data stay exactly constant */
     double h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
     double d10 = 3 * s2 - 4 * s + 1, d01 = (-6 * s2 + 6 * s) / h, d11 = 3 * s2 - 2 * s;
-    const double *a = tab->l0 + (long)k * n, *b = a + n, *ma = tab->rate + (long)k * n, *mb = ma + n;
+    const double *a = w->l0 + (k - w->first) * n, *b = a + n, *ma = w->rate + (k - w->first) * n, *mb = ma + n;
     for (int i = 0; i < n; ++i) {
         l0[i] = a[i] + h01 * (b[i] - a[i]) + h * (h10 * ma[i] + h11 * mb[i]);
         if (rate) rate[i] = d01 * (b[i] - a[i]) + d10 * ma[i] + d11 * mb[i];
@@ -159,7 +247,6 @@ void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, doub
 
 void cdpr_rest_table_free(cdpr_rest_table *tab)
 {
-    free(tab->l0);
-    free(tab->rate);
-    tab->l0 = tab->rate = NULL;
+    window_free(tab->win);
+    tab->win = NULL;
 }

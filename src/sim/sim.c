@@ -80,8 +80,8 @@ static int check_footprint(const cdpr_sim *s, cdpr_issue_sink *sink)
         cur = next;
     } while (cur != start && nh <= nt);
     int bad = 0;
-    for (int k = 0; k < s->table.n_nodes && !bad; ++k) {
-        double t = k * s->table.dt;
+    for (long k = 0; k < s->table.n_nodes && !bad; ++k) {
+        double t = (double)k * s->table.dt;
         cdpr_traj_sample ts;
         cdpr_trajectory_eval(s->traj, t, &ts);
         for (int h = 0; h < nh; ++h) {
@@ -243,6 +243,17 @@ static int start_blocks(cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_issue_si
 
 /* ---- create / destroy ---- */
 
+/* Rows at r / rate for r = 0, 1, ... while r / rate <= duration (the engine's instants: exact comparisons of
+ * correctly rounded quotients, so a duration of 265 at 100 Hz has its row at exactly 265). */
+static long row_count(double duration, double rate)
+{
+    long r = (long)floor(duration * rate);
+    if (r < 0) r = 0;
+    while (r > 0 && (double)r / rate > duration) r--;
+    while ((double)(r + 1) / rate <= duration) r++;
+    return r + 1;
+}
+
 cdpr_status cdpr_sim_create(const cdpr_model *model, const cdpr_trajectory *traj, const cdpr_sim_def *def,
                             const cdpr_output_def *out, cdpr_sim **sim_out, cdpr_issue_fn fn, void *user)
 {
@@ -318,7 +329,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_sim_destroy(s);
         return CDPR_ERR_INPUT;
     }
-    s->n_rows = (long)floor(s->duration * out->rate + 1e-9) + 1;
+    s->n_rows = row_count(s->duration, out->rate);
     /* the first sample is at t = 0: the controller acts from the start */
     if (s->closes_loop) cdpr_sim_sample_now(s);
     s->run.sample_index = 1;

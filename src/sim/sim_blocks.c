@@ -475,7 +475,7 @@ int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdp
     if (!wb) return -1;
     if (mods && mods->wind && mods->wind->enabled) {
         cdpr_wind_def wd = *mods->wind;
-        if (wd.duration < s->duration + 1.0) wd.duration = s->duration + 1.0; /* no repetition within the run */
+        wd.span = s->duration + 1.0; /* no repetition within the run (streamed beyond one table) */
         char err[256] = "";
         if (cdpr_wind_create(&wd, &wb->wind, err, sizeof err) != CDPR_OK) {
             free(wb);

@@ -16,13 +16,20 @@
 #include "sim/integrator.h"
 
 /* Commanded open-loop rest lengths along the trajectory, sampled on a uniform grid and
- * interpolated by cubic Hermite splines (C1 in time, exact node derivatives). */
+ * interpolated by cubic Hermite splines (C1 in time, exact node derivatives). A trajectory of up to
+ * CDPR_REST_TABLE_WINDOW nodes is tabulated whole at set-up; a longer one keeps a window of that many
+ * nodes, computed when an evaluation leaves it (each node is a function of its index alone, so the values
+ * are those of a whole table and a restored run continues bit for bit). The window is a cache behind the
+ * pointer: evaluating writes it, never allocates; a table belongs to one simulation. */
+#define CDPR_REST_TABLE_WINDOW 16384L
+
+typedef struct rest_window rest_window;
+
 typedef struct cdpr_rest_table {
     int n_cables;
-    int n_nodes;
+    long n_nodes;
     double dt;
-    double *l0;   /* n_nodes * n_cables, node-major */
-    double *rate; /* n_nodes * n_cables */
+    rest_window *win;
 } cdpr_rest_table;
 
 /* The open-loop rest lengths of every cable at time t (baseline or pre-tensioned mode). Returns 0,
@@ -34,6 +41,8 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *model,
 /* l0 and rate (rate may be NULL) at time t; t is clamped to the table. No allocation. */
 void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate);
 void cdpr_rest_table_free(cdpr_rest_table *tab);
+/* Bytes the table holds (the whole table, or its window). */
+size_t cdpr_rest_table_bytes(const cdpr_rest_table *tab);
 
 /* The scalar part of the run state (saved as one struct). */
 typedef struct sim_run {
