@@ -26,7 +26,7 @@ def test_steps_are_sample_periods():
         assert sim.sample_period == 1e-3  # closed loop at simulation.sample_rate = 1 kHz
         for k in range(1, 251):
             assert sim.step()
-            assert sim.t == k * (1.0 / 1000)
+            assert sim.t == k / 1000  # the engine's instants: k / f_s, one correctly rounded division
         assert sim.advance_to(3.9995)
         n = 0
         while sim.step():
