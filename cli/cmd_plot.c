@@ -1,4 +1,5 @@
-/* cmd_plot.c — `cdpr plot DIR [--format png|svg|both] [--quiet]`: the standard figures of a finished run. */
+/* cmd_plot.c — `cdpr plot DIR [--format png|svg|both] [--quiet]`: the standard figures of a finished run, or
+ * of a study. */
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -20,6 +21,9 @@ static void usage(FILE *f)
           "  --quiet      print nothing but errors\n"
           "On the output directory of `cdpr workspace` it redraws that command's figures from DIR/workspace.csv\n"
           "in DIR: slice_z<Z> at the heights recorded in workspace.json (--slices z1,... for others) and cloud.\n"
+          "On a study folder of `cdpr sweep` (runs.csv, study.json) it draws DIR/plots/errors_by_case (box plots\n"
+          "of the RMS of e_z, roll, pitch and yaw per case) and, with two varied numeric keys, map_ez_rms (the RMS\n"
+          "vertical error over them; crosses: runs that failed or lost a cable's tension).\n"
           "Any number of cables and towers: beyond 12 cables (8 towers) a figure draws the range of each role\n"
           "and the two extreme cables. A figure that fails does not stop the others; each failure is named.\n"
           "Exit status: 0 done, 1 gnuplot missing or a figure failed (named on stderr), 2 bad input.\n",
@@ -103,6 +107,7 @@ int cmd_plot(int argc, char **argv)
         else { fprintf(stderr, "cdpr plot: more than one directory given ('%s')\n", a); return CLI_BAD_INPUT; }
     }
     if (!dir) { fprintf(stderr, "cdpr plot: which run? give its output directory\n"); usage(stderr); return CLI_BAD_INPUT; }
+    if (plot_is_study(dir)) return plot_study_figures(dir, formats, quiet);
     char probe[4200];
     snprintf(probe, sizeof probe, "%s/workspace.csv", dir);
     int is_ws = access(probe, F_OK) == 0;

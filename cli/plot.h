@@ -205,6 +205,12 @@ void plot_batch_run(plot_batch *b, int parallel);
 /* Prints the message for a missing gnuplot on stderr. */
 void plot_report_no_gnuplot(const char *who, const char *where);
 
+/* 1 when dir holds a study of `cdpr sweep` (study.json and runs.csv). */
+int plot_is_study(const char *dir);
+/* `cdpr plot DIR` on a study (cli/plot_study.c): box plots per case, a map over two varied numeric keys;
+ * returns a CLI_* status. */
+int plot_study_figures(const char *dir, int formats, int quiet);
+
 /* Removes DIR/NAME.{gp,png,svg,dat} (the files a figure writes); missing files are fine. */
 void plot_remove_figure_files(const char *dir, const char *name);
 
