@@ -12,7 +12,7 @@
 #include "cdpr/trajectory.h"
 
 /* Exit statuses. */
-enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2, CLI_SIGINT = 130, CLI_SIGTERM = 143 };
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2, CLI_STRICT = 3, CLI_SIGINT = 130, CLI_SIGTERM = 143 };
 
 /* The signal that asked us to stop (0 = none); set by the handler, read by the loops. */
 extern volatile sig_atomic_t cli_stop_signal;
@@ -63,6 +63,9 @@ typedef struct cli_run_opts {
     int progress;      /* draw a progress bar on stderr */
     cdpr_scenario_world *world; /* set up already (cli_prepare): run it instead of setting up again; NULL = set up here.
                                  * The caller keeps it and frees it after the run. */
+    int strict;        /* 1 = a warning fails the run (status "failed", exit CLI_STRICT) */
+    int n_pre;         /* warnings found before the run (the pre-flight check), put first */
+    const cdpr_warning *pre;
 } cli_run_opts;
 
 typedef struct cli_run_result {
@@ -74,7 +77,15 @@ typedef struct cli_run_result {
     int n_cols;
     char message[300];
     char series[64];       /* the time series' file name in the directory ("timeseries.csv"; "" for format none) */
+    int n_warnings;        /* the run's warnings (pre-flight first), also in summary.json */
+    cdpr_warning *warnings; /* n_warnings entries (freed by cli_run_result_free) */
+    long warnings_dropped; /* distinct warnings beyond those kept */
 } cli_run_result;
+
+/* Most warning lines printed at the end of a run; the rest are counted in one line (summary.json has all). */
+#define CLI_WARNING_LINES 12
+/* Prints warnings on f, one line each ("PREFIX: warning: ..."), at most CLI_WARNING_LINES, then how many more. */
+void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time);
 
 /* Runs a scenario into opts->dir: timeseries.csv (or .npy, or none: output.format), summary.json, resolved.yaml. */
 int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res);

@@ -1373,7 +1373,9 @@ static void md_error_table(FILE *f, const paper_ctx *ctx, int max)
         md_num(f, 1e3 * stat_of(r, "ez_est_error", max));
         int done = r->status == RUN_COMPLETE && r->res.summary;
         if (!max) {
-            fprintf(f, " %s |\n", status_word(r->status));
+            long nw = r->ran ? r->res.n_warnings + r->res.warnings_dropped : 0;
+            if (nw > 0) fprintf(f, " %s, %ld warning%s |\n", status_word(r->status), nw, nw == 1 ? "" : "s");
+            else fprintf(f, " %s |\n", status_word(r->status));
             continue;
         }
         double tmin = HUGE_VAL, tmax = -HUGE_VAL, dmax = -HUGE_VAL;
@@ -1444,6 +1446,38 @@ static void md_runs(FILE *f, const paper_ctx *ctx)
     }
 }
 
+/* Every run's warnings (summary.json has the same with every number). */
+static void md_warnings(FILE *f, const paper_ctx *ctx)
+{
+    int any = 0;
+    for (int k = 0; k < N_RUNS; ++k) any |= ctx->runs[k].ran && (ctx->runs[k].res.n_warnings || ctx->runs[k].res.warnings_dropped);
+    fputs("\n## Warnings\n\n", f);
+    if (!any) {
+        fputs("No run has a warning.\n", f);
+        return;
+    }
+    fputs("What each run reports about itself (docs/warnings.md explains the codes; runs/<name>/summary.json has them "
+          "too). A run without a line here has none.\n\n"
+          "| run | code | what | for (s) | share | count | first … last (s) | extreme |\n"
+          "|---|---|---|---:|---:|---:|---|---:|\n", f);
+    for (int k = 0; k < N_RUNS; ++k) {
+        const run_state *r = &ctx->runs[k];
+        if (!r->ran) continue;
+        double T = r->res.stats.t;
+        for (int i = 0; i < r->res.n_warnings; ++i) {
+            const cdpr_warning *w = &r->res.warnings[i];
+            double d = T > 0 ? fmin(w->duration, T) : w->duration;
+            fprintf(f, "| %s | %s | %s | %.4g | %.3g%% | %ld | %.4g … %.4g |", paper_runs[k].name, w->code, w->message, d,
+                    T > 0 ? 100.0 * d / T : 0.0, w->count, w->first_t, w->last_t);
+            if (isfinite(w->extreme)) fprintf(f, " %.4g |\n", w->extreme);
+            else fputs(" – |\n", f);
+        }
+        if (r->res.warnings_dropped)
+            fprintf(f, "| %s | – | %ld more distinct warnings, counted but not kept | | | | | |\n", paper_runs[k].name,
+                    r->res.warnings_dropped);
+    }
+}
+
 static void md_figures(FILE *f, const paper_ctx *ctx)
 {
     static const char *const word[] = {"not drawn", "drawn", "skipped", "failed", "script only"};
@@ -1481,6 +1515,7 @@ static int write_results(FILE *f, const void *vctx)
     md_error_table(f, ctx, 1);
     md_effects(f, ctx);
     md_runs(f, ctx);
+    md_warnings(f, ctx);
     md_figures(f, ctx);
     fputs("\nHow long each part took: [timing.md](timing.md) (this file holds no timing: it is the same whatever the "
           "machine and the number of threads, -j).\n",

@@ -7,7 +7,7 @@
 
 static void usage(FILE *f)
 {
-    fputs("usage: cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet] [--view]\n"
+    fputs("usage: cdpr run [SCENARIO.yaml] [-o DIR] [--set KEY=VALUE ...] [--force] [--quiet] [--view] [--strict]\n"
           "\n"
           "Simulates a scenario (default: the paper's, embedded) and writes DIR/timeseries.csv,\n"
           "DIR/summary.json and DIR/resolved.yaml (every parameter used; `cdpr run DIR/resolved.yaml`\n"
@@ -20,7 +20,14 @@ static void usage(FILE *f)
           "  --force           write into a non-empty directory that holds no previous cdpr output\n"
           "  --quiet           no progress bar\n"
           "  --view            also write DIR/replay.html, the run's 3D replay (as `cdpr view DIR`)\n"
-          "Exit status: 0 done, 1 the run failed numerically, 2 bad input, 130/143 interrupted.\n",
+          "  --strict          a warning fails the run: exit status 3, summary.json status \"failed\"\n"
+          "\n"
+          "Before simulating, a pre-flight check walks the trajectory (as `cdpr check`); what it finds and what\n"
+          "the run finds (slack cables, forces above force_max, an invalid estimate, saturated compensation,\n"
+          "docs/warnings.md lists every code) are warnings: one line each on stderr at the end, and in\n"
+          "summary.json, whose status is then \"complete_with_warnings\" instead of \"complete\".\n"
+          "Exit status: 0 done, 1 the run failed numerically, 2 bad input, 3 warnings under --strict,\n"
+          "130/143 interrupted.\n",
           f);
 }
 
@@ -28,7 +35,7 @@ int cmd_run(int argc, char **argv)
 {
     const char *file = NULL, *dir = "out/run";
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    int n_sets = 0, force = 0, quiet = 0, view = 0;
+    int n_sets = 0, force = 0, quiet = 0, view = 0, strict = 0;
     if (!sets) return CLI_FAILED;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -39,6 +46,7 @@ int cmd_run(int argc, char **argv)
         else if (!strcmp(a, "--force")) force = 1;
         else if (!strcmp(a, "--quiet")) quiet = 1;
         else if (!strcmp(a, "--view")) view = 1;
+        else if (!strcmp(a, "--strict")) strict = 1;
         else if (a[0] == '-' ) { fprintf(stderr, "cdpr run: unknown or incomplete option '%s'\n", a); usage(stderr); free(sets); return CLI_BAD_INPUT; }
         else if (!file) file = a;
         else { fprintf(stderr, "cdpr run: more than one scenario file given ('%s')\n", a); free(sets); return CLI_BAD_INPUT; }
@@ -61,18 +69,21 @@ int cmd_run(int argc, char **argv)
         cdpr_scenario_free(&sc);
         return rc;
     }
-    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty(), &w};
+    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty(), &w, strict, 0, NULL};
     cli_run_result res;
     rc = cli_run_scenario(&sc, &opts, &res);
-    if (rc == CLI_OK || rc == CLI_SIGINT || rc == CLI_SIGTERM) {
-        printf("%s: ", rc == CLI_OK ? "results" : "interrupted; partial results");
+    if (rc == CLI_OK || rc == CLI_STRICT || rc == CLI_SIGINT || rc == CLI_SIGTERM) {
+        printf("%s: ", rc == CLI_OK ? "results" : rc == CLI_STRICT ? "failed (--strict); results" : "interrupted; partial results");
         if (res.series[0]) printf("%s/%s, ", dir, res.series);
         printf("%s/summary.json, %s/resolved.yaml\n", dir, dir);
-        if (rc == CLI_OK)
+        if (rc == CLI_OK || rc == CLI_STRICT)
             printf("simulated %.1f s in %.2f s (%.0fx real time); RMS error x %.3g mm, y %.3g mm, z %.3g mm\n",
                    res.stats.t, res.wall_time, res.wall_time > 0 ? res.stats.t / res.wall_time : 0.0,
                    1e3 * cdpr_summary_rms(res.summary, "ex"), 1e3 * cdpr_summary_rms(res.summary, "ey"),
                    1e3 * cdpr_summary_rms(res.summary, "ez"));
+        if (res.n_warnings || res.warnings_dropped)
+            printf("%ld warning%s (stderr, %s/summary.json)\n", res.n_warnings + res.warnings_dropped,
+                   res.n_warnings + res.warnings_dropped == 1 ? "" : "s", dir);
     }
     cli_run_result_free(&res);
     cdpr_scenario_world_free(&w);

@@ -407,3 +407,14 @@ int cli_parse_list(const char *s, double *out, int n)
     }
     return *p == 0 ? 0 : -1;
 }
+
+void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time)
+{
+    char line[512];
+    for (int k = 0; k < n && k < CLI_WARNING_LINES; ++k) {
+        cdpr_warning_format(&w[k], run_time, line, sizeof line);
+        fprintf(f, "%s: warning: %s\n", prefix, line);
+    }
+    long more = (n > CLI_WARNING_LINES ? n - CLI_WARNING_LINES : 0) + dropped;
+    if (more > 0) fprintf(f, "%s: warning: %ld more warning%s (summary.json lists them)\n", prefix, more, more == 1 ? "" : "s");
+}

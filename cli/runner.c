@@ -47,6 +47,9 @@ static char **copy_names(int n, const char *const *names)
 void cli_run_result_free(cli_run_result *res)
 {
     cdpr_summary_destroy(res->summary);
+    free(res->warnings);
+    res->warnings = NULL;
+    res->n_warnings = 0;
     if (res->names) {
         for (int i = 0; i < res->n_cols; ++i) free((char *)res->names[i]);
         free((void *)res->names);
@@ -147,7 +150,34 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     res->wall_time = cli_now() - t0;
     res->stats = cdpr_sim_get_stats(sim);
     if (opts->progress) progress(opts->label, res->stats.t, T, 1);
+    /* the warnings: the pre-flight's, then the simulation's */
+    if (!cdpr_sim_signals_const(sim)->has_estimate) cdpr_summary_invalidate(res->summary, "ez_est_error");
+    int nsw = cdpr_sim_warning_count(sim);
+    res->warnings = malloc(sizeof *res->warnings * (size_t)(opts->n_pre + nsw + 1));
+    if (res->warnings) {
+        for (int k = 0; k < opts->n_pre; ++k) res->warnings[res->n_warnings++] = opts->pre[k];
+        for (int k = 0; k < nsw; ++k) res->warnings[res->n_warnings++] = *cdpr_sim_warning(sim, k);
+    }
+    res->warnings_dropped = cdpr_sim_warnings_dropped(sim);
+    int n_warn = res->n_warnings + (res->warnings_dropped > 0);
+    if (res->exit_code == CLI_OK && n_warn > 0) status = "complete_with_warnings";
+    if (res->exit_code == CLI_OK && n_warn > 0 && opts->strict) {
+        status = "failed";
+        res->exit_code = CLI_STRICT;
+        snprintf(res->message, sizeof res->message, "--strict: the run has %ld warning%s", res->n_warnings + res->warnings_dropped,
+                 res->n_warnings + res->warnings_dropped == 1 ? "" : "s");
+    }
     int io_fail = cdpr_series_close(ts) != 0;
+    if (res->exit_code != CLI_FAILED && ts_tmp[0] && !io_fail && rename(ts_tmp, ts_fin) != 0) io_fail = 1;
+    if (res->exit_code == CLI_STRICT) {
+        char p[4096];
+        snprintf(p, sizeof p, "%s/error.txt", opts->dir);
+        FILE *e = fopen(p, "w");
+        if (e) {
+            fprintf(e, "%s\n", res->message);
+            fclose(e);
+        }
+    }
     if (res->exit_code == CLI_FAILED) {
         /* keep the rows for debugging under a name that does not look finished, and say why */
         fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
@@ -159,7 +189,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             fclose(e);
         }
     } else {
-        if (io_fail || (ts_tmp[0] && rename(ts_tmp, ts_fin) != 0)) {
+        if (io_fail) {
             fprintf(stderr, "%s: cannot finish writing the results\n", opts->dir);
             res->exit_code = CLI_FAILED;
         }
@@ -177,6 +207,9 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         info.n_extra = 1;
         info.extra_names = extra_names;
         info.extra_values = extra_values;
+        info.n_warnings = res->n_warnings;
+        info.warnings = res->warnings;
+        info.warnings_dropped = res->warnings_dropped;
         summary_ctx ctx = {res->summary, &info};
         if (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
             cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0) {
@@ -184,6 +217,9 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             res->exit_code = CLI_FAILED;
         }
     }
+    if (res->n_warnings || res->warnings_dropped)
+        cli_print_warnings(stderr, opts->label ? opts->label : sc->source, res->n_warnings, res->warnings, res->warnings_dropped, res->stats.t);
+    if (res->exit_code == CLI_STRICT) fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
     free(row);
     if (!opts->world) cdpr_sim_destroy(sim);
     cli_free_world(&w);

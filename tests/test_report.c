@@ -350,11 +350,20 @@ static void test_summary_json_text(void **state)
     const char *names[] = {"t", "ez", "cable1_tension", "tower1_deflection"};
     cdpr_summary *s = cdpr_summary_create(4, names);
     const double r[3][4] = {{0, 3, 100, 0.001}, {1, -4, 50, -0.003}, {2, 0, 70, 0.002}};
+    assert_int_equal(cdpr_summary_track_difference(s, "d", "ez", "cable1_tension"), 0);
     for (int k = 0; k < 3; ++k) cdpr_summary_add(s, r[k]);
+    assert_int_equal(cdpr_summary_invalidate(s, "d"), 0); /* e.g. no estimator ran: null, not a number */
+    assert_int_equal(cdpr_summary_invalidate(s, "nothing"), -1);
+    assert_true(isnan(cdpr_summary_rms(s, "d")) && isnan(cdpr_summary_max_abs(s, "d")));
+    /* a warning reported in 3 samples of 1 s, the first at 0.5 s: 3 s counted, at most the 2 s simulated */
+    cdpr_warning wn = {"cable_slack", 1, 0, 0.5, 1.5, 3, 3.0, -2.5, "cable 1 \"slack\""};
     cdpr_run_info info;
     memset(&info, 0, sizeof info);
+    info.n_warnings = 1;
+    info.warnings = &wn;
+    info.warnings_dropped = 4;
     info.scenario = "a\"b";
-    info.status = "complete";
+    info.status = "complete_with_warnings";
     info.message = "";
     info.duration = 2;
     info.stats.t = 2;
@@ -379,13 +388,20 @@ static void test_summary_json_text(void **state)
     /* sqrt(25 / 3) = 2.88675134594..., 10 digits */
     const char *want = "{\n"
                        "  \"scenario\": \"a\\\"b\",\n"
-                       "  \"status\": \"complete\",\n"
+                       "  \"status\": \"complete_with_warnings\",\n"
                        "  \"message\": \"\",\n"
+                       "  \"warnings\": [\n"
+                       "    {\"code\": \"cable_slack\", \"cable\": 1, \"tower\": 0, \"first_t\": 0.5, \"last_t\": 1.5, "
+                       "\"count\": 3, \"duration\": 2, \"fraction\": 1, \"extreme\": -2.5, "
+                       "\"message\": \"cable 1 \\\"slack\\\"\"}\n"
+                       "  ],\n"
+                       "  \"warnings_dropped\": 4,\n"
                        "  \"duration\": 2,\n"
                        "  \"simulated_time\": 2,\n"
                        "  \"rows\": 3,\n"
                        "  \"errors\": {\n"
-                       "    \"ez\": {\"rms\": 2.886751346, \"max_abs\": 4}\n"
+                       "    \"ez\": {\"rms\": 2.886751346, \"max_abs\": 4},\n"
+                       "    \"d\": {\"rms\": null, \"max_abs\": null}\n"
                        "  },\n"
                        "  \"tensions\": {\n"
                        "    \"cable1\": {\"min\": 50, \"max\": 100}\n"
@@ -400,6 +416,14 @@ static void test_summary_json_text(void **state)
                        "}\n";
     assert_string_equal(got, want);
     free(got);
+    /* the same warning as a line of text: the share of the run capped at the run */
+    char line[256];
+    cdpr_warning_format(&wn, 2.0, line, sizeof line);
+    assert_string_equal(line, "cable_slack: cable 1 \"slack\" (2 s, 100% of the run, 3 times from t = 0.5 s to 1.5 s; extreme -2.5)");
+    wn.duration = 0.5;
+    wn.extreme = (double)NAN;
+    cdpr_warning_format(&wn, 2.0, line, sizeof line);
+    assert_string_equal(line, "cable_slack: cable 1 \"slack\" (0.5 s, 25% of the run, 3 times from t = 0.5 s to 1.5 s)");
     cdpr_summary_destroy(s);
 }
 

@@ -110,6 +110,9 @@ CDPR_API double cdpr_summary_rms(const cdpr_summary *s, const char *name);
 CDPR_API double cdpr_summary_max_abs(const cdpr_summary *s, const char *name);
 /** Minimum and maximum of a column seen so far (min/max tension etc.); returns -1 if unknown. */
 CDPR_API int cdpr_summary_range(const cdpr_summary *s, const char *column, double *min, double *max);
+/** Marks a tracked column or difference as not meaningful (e.g. the estimator's error when no estimator
+ *  ran): its RMS and max |.| become NAN, written null. Returns 0, or -1 if unknown. */
+CDPR_API int cdpr_summary_invalidate(cdpr_summary *s, const char *name);
 /** Rows added. */
 CDPR_API long cdpr_summary_rows(const cdpr_summary *s);
 /** Frees the statistics. */
@@ -118,7 +121,7 @@ CDPR_API void cdpr_summary_destroy(cdpr_summary *s);
 /** Facts about a run that go into summary.json beside the statistics. */
 typedef struct cdpr_run_info {
     const char *scenario;   /**< source of the scenario */
-    const char *status;     /**< "complete", "interrupted" or "failed" */
+    const char *status;     /**< "complete" (no warning), "complete_with_warnings", "interrupted" or "failed" */
     const char *message;    /**< failure or interruption message ("" if none) */
     double duration;        /**< s, simulated time requested */
     cdpr_sim_stats stats;   /**< solver counters */
@@ -127,9 +130,18 @@ typedef struct cdpr_run_info {
     int n_extra;            /**< extra scalar figures */
     const char *const *extra_names;  /**< their names */
     const double *extra_values;      /**< their values */
+    int n_warnings;                  /**< warnings of the run (pre-flight and simulation), in order */
+    const cdpr_warning *warnings;    /**< their entries (cdpr/sim.h) */
+    long warnings_dropped;           /**< distinct warnings beyond those kept */
 } cdpr_run_info;
 
-/** Writes summary.json: the run facts, every statistic, and a "timing" block last. */
+/** One warning as one line of text (no newline): "code: message (cable 5; 138.7 s, 100% of the run, in 13867
+ *  rows from t = 0 to 138.66 s; extreme -0.0325)", with run_time (s, the simulated time; 0 = no share
+ *  given). Returns the length snprintf would have written. */
+CDPR_API int cdpr_warning_format(const cdpr_warning *w, double run_time, char *buf, size_t size);
+
+/** Writes summary.json: the run facts, the warnings, every statistic, and a "timing" block last
+ *  (docs/summary.md describes every key). */
 CDPR_API int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FILE *f);
 
 #ifdef __cplusplus

@@ -205,6 +205,8 @@ typedef struct cdpr_warning {
     double first_t;     /**< s, first occurrence */
     double last_t;      /**< s, last occurrence */
     long count;         /**< occurrences (samples or rows, as the reporter counts them) */
+    double duration;    /**< s, how long the condition held: each occurrence counts the period it was found at
+                             (an output row's 1 / output.rate, a block sample's period, a pre-flight step) */
     double extreme;     /**< the most extreme value reported (its unit is the message's) */
     char message[160];  /**< what happened, written at the first report */
 } cdpr_warning;
@@ -214,8 +216,14 @@ typedef struct cdpr_warning {
 
 /** Reports a warning at the current time: code (stable, < 32 characters), the cable and tower it concerns
  *  (1-based, 0 = none), a value whose extreme is kept (larger |value| wins; NAN = none) and a printf-style
- *  message, formatted at the first report only. Allocation-free; callable from any block's sample or
- *  record (not from a load, which must stay pure). */
+ *  message, formatted at the first report only. Each report adds the period it was made at to the
+ *  entry's duration (a block's sample period from its sample, one output row's from the engine's row
+ *  checks). Allocation-free; callable from any block's sample (not from a load, which must stay pure).
+ *  The engine itself reports (docs/warnings.md lists every code): cable_slack, cable_negative_tension,
+ *  cable_over_max, platform_below_ground, platform_outside_footprint, platform_above_anchors,
+ *  nonfinite_output, tower_solve_failed at each output row; estimator_invalid_* (one code per failed
+ *  assumption), compensation_held, compensation_saturated and winch_speed_limit from the built-in blocks;
+ *  compensation_never_acted, tolerance_masked and tolerance_no_effect when the last row is recorded. */
 CDPR_API void cdpr_sim_warn(cdpr_sim *sim, const char *code, int cable, int tower, double value, const char *fmt, ...)
     __attribute__((format(printf, 6, 7)));
 /** Number of distinct warnings so far. */

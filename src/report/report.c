@@ -46,6 +46,7 @@ int cdpr_csv_write_row(FILE *f, int n, const double *row, int precision)
 typedef struct tracked {
     char label[48];
     int a, b; /* column indices; b < 0 for a plain column */
+    int invalid; /* 1: not meaningful, written null */
     double sum2, maxabs;
 } tracked;
 
@@ -141,13 +142,21 @@ static const tracked *find_tracked(const cdpr_summary *s, const char *name)
 double cdpr_summary_rms(const cdpr_summary *s, const char *name)
 {
     const tracked *t = find_tracked(s, name);
-    return (t && s->rows) ? sqrt(t->sum2 / (double)s->rows) : (double)NAN;
+    return (t && s->rows && !t->invalid) ? sqrt(t->sum2 / (double)s->rows) : (double)NAN;
 }
 
 double cdpr_summary_max_abs(const cdpr_summary *s, const char *name)
 {
     const tracked *t = find_tracked(s, name);
-    return t ? t->maxabs : (double)NAN;
+    return t && !t->invalid ? t->maxabs : (double)NAN;
+}
+
+int cdpr_summary_invalidate(cdpr_summary *s, const char *name)
+{
+    tracked *t = (tracked *)find_tracked(s, name);
+    if (!t) return -1;
+    t->invalid = 1;
+    return 0;
 }
 
 int cdpr_summary_range(const cdpr_summary *s, const char *column, double *min, double *max)
@@ -212,6 +221,27 @@ int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FI
     cdpr_json_key_string(&j, "scenario", info->scenario ? info->scenario : "");
     cdpr_json_key_string(&j, "status", info->status ? info->status : "");
     cdpr_json_key_string(&j, "message", info->message ? info->message : "");
+    cdpr_json_key(&j, "warnings");
+    cdpr_json_begin_array(&j);
+    for (int k = 0; k < info->n_warnings; ++k) {
+        const cdpr_warning *w = &info->warnings[k];
+        cdpr_json_begin_inline_object(&j);
+        cdpr_json_key_string(&j, "code", w->code);
+        cdpr_json_key_int(&j, "cable", w->cable);
+        cdpr_json_key_int(&j, "tower", w->tower);
+        json_num(&j, "first_t", w->first_t);
+        json_num(&j, "last_t", w->last_t);
+        cdpr_json_key_int(&j, "count", w->count);
+        /* each report counts its whole period: the first and last may reach past the run's ends */
+        double T = info->stats.t, d = T > 0 ? fmin(w->duration, T) : w->duration;
+        json_num(&j, "duration", d);
+        json_num(&j, "fraction", T > 0 ? d / T : (double)NAN);
+        json_num(&j, "extreme", w->extreme);
+        cdpr_json_key_string(&j, "message", w->message);
+        cdpr_json_end_object(&j);
+    }
+    cdpr_json_end_array(&j);
+    cdpr_json_key_int(&j, "warnings_dropped", info->warnings_dropped);
     json_num(&j, "duration", info->duration);
     json_num(&j, "simulated_time", info->stats.t);
     cdpr_json_key_int(&j, "rows", s->rows);
@@ -221,7 +251,7 @@ int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FI
         cdpr_json_key(&j, s->tr[k].label);
         cdpr_json_begin_inline_object(&j);
         json_num(&j, "rms", cdpr_summary_rms(s, s->tr[k].label));
-        json_num(&j, "max_abs", s->tr[k].maxabs);
+        json_num(&j, "max_abs", cdpr_summary_max_abs(s, s->tr[k].label));
         cdpr_json_end_object(&j);
     }
     cdpr_json_end_object(&j);
@@ -252,4 +282,16 @@ int cdpr_summary_write_json(const cdpr_summary *s, const cdpr_run_info *info, FI
     cdpr_json_end_object(&j);
     cdpr_json_end_object(&j);
     return cdpr_json_finish(&j);
+}
+
+/* ---- a warning as a line ---- */
+
+int cdpr_warning_format(const cdpr_warning *w, double run_time, char *buf, size_t size)
+{
+    char share[48] = "", extreme[48] = "";
+    double d = run_time > 0 ? fmin(w->duration, run_time) : w->duration;
+    if (run_time > 0 && d > 0) snprintf(share, sizeof share, ", %.3g%% of the run", 100.0 * d / run_time);
+    if (isfinite(w->extreme)) snprintf(extreme, sizeof extreme, "; extreme %.4g", w->extreme);
+    return snprintf(buf, size, "%s: %s (%.4g s%s, %ld time%s from t = %.4g s to %.4g s%s)", w->code, w->message, d, share,
+                    w->count, w->count == 1 ? "" : "s", w->first_t, w->last_t, extreme);
 }

@@ -63,6 +63,7 @@ static cdpr_status integrate_to(cdpr_sim *s, double t)
 
 static void dispatch_samples(cdpr_sim *s)
 {
+    s->warn_period = s->sample_dt;
     for (int k = 0; k < s->n_blocks; ++k) {
         const cdpr_block *b = &s->blocks[s->sample_order[k]];
         if (b->ops->sample) b->ops->sample(b->self, s, s->run.t);
@@ -92,7 +93,10 @@ static cdpr_status sample_phase(cdpr_sim *s)
         double *before = s->correction_before;
         memcpy(before, s->sig.correction, sizeof(double) * (size_t)n);
         cdpr_sim_sample_now(s);
-        for (int i = 0; i < n; ++i) changed |= before[i] != s->sig.correction[i];
+        for (int i = 0; i < n; ++i) {
+            changed |= before[i] != s->sig.correction[i];
+            if (fabs(s->sig.correction[i]) > s->run.correction_max) s->run.correction_max = fabs(s->sig.correction[i]);
+        }
     }
     s->run.stats.samples++;
     if (changed) {
@@ -170,7 +174,9 @@ cdpr_status cdpr_sim_next_row(cdpr_sim *s, double *row)
     cdpr_sim_evaluate_data_at(s, t);
     if (!s->closes_loop) dispatch_samples(s); /* the blocks observe once per row */
     record(s, t, row);
+    cdpr_sim_check_row(s, t, row);
     s->run.row_index++;
+    if (s->run.row_index == s->n_rows) cdpr_sim_check_end(s);
     return CDPR_OK;
 }
 
@@ -272,14 +278,17 @@ void cdpr_sim_commanded_rest_lengths(const cdpr_sim *s, double t, double *l0, do
 
 /* ---- warnings ---- */
 
-void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double value, const char *fmt, ...)
+void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const char *code, int cable, int tower,
+                     double value, const char *fmt, va_list ap)
 {
     sim_run *r = &s->run;
     for (int k = 0; k < r->n_warnings; ++k) {
         cdpr_warning *w = &r->warnings[k];
         if (w->cable == cable && w->tower == tower && strncmp(w->code, code, sizeof w->code - 1) == 0) {
-            w->count++;
-            w->last_t = r->t;
+            w->count += count;
+            w->duration += period;
+            if (t > w->last_t) w->last_t = t;
+            if (t < w->first_t) w->first_t = t;
             if (isfinite(value) && !(fabs(w->extreme) >= fabs(value))) w->extreme = value;
             return;
         }
@@ -292,12 +301,18 @@ void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double v
     snprintf(w->code, sizeof w->code, "%s", code);
     w->cable = cable;
     w->tower = tower;
-    w->first_t = w->last_t = r->t;
-    w->count = 1;
+    w->first_t = w->last_t = t;
+    w->count = count;
+    w->duration = period;
     w->extreme = isfinite(value) ? value : (double)NAN;
+    cdpr_format_message_v(w->message, sizeof w->message, fmt, ap);
+}
+
+void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double value, const char *fmt, ...)
+{
     va_list ap;
     va_start(ap, fmt);
-    cdpr_format_message_v(w->message, sizeof w->message, fmt, ap);
+    cdpr_sim_warn_v(s, s->run.t, s->warn_period, 1, code, cable, tower, value, fmt, ap);
     va_end(ap);
 }
 

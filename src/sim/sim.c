@@ -56,13 +56,16 @@ static int sim_rhs(double t, const double *y, double *ydot, void *user)
 
 /* ---- set-up checks ---- */
 
-static int check_footprint(const cdpr_sim *s, cdpr_issue_sink *sink)
+/* The convex hull of the tower feet in plan (gift wrapping), counter-clockwise, into s->hull. */
+static int build_hull(cdpr_sim *s)
 {
     const cdpr_model *m = s->model;
+    for (int i = 0; i < m->n_cables; ++i)
+        if (i == 0 || m->cables[i].proximal.z > s->anchor_top) s->anchor_top = m->cables[i].proximal.z;
     if (m->n_towers < 3) return 0;
-    /* convex hull of the tower feet (gift wrapping), then a point-in-polygon test at each table node */
-    int nt = m->n_towers, *hull = malloc(sizeof(int) * (size_t)(nt + 1)), nh = 0;
-    if (!hull) return 1;
+    int nt = m->n_towers, nh = 0;
+    s->hull = malloc(sizeof(int) * (size_t)(nt + 1));
+    if (!s->hull) return -1;
     int start = 0;
     for (int j = 1; j < nt; ++j) {
         cdpr_vec3 a = m->towers[j].def.base, b = m->towers[start].def.base;
@@ -70,7 +73,7 @@ static int check_footprint(const cdpr_sim *s, cdpr_issue_sink *sink)
     }
     int cur = start;
     do {
-        hull[nh++] = cur;
+        s->hull[nh++] = cur;
         int next = (cur + 1) % nt;
         for (int j = 0; j < nt; ++j) {
             cdpr_vec3 o = m->towers[cur].def.base, a = m->towers[next].def.base, b = m->towers[j].def.base;
@@ -79,25 +82,36 @@ static int check_footprint(const cdpr_sim *s, cdpr_issue_sink *sink)
         }
         cur = next;
     } while (cur != start && nh <= nt);
-    int bad = 0;
-    for (int k = 0; k < s->table.n_nodes && !bad; ++k) {
+    s->n_hull = nh;
+    return 0;
+}
+
+int cdpr_sim_inside_footprint(const cdpr_sim *s, double x, double y)
+{
+    if (s->model->n_towers < 3) return 1;
+    const cdpr_model *m = s->model;
+    for (int h = 0; h < s->n_hull; ++h) {
+        cdpr_vec3 o = m->towers[s->hull[h]].def.base, a = m->towers[s->hull[(h + 1) % s->n_hull]].def.base;
+        double cr = (a.x - o.x) * (y - o.y) - (a.y - o.y) * (x - o.x);
+        if (!(cr > 0)) return 0;
+    }
+    return 1;
+}
+
+static int check_footprint(const cdpr_sim *s, cdpr_issue_sink *sink)
+{
+    for (int k = 0; k < s->table.n_nodes; ++k) {
         double t = k * s->table.dt;
         cdpr_traj_sample ts;
         cdpr_trajectory_eval(s->traj, t, &ts);
-        for (int h = 0; h < nh; ++h) {
-            cdpr_vec3 o = m->towers[hull[h]].def.base, a = m->towers[hull[(h + 1) % nh]].def.base;
-            double cr = (a.x - o.x) * (ts.p.y - o.y) - (a.y - o.y) * (ts.p.x - o.x);
-            if (cr <= 0) {
-                cdpr_issue_report(sink, "trajectory",
-                                  "the target (%.3f, %.3f, %.3f) m at t = %.3f s lies outside the towers' footprint",
-                                  ts.p.x, ts.p.y, ts.p.z, t);
-                bad = 1;
-                break;
-            }
+        if (!cdpr_sim_inside_footprint(s, ts.p.x, ts.p.y)) {
+            cdpr_issue_report(sink, "trajectory",
+                              "the target (%.3f, %.3f, %.3f) m at t = %.3f s lies outside the towers' footprint",
+                              ts.p.x, ts.p.y, ts.p.z, t);
+            return 1;
         }
     }
-    free(hull);
-    return bad;
+    return 0;
 }
 
 /* Static equilibrium under the rest lengths at t = 0 (every block's load included, at the target
@@ -303,6 +317,10 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_sim_destroy(s);
         return st;
     }
+    if (build_hull(s) != 0) {
+        cdpr_sim_destroy(s);
+        return CDPR_ERR_NOMEM;
+    }
     st = cdpr_rest_table_build(&s->table, nominal, traj, def, s->duration, fn, user);
     if (st != CDPR_OK || check_footprint(s, &sink)) {
         cdpr_sim_destroy(s);
@@ -330,6 +348,7 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
         cdpr_sim_destroy(s);
         return CDPR_ERR_SOLVER;
     }
+    cdpr_sim_check_setup(s);
     s->state_bytes = cdpr_sim_compute_state_size(s);
     s->initial = malloc(s->state_bytes);
     if (!s->initial || cdpr_sim_save(s, s->initial, s->state_bytes) != CDPR_OK) {
@@ -362,6 +381,7 @@ void cdpr_sim_destroy(cdpr_sim *s)
     free(s->correction_before);
     free(s->names);
     free(s->names_buf);
+    free(s->hull);
     free(s->initial);
     free(s);
 }

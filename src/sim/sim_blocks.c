@@ -109,6 +109,34 @@ typedef struct estimator_block {
     int upper[];        /* the upper cables (dzb<i> columns), any number */
 } estimator_block;
 
+/* Why an estimate is invalid: one warning per failed assumption (estimator_invalid_<flag>). */
+static void warn_invalid(cdpr_sim *sim, const cdpr_est_output *e, unsigned mask)
+{
+    unsigned f = e->flags & mask;
+    if (f & CDPR_EST_FLAG_TILT)
+        cdpr_sim_warn(sim, "estimator_invalid_tilt", 0, 0, e->tilt,
+                      "the estimate is invalid: the measured tilt is above control.estimator.tilt_max");
+    if (f & CDPR_EST_FLAG_NONCOPLANAR)
+        cdpr_sim_warn(sim, "estimator_invalid_noncoplanar", 0, 0, (double)NAN,
+                      "the estimate is invalid: the lower cables are not in one horizontal plane at the target "
+                      "(eq. 8-10 assume they are; control.estimator.coplanar_tol)");
+    if (f & CDPR_EST_FLAG_INCONSISTENT)
+        cdpr_sim_warn(sim, "estimator_invalid_inconsistent", 0, 0, (double)NAN,
+                      "the estimate is invalid: the measured lower-cable lengths cannot close into a frustum "
+                      "(control.estimator.inconsistency_max)");
+    if (f & CDPR_EST_FLAG_SLACK)
+        cdpr_sim_warn(sim, "estimator_invalid_slack", 0, 0, (double)NAN,
+                      "the estimate is invalid: a lower cable's measured tension is 0 or below (slack), so its length "
+                      "is unknown");
+    if (f & CDPR_EST_FLAG_NO_CONVERGENCE)
+        cdpr_sim_warn(sim, "estimator_invalid_no_convergence", 0, 0, e->residual_rms,
+                      "the estimate is invalid: the least-squares height did not converge (ill-conditioned lower "
+                      "cables; value: residual, m)");
+    if (f & CDPR_EST_FLAG_NONFINITE)
+        cdpr_sim_warn(sim, "estimator_invalid_nonfinite", 0, 0, (double)NAN,
+                      "the estimate is invalid: an input of the estimator was not finite");
+}
+
 static void estimator_sample(void *self, cdpr_sim *sim, double t)
 {
     estimator_block *b = self;
@@ -121,6 +149,7 @@ static void estimator_sample(void *self, cdpr_sim *sim, double t)
                                  ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
     cdpr_estimator_estimate(&b->est, &meas, &sig->estimate, b->shift);
     sig->has_estimate = 1;
+    if (!sig->estimate.valid) warn_invalid(sim, &sig->estimate, b->est.def.invalid_mask);
     if (!isfinite(sig->sensitivity)) {
         cdpr_est_input ei = {rd->tension, meas.rest_length, rd->rise, b->shift, {rd->rpy[0], rd->rpy[1], rd->rpy[2]}, ts.p};
         sig->sensitivity = cdpr_estimator_sensitivity(&b->est, &ei, 1.0, NULL);
@@ -199,7 +228,24 @@ static void controller_sample(void *self, cdpr_sim *sim, double t)
     for (int k = 0; k < b->n_upper; ++k) {
         int i = b->upper[k];
         sig->correction[i] = cdpr_winch_step(&b->winch[k], co.correction[i]);
+        double vmax = b->winch[k].def.speed_max;
+        if (vmax > 0.0 && fabs(b->winch[k].speed) >= vmax * (1.0 - 1e-9))
+            cdpr_sim_warn(sim, "winch_speed_limit", i + 1, 0, b->winch[k].speed,
+                          "the winch of cable %d ran at its speed limit control.winch.speed_max %.3g m/s", i + 1, vmax);
     }
+    if (co.held) {
+        cdpr_sim_warn(sim, "compensation_held", 0, 0, (double)NAN,
+                      "the compensation held its outputs because the estimate was invalid");
+        return;
+    }
+    if (b->ctrl.def.sync_enabled && b->ctrl.sync.saturated)
+        cdpr_sim_warn(sim, "compensation_saturated", 0, 0, co.lift_sync,
+                      "process (a), the synchronized lift, was at its output or rate limit (control.vertical_pid)");
+    for (int k = 0; b->ctrl.def.separate_enabled && k < b->n_upper; ++k)
+        if (b->ctrl.separate[k].saturated)
+            cdpr_sim_warn(sim, "compensation_saturated", b->upper[k] + 1, 0, co.lift_separate[b->upper[k]],
+                          "process (b) of cable %d, its separate lift, was at its output or rate limit (control.attitude_pid)",
+                          b->upper[k] + 1);
 }
 
 static int controller_columns(const void *self, const cdpr_sim *sim, char (*names)[CDPR_COLUMN_NAME_MAX])

@@ -10,6 +10,8 @@
 #ifndef CDPR_SIM_INTERNAL_H
 #define CDPR_SIM_INTERNAL_H
 
+#include <stdarg.h>
+
 #include "cdpr/block.h"
 #include "cdpr/plant.h"
 #include "cdpr/sim.h"
@@ -43,6 +45,9 @@ typedef struct sim_run {
     long row_index;      /* the next output row */
     cdpr_sim_stats stats; /* counters (t, steps, rhs_evals, error_test_fails, tower_failures filled on demand) */
     int failed;          /* 1 after a numerical failure: the run cannot continue */
+    int finished;        /* 1 once the checks of the last row ran */
+    double correction_max; /* m, largest |correction| any sample has written (compensation_never_acted) */
+    long tower_failures_seen; /* tower solve failures already reported (tower_solve_failed) */
     int n_warnings;      /* distinct warnings kept */
     long warnings_dropped;
     cdpr_warning warnings[CDPR_SIM_MAX_WARNINGS];
@@ -69,6 +74,8 @@ struct cdpr_sim {
     int n_cols;
     const char **names;
     char (*names_buf)[CDPR_COLUMN_NAME_MAX];
+    int n_hull, *hull;   /* the towers' feet on the convex hull of the footprint, counter-clockwise */
+    double anchor_top;   /* m, height of the highest proximal anchor */
     /* run state (state.c lists every part) */
     sim_run run;
     cdpr_signals sig;    /* sig.correction points to the run's corrections */
@@ -82,6 +89,7 @@ struct cdpr_sim {
     double *correction_before;      /* the corrections before a sample */
     cdpr_plant_work *work;          /* the right-hand side's evaluations */
     cdpr_plant_work *data;          /* the plant at the current state (cdpr_sim_plant) */
+    double warn_period;             /* s, the period of the phase that reports (cdpr_sim_warn's duration) */
     char err[256];
 };
 
@@ -101,6 +109,17 @@ int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdp
                             cdpr_issue_fn fn, void *user);
 /* Reports a module's "field: message" error as section.field (the whole text under section otherwise); returns 1. */
 int cdpr_sim_module_error(cdpr_issue_fn fn, void *user, const char *section, const char *err);
+/* The engine's own checks (monitor.c): of an output row at time t (the plant at the state in s->data), and of
+ * the whole run once its last row is recorded. */
+void cdpr_sim_check_row(cdpr_sim *s, double t, const double *row);
+void cdpr_sim_check_end(cdpr_sim *s);
+/* Set-up checks that only warn (monitor.c): a tolerance the error weights make meaningless. */
+void cdpr_sim_check_setup(cdpr_sim *s);
+/* 1 when (x, y) lies strictly inside the towers' footprint (s->hull); 1 when the robot has fewer than 3 towers. */
+int cdpr_sim_inside_footprint(const cdpr_sim *s, double x, double y);
+/* The warning store's one entry point: count occurrences and period s of duration at time t. */
+void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const char *code, int cable, int tower,
+                     double value, const char *fmt, va_list ap);
 /* State serialisation (state.c). */
 size_t cdpr_sim_compute_state_size(const cdpr_sim *s);
 
