@@ -1456,7 +1456,7 @@ static void md_warnings(FILE *f, const paper_ctx *ctx)
         fputs("No run has a warning.\n", f);
         return;
     }
-    fputs("What each run reports about itself (docs/warnings.md explains the codes; runs/<name>/summary.json has them "
+    fputs("What each run reports about itself (docs/summary.md explains the codes; runs/<name>/summary.json has them "
           "too). A run without a line here has none.\n\n"
           "| run | code | what | for (s) | share | count | first … last (s) | extreme |\n"
           "|---|---|---|---:|---:|---:|---|---:|\n", f);

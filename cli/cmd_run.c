@@ -24,7 +24,7 @@ static void usage(FILE *f)
           "\n"
           "Before simulating, a pre-flight check walks the trajectory (as `cdpr check`); what it finds and what\n"
           "the run finds (slack cables, forces above force_max, an invalid estimate, saturated compensation,\n"
-          "docs/warnings.md lists every code) are warnings: one line each on stderr at the end, and in\n"
+          "docs/summary.md lists every code) are warnings: one line each on stderr at the end, and in\n"
           "summary.json, whose status is then \"complete_with_warnings\" instead of \"complete\".\n"
           "Exit status: 0 done, 1 the run failed numerically, 2 bad input, 3 warnings under --strict,\n"
           "130/143 interrupted.\n",

@@ -4,7 +4,8 @@
 # DIR is the output of `cdpr paper` (e.g. `build/cdpr paper --no-run-plots -o out/paper`). The script
 # rewrites, in README.md and docs/*.md:
 #   - the blocks between `<!-- begin generated: NAME ... -->` and `<!-- end generated: NAME -->`
-#     (results tables from DIR/results.md, the tune-damper table from `cdpr tune-damper --json`);
+#     (results tables and the runs' warnings from DIR/results.md, the tune-damper table from
+#     `cdpr tune-damper --json`);
 #   - the numbers written as `<!--gen:KEY-->VALUE<!--/gen-->` in the prose (keys below);
 #   - the same numbers in the comments of examples/paper.yaml;
 # and copies DIR/fig01.png ... fig11.png to docs/figures/. With --check it changes nothing, prints
@@ -211,6 +212,9 @@ filter under wind: wind_unfiltered / wind_filtered
 damper: wind_filtered / damper
 EOF
 } >"$tmp/block.paper-effects"
+# the runs' warnings: the table of results.md's "Warnings" section as it is
+awk '/^## Warnings/ { on = 1; next } /^## / { on = 0 } on && /^\|/' "$dir/results.md" >"$tmp/block.paper-warnings"
+[ -s "$tmp/block.paper-warnings" ] || echo "No run has a warning." >"$tmp/block.paper-warnings"
 {
     echo "| configuration | command | yaw mode ω_p (rad/s) | c_d (N·m/rad) | b_d (N·m·s/rad) |"
     echo "|---|---|---:|---:|---:|"

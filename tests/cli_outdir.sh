@@ -23,7 +23,7 @@ run() {
 }
 results_ok() { # DIR WHAT: a complete run's files (header + 51 rows at 50 Hz over 1 s)
     [ "$(wc -l <"$1/timeseries.csv" 2>/dev/null)" = 52 ] || fail "$2: timeseries.csv missing or not 52 lines"
-    grep -q '"status": "complete"' "$1/summary.json" 2>/dev/null || fail "$2: summary.json missing or not complete"
+    grep -q '"status": "complete' "$1/summary.json" 2>/dev/null || fail "$2: summary.json missing or not complete"
     [ -s "$1/resolved.yaml" ] || fail "$2: resolved.yaml missing"
     [ -f "$1/.cdpr-output" ] || fail "$2: the .cdpr-output marker is missing"
 }

@@ -219,7 +219,7 @@ typedef struct cdpr_warning {
  *  message, formatted at the first report only. Each report adds the period it was made at to the
  *  entry's duration (a block's sample period from its sample, one output row's from the engine's row
  *  checks). Allocation-free; callable from any block's sample (not from a load, which must stay pure).
- *  The engine itself reports (docs/warnings.md lists every code): cable_slack, cable_negative_tension,
+ *  The engine itself reports (docs/summary.md lists every code): cable_slack, cable_negative_tension,
  *  cable_over_max, platform_below_ground, platform_outside_footprint, platform_above_anchors,
  *  nonfinite_output, tower_solve_failed at each output row; estimator_invalid_* (one code per failed
  *  assumption), compensation_held, compensation_saturated and winch_speed_limit from the built-in blocks;

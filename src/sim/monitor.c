@@ -4,7 +4,7 @@
  * below the ground, outside the towers' footprint or above the highest anchor, values that are not
  * finite, tower solves that did not converge. When the last row is recorded: compensation that never
  * acted, a tolerance the sample period left without effect. At set-up: a relative tolerance that the
- * absolute one masks. Each is a warning (cdpr_sim_warn's store; docs/warnings.md lists the codes).
+ * absolute one masks. Each is a warning (cdpr_sim_warn's store; docs/summary.md lists the codes).
  */
 #include "sim/sim_internal.h"
 
