@@ -505,13 +505,14 @@ class Simulation:
 
     @property
     def warnings(self):
-        """The run's warnings so far: code, cable, tower (1-based, 0 none), first_t, last_t, count, extreme,
-        message."""
+        """The run's warnings so far: code, cable, tower (1-based, 0 none), first_t, last_t, count, duration (s),
+        extreme, message (docs/summary.md#warnings)."""
         out = []
         for k in range(lib.cdpr_sim_warning_count(self._eng)):
             w = lib.cdpr_sim_warning(self._eng, k)
             out.append({"code": ffi.string(w.code).decode(), "cable": w.cable, "tower": w.tower,
-                        "first_t": w.first_t, "last_t": w.last_t, "count": w.count, "extreme": w.extreme,
+                        "first_t": w.first_t, "last_t": w.last_t, "count": w.count, "duration": w.duration,
+                        "extreme": w.extreme,
                         "message": ffi.string(w.message).decode()})
         return out
 

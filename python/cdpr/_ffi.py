@@ -45,7 +45,7 @@ typedef struct cdpr_linearisation {
 } cdpr_linearisation;
 typedef struct cdpr_linearise_def { int solve_equilibrium; int with_damper; } cdpr_linearise_def;
 typedef struct cdpr_warning {
-    char code[32]; int cable; int tower; double first_t; double last_t; long count; double extreme;
+    char code[32]; int cable; int tower; double first_t; double last_t; long count; double duration; double extreme;
     char message[160];
 } cdpr_warning;
 typedef int (*cdpr_rest_length_fn)(void *user, cdpr_pose target, double *l0);

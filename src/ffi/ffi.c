@@ -426,6 +426,16 @@ char *cdpr_ffi_sim_summary_json(const cdpr_ffi_sim *s)
     memset(&info, 0, sizeof info);
     info.scenario = s->scenario->sc.source;
     info.status = s->status == 1 ? "complete" : (s->status < 0 ? "failed" : "interrupted");
+    /* the run's warnings, as `cdpr run` writes them (cli/runner.c; docs/summary.md) */
+    int nw = cdpr_sim_warning_count(s->world.sim);
+    cdpr_warning *warnings = malloc(sizeof *warnings * (size_t)(nw + 1));
+    if (!warnings) return NULL;
+    for (int k = 0; k < nw; ++k) warnings[k] = *cdpr_sim_warning(s->world.sim, k);
+    info.n_warnings = nw;
+    info.warnings = warnings;
+    info.warnings_dropped = cdpr_sim_warnings_dropped(s->world.sim);
+    if (s->status == 1 && (nw > 0 || info.warnings_dropped > 0)) info.status = "complete_with_warnings";
+    if (!cdpr_sim_signals_const(s->world.sim)->has_estimate) cdpr_summary_invalidate(s->summary, "ez_est_error");
     info.message = s->message;
     info.duration = cdpr_sim_duration(s->world.sim);
     info.stats = cdpr_sim_get_stats(s->world.sim);
@@ -439,8 +449,12 @@ char *cdpr_ffi_sim_summary_json(const cdpr_ffi_sim *s)
     char *buf = NULL;
     size_t size = 0;
     FILE *f = open_memstream(&buf, &size);
-    if (!f) return NULL;
+    if (!f) {
+        free(warnings);
+        return NULL;
+    }
     int bad = cdpr_summary_write_json(s->summary, &info, f) != 0;
+    free(warnings);
     if (fclose(f) != 0 || bad) {
         free(buf);
         return NULL;
