@@ -66,6 +66,7 @@ typedef struct cli_run_opts {
     int strict;        /* 1 = a warning fails the run (status "failed", exit CLI_STRICT) */
     int n_pre;         /* warnings found before the run (the pre-flight check), put first */
     const cdpr_warning *pre;
+    int preflight;     /* 1 = run the pre-flight check here (when the caller did not: pre == NULL) */
 } cli_run_opts;
 
 typedef struct cli_run_result {
@@ -84,6 +85,12 @@ typedef struct cli_run_result {
 
 /* Most warning lines printed at the end of a run; the rest are counted in one line (summary.json has all). */
 #define CLI_WARNING_LINES 12
+/* Most pre-flight findings kept. */
+#define CLI_PREFLIGHT_MAX 64
+/* The pre-flight check of a set-up simulation (cdpr_sim_preflight) into pre (CLI_PREFLIGHT_MAX entries), printed
+ * on stderr as "PREFIX: warning: ..." (or "error" when strict); returns their number (dropped ones included),
+ * -1 when out of memory. */
+int cli_preflight(const cdpr_sim *sim, const char *prefix, int strict, cdpr_warning *pre, int *n_pre);
 /* Prints warnings on f, one line each ("PREFIX: warning: ..."), at most CLI_WARNING_LINES, then how many more. */
 void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time);
 

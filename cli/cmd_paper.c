@@ -318,7 +318,7 @@ static void do_run(paper_ctx *ctx, int k, int index)
         snprintf(r->reason, sizeof r->reason, "cannot use the directory %.300s (see the message above)", dir);
     } else {
         snprintf(label, sizeof label, "[%d/%d] %s", index, ctx->n_selected, paper_runs[k].name);
-        cli_run_opts opts = {dir, label, ctx->tty && !ctx->quiet && ctx->jobs == 1}; /* bars would mix */
+        cli_run_opts opts = {dir, label, ctx->tty && !ctx->quiet && ctx->jobs == 1, NULL, 0, 0, NULL, 1}; /* bars would mix */
         int rc = cli_run_scenario(&sc, &opts, &r->res);
         r->ran = 1;
         if (rc == CLI_OK) {

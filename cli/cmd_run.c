@@ -22,7 +22,8 @@ static void usage(FILE *f)
           "  --view            also write DIR/replay.html, the run's 3D replay (as `cdpr view DIR`)\n"
           "  --strict          a warning fails the run: exit status 3, summary.json status \"failed\"\n"
           "\n"
-          "Before simulating, a pre-flight check walks the trajectory (as `cdpr check`); what it finds and what\n"
+          "Before simulating, a pre-flight check walks the trajectory (as `cdpr check`; with --strict a finding\n"
+          "stops the run before anything is written); what it finds and what\n"
           "the run finds (slack cables, forces above force_max, an invalid estimate, saturated compensation,\n"
           "docs/summary.md lists every code) are warnings: one line each on stderr at the end, and in\n"
           "summary.json, whose status is then \"complete_with_warnings\" instead of \"complete\".\n"
@@ -63,13 +64,24 @@ int cmd_run(int argc, char **argv)
         cdpr_scenario_free(&sc);
         return CLI_BAD_INPUT;
     }
+    /* the pre-flight check, before the directory is touched and any simulated time is spent */
+    cdpr_warning pre[CLI_PREFLIGHT_MAX];
+    int n_pre = 0, found = cli_preflight(w.sim, file ? file : "paper scenario", strict, pre, &n_pre);
+    if (found < 0 || (found > 0 && strict)) {
+        if (found > 0)
+            fprintf(stderr, "%s: not run: --strict and the pre-flight check found %d problem%s\n",
+                    file ? file : "paper scenario", found, found == 1 ? "" : "s");
+        cdpr_scenario_world_free(&w);
+        cdpr_scenario_free(&sc);
+        return found < 0 ? CLI_FAILED : CLI_STRICT;
+    }
     rc = cli_prepare_output_dir(dir, force);
     if (rc != CLI_OK) {
         cdpr_scenario_world_free(&w);
         cdpr_scenario_free(&sc);
         return rc;
     }
-    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty(), &w, strict, 0, NULL};
+    cli_run_opts opts = {dir, file ? file : "paper scenario", !quiet && cli_stderr_is_tty(), &w, strict, n_pre, pre, 0};
     cli_run_result res;
     rc = cli_run_scenario(&sc, &opts, &res);
     if (rc == CLI_OK || rc == CLI_STRICT || rc == CLI_SIGINT || rc == CLI_SIGTERM) {

@@ -408,13 +408,34 @@ int cli_parse_list(const char *s, double *out, int n)
     return *p == 0 ? 0 : -1;
 }
 
-void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time)
+static void print_warning_lines(FILE *f, const char *prefix, const char *kind, int n, const cdpr_warning *w,
+                                long dropped, double run_time)
 {
     char line[512];
     for (int k = 0; k < n && k < CLI_WARNING_LINES; ++k) {
         cdpr_warning_format(&w[k], run_time, line, sizeof line);
-        fprintf(f, "%s: warning: %s\n", prefix, line);
+        fprintf(f, "%s: %s: %s\n", prefix, kind, line);
     }
     long more = (n > CLI_WARNING_LINES ? n - CLI_WARNING_LINES : 0) + dropped;
-    if (more > 0) fprintf(f, "%s: warning: %ld more warning%s (summary.json lists them)\n", prefix, more, more == 1 ? "" : "s");
+    if (more > 0) fprintf(f, "%s: %s: %ld more (summary.json lists them)\n", prefix, kind, more);
+}
+
+void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time)
+{
+    print_warning_lines(f, prefix, "warning", n, w, dropped, run_time);
+}
+
+int cli_preflight(const cdpr_sim *sim, const char *prefix, int strict, cdpr_warning *pre, int *n_pre)
+{
+    long dropped = 0;
+    int n = cdpr_sim_preflight(sim, pre, CLI_PREFLIGHT_MAX, &dropped);
+    *n_pre = n > 0 ? n : 0;
+    if (n < 0) {
+        fprintf(stderr, "%s: the pre-flight check ran out of memory\n", prefix);
+        return -1;
+    }
+    char p[512];
+    snprintf(p, sizeof p, "%s: pre-flight", prefix);
+    print_warning_lines(stderr, p, strict ? "error" : "warning", n, pre, dropped, cdpr_sim_duration(sim));
+    return n + (int)dropped;
 }

@@ -79,6 +79,23 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
         }
     }
+    /* the pre-flight check, when the caller has not run it */
+    cdpr_warning own_pre[CLI_PREFLIGHT_MAX];
+    int n_pre = opts->n_pre;
+    const cdpr_warning *pre = opts->pre;
+    if (!pre && opts->preflight) {
+        int found = cli_preflight(sim, opts->label ? opts->label : sc->source, opts->strict, own_pre, &n_pre);
+        pre = own_pre;
+        if (found > 0 && opts->strict) {
+            fprintf(stderr, "%s: not run: --strict and the pre-flight check found %d problem%s\n",
+                    opts->label ? opts->label : sc->source, found, found == 1 ? "" : "s");
+            if (!opts->world) cdpr_sim_destroy(sim);
+            cli_free_world(&w);
+            snprintf(res->message, sizeof res->message, "--strict: the pre-flight check found %d problem%s", found,
+                     found == 1 ? "" : "s");
+            return res->exit_code = CLI_STRICT;
+        }
+    }
     const char *const *names;
     int nc = cdpr_sim_columns(sim, &names);
     res->names = (const char *const *)copy_names(nc, names);
@@ -153,9 +170,9 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     /* the warnings: the pre-flight's, then the simulation's */
     if (!cdpr_sim_signals_const(sim)->has_estimate) cdpr_summary_invalidate(res->summary, "ez_est_error");
     int nsw = cdpr_sim_warning_count(sim);
-    res->warnings = malloc(sizeof *res->warnings * (size_t)(opts->n_pre + nsw + 1));
+    res->warnings = malloc(sizeof *res->warnings * (size_t)(n_pre + nsw + 1));
     if (res->warnings) {
-        for (int k = 0; k < opts->n_pre; ++k) res->warnings[res->n_warnings++] = opts->pre[k];
+        for (int k = 0; k < n_pre; ++k) res->warnings[res->n_warnings++] = pre[k];
         for (int k = 0; k < nsw; ++k) res->warnings[res->n_warnings++] = *cdpr_sim_warning(sim, k);
     }
     res->warnings_dropped = cdpr_sim_warnings_dropped(sim);
@@ -217,8 +234,10 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             res->exit_code = CLI_FAILED;
         }
     }
-    if (res->n_warnings || res->warnings_dropped)
-        cli_print_warnings(stderr, opts->label ? opts->label : sc->source, res->n_warnings, res->warnings, res->warnings_dropped, res->stats.t);
+    /* the simulation's warnings (the pre-flight's were printed before it) */
+    if (res->n_warnings > n_pre || res->warnings_dropped)
+        cli_print_warnings(stderr, opts->label ? opts->label : sc->source, res->n_warnings - n_pre, res->warnings + n_pre,
+                           res->warnings_dropped, res->stats.t);
     if (res->exit_code == CLI_STRICT) fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
     free(row);
     if (!opts->world) cdpr_sim_destroy(sim);

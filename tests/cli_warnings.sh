@@ -32,7 +32,7 @@ D=$T/circle
 rc=$?
 [ $rc -eq 0 ] || fail "circle: exit status $rc"
 grep -q '"status": "complete_with_warnings"' "$D/summary.json" || fail "circle: status is not complete_with_warnings"
-n_lines=$(grep -c ': warning: ' "$T/err")
+n_lines=$(grep ': warning: ' "$T/err" | grep -vc ': pre-flight: ')
 [ "$n_lines" -ge 4 ] && [ "$n_lines" -le 13 ] || fail "circle: $n_lines warning lines on stderr (4 to 12 + 1 expected)"
 grep -q "warnings (stderr, $D/summary.json)" "$T/out" || fail "circle: stdout does not count the warnings"
 # per cable from the time series: slack rows (stretch < a/b = 5 / 2e5 m), pushing rows (tension < 0)
@@ -65,9 +65,10 @@ done <"$T/facts"
 [ $lower_slack -ge 2 ] || fail "circle: $lower_slack lower cables slack (the issue found two)"
 [ -n "$(warn "$D" compensation_never_acted 0 code)" ] || fail "circle: compensation_never_acted missing"
 [ -n "$(warn "$D" estimator_invalid_slack 0 code)" ] || fail "circle: estimator_invalid_slack missing"
-# --strict: the same run fails with exit status 3, its summary says failed
-"$CDPR" run --quiet --strict -o "$T/strict" --set trajectory.kind=ellipse --set trajectory.radius_x=3 \
-    --set trajectory.radius_y=3 --set 'trajectory.center=[0,0,6]' --set simulation.duration=2 >"$T/out" 2>"$T/err"
+# --strict: a run with a warning of its own (no pre-flight finding: the six-tower robot, rtol under atol's
+# shadow) fails with exit status 3, its summary says failed
+"$CDPR" run "$SRC/examples/six-towers.yaml" --quiet --strict -o "$T/strict" --set simulation.duration=0.5 \
+    --set simulation.rtol=1e-12 >"$T/out" 2>"$T/err"
 rc=$?
 [ $rc -eq 3 ] || fail "--strict: exit status $rc, expected 3"
 grep -q '"status": "failed"' "$T/strict/summary.json" || fail "--strict: summary.json does not say failed"
@@ -136,10 +137,12 @@ if [ "$steps" = "2 0" ]; then
 else
     [ -z "$(warn "$D" tolerance_no_effect 0 code)" ] || fail "tolerance 1e-9: steps beyond the samples ($steps), yet tolerance_no_effect"
 fi
+# a run with nothing to warn about is "complete", and quiet: the six-tower robot in open loop, no estimator
 D=$T/plain
-"$CDPR" run --quiet -o "$D" --set simulation.duration=2 >"$T/out" 2>"$T/err" || fail "default 2 s: exit status $?"
-grep -q '"status": "complete",' "$D/summary.json" || fail "default 2 s run: not complete ($(grep -o '"code": "[a-z_]*"' "$D/summary.json" | head -3))"
-[ ! -s "$T/err" ] || fail "default 2 s run: stderr is not empty: $(head -1 "$T/err")"
+"$CDPR" run "$SRC/examples/six-towers.yaml" --quiet -o "$D" --set simulation.duration=2 --set control.enabled=false \
+    --set control.observe=false >"$T/out" 2>"$T/err" || fail "six towers 2 s: exit status $?"
+grep -q '"status": "complete",' "$D/summary.json" || fail "six towers 2 s run: not complete ($(grep -o '"code": "[a-z_]*"' "$D/summary.json" | head -3))"
+[ ! -s "$T/err" ] || fail "six towers 2 s run: stderr is not empty: $(head -1 "$T/err")"
 
 # ---- no estimator (the small robot has no lower cables): ez_est_error is null ----
 D=$T/small

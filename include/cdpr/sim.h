@@ -233,6 +233,20 @@ CDPR_API const cdpr_warning *cdpr_sim_warning(const cdpr_sim *sim, int k);
 /** Reports of distinct warnings beyond CDPR_SIM_MAX_WARNINGS (counted, not kept). */
 CDPR_API long cdpr_sim_warnings_dropped(const cdpr_sim *sim);
 
+/** The pre-flight check, before any simulated time is spent (docs/summary.md#pre-flight): at instants every
+ *  0.1 s of the run (at most 20,000, the last at the duration), the platform's static equilibrium under the
+ *  commanded open-loop rest lengths (the rest-length mode's table) with the towers bending, gravity only (no
+ *  wind, no corrections). Found: no equilibrium within 1 m of the target (preflight_no_equilibrium); a cable
+ *  slack, i.e. eq. 3's activation below 0.5 or under force_min (preflight_lower_slack for the lower cables the
+ *  estimator needs taut, else preflight_cable_slack); above force_max (preflight_over_max); an anchor of the
+ *  platform below the ground, the platform outside the footprint or above the highest anchor
+ *  (preflight_below_ground, _outside_footprint, _above_anchors); cables touching each other or the platform at
+ *  the target (preflight_interference, for at most 64 cables). Each is one warning per code and cable, its
+ *  message naming the first time and pose, counted per instant with the spacing as its period. Writes at most
+ *  max entries to out and returns their number (*dropped, may be NULL: distinct findings beyond max), or -1
+ *  when out of memory. Touches nothing of the run; allocates its own work memory. */
+CDPR_API int cdpr_sim_preflight(const cdpr_sim *sim, cdpr_warning *out, int max, long *dropped);
+
 /** What the stages of a sample hand each other (cdpr/block.h); a block may read and write it. */
 CDPR_API cdpr_signals *cdpr_sim_signals(cdpr_sim *sim);
 /** The same, read-only. */

@@ -36,4 +36,4 @@ def test_the_python_controller_beats_the_pid_on_rms_ez(capsys):
     final = readme_row("final: + realistic sensor noise (IV)")
     assert f"{1e3 * pid.summary['errors']['ez']['rms']:.3g}" == f"{final[2]:.3g}"  # the paper's PID, as the README
     assert mine.summary["errors"]["ez"]["rms"] < 0.75 * pid.summary["errors"]["ez"]["rms"]
-    assert mine.summary["status"] == "complete"
+    assert mine.summary["status"] == ("complete_with_warnings" if mine.summary["warnings"] else "complete")

@@ -45,7 +45,7 @@ def test_summary_equals_the_commands(paper_run, tmp_path):
         s.pop("timing")  # wall time: the one part that varies run to run
     ref["scenario"] = mine["scenario"]  # the command names the embedded scenario "<embedded paper scenario>" too
     assert mine == ref
-    assert mine["status"] == "complete"
+    assert mine["status"] == ("complete_with_warnings" if mine["warnings"] else "complete")
     # the statistics agree with the series themselves
     assert paper_run.summary["errors"]["ez"]["rms"] == pytest.approx(paper_run.rms("ez"), rel=1e-12)
 

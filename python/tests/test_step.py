@@ -74,7 +74,7 @@ def test_a_python_controller_saves_and_restores_with_the_run():
         second = sim.run()
     assert np.array_equal(bits(first.data), bits(second.data))
     assert first["lift"][-1] == block.state[0]  # its column, recorded from its values
-    assert first.summary["status"] == "complete"
+    assert first.summary["status"] == ("complete_with_warnings" if first.summary["warnings"] else "complete")
 
 
 def test_the_python_controller_is_the_c_example_line_for_line():

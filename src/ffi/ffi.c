@@ -251,6 +251,9 @@ struct cdpr_ffi_sim {
     double wall_time;     /* s, spent computing rows */
     int n_blocks;
     ffi_block **blocks;   /* the caller's blocks (owned by the engine) */
+    int n_pre;            /* the pre-flight check's findings (cdpr_sim_preflight), as `cdpr run` has them */
+    long pre_dropped;
+    cdpr_warning pre[CDPR_SIM_MAX_WARNINGS];
 };
 
 static double now(void)
@@ -353,7 +356,9 @@ cdpr_ffi_sim *cdpr_ffi_sim_create(const cdpr_ffi_scenario *sc, int n_blocks, con
     free(blocks);
     if (st == CDPR_OK) {
         s->row = malloc(sizeof(double) * (size_t)cdpr_sim_columns(s->world.sim, NULL) + 1);
-        if (!s->row || start_summary(s) != 0) {
+        int n = s->row ? cdpr_sim_preflight(s->world.sim, s->pre, CDPR_SIM_MAX_WARNINGS, &s->pre_dropped) : -1;
+        s->n_pre = n > 0 ? n : 0;
+        if (!s->row || n < 0 || start_summary(s) != 0) {
             text_add(&t, "out of memory\n");
             st = CDPR_ERR_NOMEM;
         }
@@ -428,12 +433,14 @@ char *cdpr_ffi_sim_summary_json(const cdpr_ffi_sim *s)
     info.status = s->status == 1 ? "complete" : (s->status < 0 ? "failed" : "interrupted");
     /* the run's warnings, as `cdpr run` writes them (cli/runner.c; docs/summary.md) */
     int nw = cdpr_sim_warning_count(s->world.sim);
-    cdpr_warning *warnings = malloc(sizeof *warnings * (size_t)(nw + 1));
+    cdpr_warning *warnings = malloc(sizeof *warnings * (size_t)(s->n_pre + nw + 1));
     if (!warnings) return NULL;
-    for (int k = 0; k < nw; ++k) warnings[k] = *cdpr_sim_warning(s->world.sim, k);
+    for (int k = 0; k < s->n_pre; ++k) warnings[k] = s->pre[k];
+    for (int k = 0; k < nw; ++k) warnings[s->n_pre + k] = *cdpr_sim_warning(s->world.sim, k);
+    nw += s->n_pre;
     info.n_warnings = nw;
     info.warnings = warnings;
-    info.warnings_dropped = cdpr_sim_warnings_dropped(s->world.sim);
+    info.warnings_dropped = cdpr_sim_warnings_dropped(s->world.sim) + s->pre_dropped;
     if (s->status == 1 && (nw > 0 || info.warnings_dropped > 0)) info.status = "complete_with_warnings";
     if (!cdpr_sim_signals_const(s->world.sim)->has_estimate) cdpr_summary_invalidate(s->summary, "ez_est_error");
     info.message = s->message;

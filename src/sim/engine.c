@@ -278,12 +278,11 @@ void cdpr_sim_commanded_rest_lengths(const cdpr_sim *s, double t, double *l0, do
 
 /* ---- warnings ---- */
 
-void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const char *code, int cable, int tower,
-                     double value, const char *fmt, va_list ap)
+void cdpr_warning_list_add(cdpr_warning *list, int *n, int max, long *dropped, double t, double period, long count,
+                           const char *code, int cable, int tower, double value, const char *fmt, va_list ap)
 {
-    sim_run *r = &s->run;
-    for (int k = 0; k < r->n_warnings; ++k) {
-        cdpr_warning *w = &r->warnings[k];
+    for (int k = 0; k < *n; ++k) {
+        cdpr_warning *w = &list[k];
         if (w->cable == cable && w->tower == tower && strncmp(w->code, code, sizeof w->code - 1) == 0) {
             w->count += count;
             w->duration += period;
@@ -293,11 +292,11 @@ void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const cha
             return;
         }
     }
-    if (r->n_warnings == CDPR_SIM_MAX_WARNINGS) {
-        r->warnings_dropped++;
+    if (*n >= max) {
+        ++*dropped;
         return;
     }
-    cdpr_warning *w = &r->warnings[r->n_warnings++];
+    cdpr_warning *w = &list[(*n)++];
     snprintf(w->code, sizeof w->code, "%s", code);
     w->cable = cable;
     w->tower = tower;
@@ -306,6 +305,14 @@ void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const cha
     w->duration = period;
     w->extreme = isfinite(value) ? value : (double)NAN;
     cdpr_format_message_v(w->message, sizeof w->message, fmt, ap);
+}
+
+void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const char *code, int cable, int tower,
+                     double value, const char *fmt, va_list ap)
+{
+    sim_run *r = &s->run;
+    cdpr_warning_list_add(r->warnings, &r->n_warnings, CDPR_SIM_MAX_WARNINGS, &r->warnings_dropped, t, period, count,
+                          code, cable, tower, value, fmt, ap);
 }
 
 void cdpr_sim_warn(cdpr_sim *s, const char *code, int cable, int tower, double value, const char *fmt, ...)

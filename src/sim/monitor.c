@@ -76,7 +76,7 @@ void cdpr_sim_check_row(cdpr_sim *s, double t, const double *row)
         double T = w->tension[i], lo = c->def.f_min, hi = c->def.f_max;
         double act = cdpr_activation(c->law.act_a, c->law.act_b, w->stretch[i]);
         if (act < 0.5 || (lo > 0.0 && T < lo))
-            warn_at(s, t, period, "cable_slack", i + 1, 0, fmin(T - lo, 0.0),
+            warn_at(s, t, period, "cable_slack", i + 1, 0, T - lo < -1e-9 ? T - lo : 0.0,
                     "cable %d (%s) slack: activation (eq. 3) below 0.5 or tension below its force_min %.4g N", i + 1,
                     c->def.role == CDPR_ROLE_UPPER ? "upper" : c->def.role == CDPR_ROLE_LOWER ? "lower" : "other", lo);
         if (T < 0.0)

@@ -117,6 +117,11 @@ void cdpr_sim_check_end(cdpr_sim *s);
 void cdpr_sim_check_setup(cdpr_sim *s);
 /* 1 when (x, y) lies strictly inside the towers' footprint (s->hull); 1 when the robot has fewer than 3 towers. */
 int cdpr_sim_inside_footprint(const cdpr_sim *s, double x, double y);
+/* The one rule of a warning list: a report with the code, cable and tower of an entry adds to it (count, period,
+ * first and last time, the extreme by |value|); a new one takes the next entry, or is counted in *dropped when the
+ * list (max entries) is full. */
+void cdpr_warning_list_add(cdpr_warning *list, int *n, int max, long *dropped, double t, double period, long count,
+                           const char *code, int cable, int tower, double value, const char *fmt, va_list ap);
 /* The warning store's one entry point: count occurrences and period s of duration at time t. */
 void cdpr_sim_warn_v(cdpr_sim *s, double t, double period, long count, const char *code, int cable, int tower,
                      double value, const char *fmt, va_list ap);
