@@ -12,6 +12,14 @@
 #ifndef CDPR_ANALYSIS_ALG_H
 #define CDPR_ANALYSIS_ALG_H
 
+#include <complex.h>
+
+/* C11's CMPLX: glibc defines it only for GCC >= 4.7, so clang (which reports GCC 4.2; the fuzzing build)
+ * gets it here from the same builtin. */
+#if !defined(CMPLX) && defined(__clang__)
+#define CMPLX(x, y) __builtin_complex((double)(x), (double)(y))
+#endif
+
 /* Most rows/columns of the matrices below (state matrices of 7 degrees of freedom are 14 x 14; cables
  * up to 64). */
 #define CDA_MAX 64
