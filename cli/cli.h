@@ -13,7 +13,7 @@
 #include "cdpr/trajectory.h"
 
 /* Exit statuses. */
-enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2, CLI_SIGINT = 130, CLI_SIGTERM = 143 };
+enum { CLI_OK = 0, CLI_FAILED = 1, CLI_BAD_INPUT = 2, CLI_STRICT = 3, CLI_SIGINT = 130, CLI_SIGTERM = 143 };
 
 /* The signal that asked us to stop (0 = none); set by the handler, read by the loops. */
 extern volatile sig_atomic_t cli_stop_signal;
@@ -67,6 +67,10 @@ typedef struct cli_run_opts {
     int quiet;         /* one run of a study (any thread): nothing on stderr, no signal handlers, problems in
                           res->message; dir may be NULL (no file written); res->summary_json receives summary.json */
     const atomic_int *stop; /* quiet runs: stop as interrupted when *stop != 0 (NULL = never) */
+    int strict;        /* 1 = a warning fails the run (status "failed", exit CLI_STRICT) */
+    int n_pre;         /* warnings found before the run (the pre-flight check), put first */
+    const cdpr_warning *pre;
+    int preflight;     /* 1 = run the pre-flight check here (when the caller did not: pre == NULL) */
 } cli_run_opts;
 
 typedef struct cli_run_result {
@@ -80,7 +84,21 @@ typedef struct cli_run_result {
     char series[64];       /* the time series' file name in the directory ("timeseries.csv"; "" for format none) */
     char *summary_json;    /* quiet runs that ended well or were stopped: the text of summary.json (caller frees via
                               cli_run_result_free) */
+    int n_warnings;        /* the run's warnings (pre-flight first), also in summary.json */
+    cdpr_warning *warnings; /* n_warnings entries (freed by cli_run_result_free) */
+    long warnings_dropped; /* distinct warnings beyond those kept */
 } cli_run_result;
+
+/* Most warning lines printed at the end of a run; the rest are counted in one line (summary.json has all). */
+#define CLI_WARNING_LINES 12
+/* Most pre-flight findings kept. */
+#define CLI_PREFLIGHT_MAX 64
+/* The pre-flight check of a set-up simulation (cdpr_sim_preflight) into pre (CLI_PREFLIGHT_MAX entries), printed
+ * on stderr as "PREFIX: warning: ..." (or "error" when strict); returns their number (dropped ones included),
+ * -1 when out of memory. */
+int cli_preflight(const cdpr_sim *sim, const char *prefix, int strict, cdpr_warning *pre, int *n_pre);
+/* Prints warnings on f, one line each ("PREFIX: warning: ..."), at most CLI_WARNING_LINES, then how many more. */
+void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time);
 
 /* Runs a scenario into opts->dir: timeseries.csv (or .npy, or none: output.format), summary.json, resolved.yaml. */
 int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_result *res);

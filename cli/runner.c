@@ -76,6 +76,9 @@ static char **copy_names(int n, const char *const *names)
 void cli_run_result_free(cli_run_result *res)
 {
     cdpr_summary_destroy(res->summary);
+    free(res->warnings);
+    res->warnings = NULL;
+    res->n_warnings = 0;
     if (res->names) {
         for (int i = 0; i < res->n_cols; ++i) free((char *)res->names[i]);
         free((void *)res->names);
@@ -118,6 +121,23 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             if (d.count == 0) fprintf(stderr, "%s: the simulation could not be set up: %s\n", sc->source, cdpr_status_string(st));
             cli_free_world(&w);
             return res->exit_code = (st == CDPR_ERR_INPUT ? CLI_BAD_INPUT : CLI_FAILED);
+        }
+    }
+    /* the pre-flight check, when the caller has not run it */
+    cdpr_warning own_pre[CLI_PREFLIGHT_MAX];
+    int n_pre = opts->n_pre;
+    const cdpr_warning *pre = opts->pre;
+    if (!pre && opts->preflight) {
+        int found = cli_preflight(sim, opts->label ? opts->label : sc->source, opts->strict, own_pre, &n_pre);
+        pre = own_pre;
+        if (found > 0 && opts->strict) {
+            fprintf(stderr, "%s: not run: --strict and the pre-flight check found %d problem%s\n",
+                    opts->label ? opts->label : sc->source, found, found == 1 ? "" : "s");
+            if (!opts->world) cdpr_sim_destroy(sim);
+            cli_free_world(&w);
+            snprintf(res->message, sizeof res->message, "--strict: the pre-flight check found %d problem%s", found,
+                     found == 1 ? "" : "s");
+            return res->exit_code = CLI_STRICT;
         }
     }
     const char *const *names;
@@ -197,7 +217,34 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     res->wall_time = cli_now() - t0;
     res->stats = cdpr_sim_get_stats(sim);
     if (opts->progress) progress(opts->label, res->stats.t, T, 1);
+    /* the warnings: the pre-flight's, then the simulation's */
+    if (!cdpr_sim_signals_const(sim)->has_estimate) cdpr_summary_invalidate(res->summary, "ez_est_error");
+    int nsw = cdpr_sim_warning_count(sim);
+    res->warnings = malloc(sizeof *res->warnings * (size_t)(n_pre + nsw + 1));
+    if (res->warnings) {
+        for (int k = 0; k < n_pre; ++k) res->warnings[res->n_warnings++] = pre[k];
+        for (int k = 0; k < nsw; ++k) res->warnings[res->n_warnings++] = *cdpr_sim_warning(sim, k);
+    }
+    res->warnings_dropped = cdpr_sim_warnings_dropped(sim);
+    int n_warn = res->n_warnings + (res->warnings_dropped > 0);
+    if (res->exit_code == CLI_OK && n_warn > 0) status = "complete_with_warnings";
+    if (res->exit_code == CLI_OK && n_warn > 0 && opts->strict) {
+        status = "failed";
+        res->exit_code = CLI_STRICT;
+        snprintf(res->message, sizeof res->message, "--strict: the run has %ld warning%s", res->n_warnings + res->warnings_dropped,
+                 res->n_warnings + res->warnings_dropped == 1 ? "" : "s");
+    }
     int io_fail = cdpr_series_close(ts) != 0;
+    if (res->exit_code != CLI_FAILED && ts_tmp[0] && !io_fail && rename(ts_tmp, ts_fin) != 0) io_fail = 1;
+    if (res->exit_code == CLI_STRICT && opts->dir) {
+        char p[4096];
+        snprintf(p, sizeof p, "%s/error.txt", opts->dir);
+        FILE *e = fopen(p, "w");
+        if (e) {
+            fprintf(e, "%s\n", res->message);
+            fclose(e);
+        }
+    }
     if (res->exit_code == CLI_FAILED && !opts->dir) {
         /* a study's run without files: the message says it all */
     } else if (res->exit_code == CLI_FAILED) {
@@ -211,7 +258,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             fclose(e);
         }
     } else {
-        if (io_fail || (ts_tmp[0] && rename(ts_tmp, ts_fin) != 0)) {
+        if (io_fail) {
             if (quiet)
                 snprintf(res->message, sizeof res->message, "%s: cannot finish writing the results", opts->dir);
             else
@@ -232,6 +279,9 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         info.n_extra = 1;
         info.extra_names = extra_names;
         info.extra_values = extra_values;
+        info.n_warnings = res->n_warnings;
+        info.warnings = res->warnings;
+        info.warnings_dropped = res->warnings_dropped;
         summary_ctx ctx = {res->summary, &info};
         if (opts->dir && (cli_write_file_atomic(opts->dir, "resolved.yaml", write_resolved, sc) != 0 ||
                           cli_write_file_atomic(opts->dir, "summary.json", write_summary, &ctx) != 0)) {
@@ -246,6 +296,11 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
             res->exit_code = CLI_FAILED;
         }
     }
+    /* the simulation's warnings (the pre-flight's were printed before it) */
+    if (!quiet && (res->n_warnings > n_pre || res->warnings_dropped))
+        cli_print_warnings(stderr, opts->label ? opts->label : sc->source, res->n_warnings - n_pre, res->warnings + n_pre,
+                           res->warnings_dropped, res->stats.t);
+    if (res->exit_code == CLI_STRICT && !quiet) fprintf(stderr, "%s: the run failed: %s\n", sc->source, res->message);
     free(row);
     if (!world) cdpr_sim_destroy(sim);
     cdpr_scenario_world_free(&own);

@@ -205,6 +205,8 @@ typedef struct cdpr_warning {
     double first_t;     /**< s, first occurrence */
     double last_t;      /**< s, last occurrence */
     long count;         /**< occurrences (samples or rows, as the reporter counts them) */
+    double duration;    /**< s, how long the condition held: each occurrence counts the period it was found at
+                             (an output row's 1 / output.rate, a block sample's period, a pre-flight step) */
     double extreme;     /**< the most extreme value reported (its unit is the message's) */
     char message[160];  /**< what happened, written at the first report */
 } cdpr_warning;
@@ -214,8 +216,14 @@ typedef struct cdpr_warning {
 
 /** Reports a warning at the current time: code (stable, < 32 characters), the cable and tower it concerns
  *  (1-based, 0 = none), a value whose extreme is kept (larger |value| wins; NAN = none) and a printf-style
- *  message, formatted at the first report only. Allocation-free; callable from any block's sample or
- *  record (not from a load, which must stay pure). */
+ *  message, formatted at the first report only. Each report adds the period it was made at to the
+ *  entry's duration (a block's sample period from its sample, one output row's from the engine's row
+ *  checks). Allocation-free; callable from any block's sample (not from a load, which must stay pure).
+ *  The engine itself reports (docs/summary.md lists every code): cable_slack, cable_negative_tension,
+ *  cable_over_max, platform_below_ground, platform_outside_footprint, platform_above_anchors,
+ *  nonfinite_output, tower_solve_failed at each output row; estimator_invalid_* (one code per failed
+ *  assumption), compensation_held, compensation_saturated and winch_speed_limit from the built-in blocks;
+ *  compensation_never_acted, tolerance_masked and tolerance_no_effect when the last row is recorded. */
 CDPR_API void cdpr_sim_warn(cdpr_sim *sim, const char *code, int cable, int tower, double value, const char *fmt, ...)
     __attribute__((format(printf, 6, 7)));
 /** Number of distinct warnings so far. */
@@ -224,6 +232,20 @@ CDPR_API int cdpr_sim_warning_count(const cdpr_sim *sim);
 CDPR_API const cdpr_warning *cdpr_sim_warning(const cdpr_sim *sim, int k);
 /** Reports of distinct warnings beyond CDPR_SIM_MAX_WARNINGS (counted, not kept). */
 CDPR_API long cdpr_sim_warnings_dropped(const cdpr_sim *sim);
+
+/** The pre-flight check, before any simulated time is spent (docs/summary.md#pre-flight): at instants every
+ *  0.1 s of the run (at most 20,000, the last at the duration), the platform's static equilibrium under the
+ *  commanded open-loop rest lengths (the rest-length mode's table) with the towers bending, gravity only (no
+ *  wind, no corrections). Found: no equilibrium within 1 m of the target (preflight_no_equilibrium); a cable
+ *  slack, i.e. eq. 3's activation below 0.5 or under force_min (preflight_lower_slack for the lower cables the
+ *  estimator needs taut, else preflight_cable_slack); above force_max (preflight_over_max); an anchor of the
+ *  platform below the ground, the platform outside the footprint or above the highest anchor
+ *  (preflight_below_ground, _outside_footprint, _above_anchors); cables touching each other or the platform at
+ *  the target (preflight_interference, for at most 64 cables). Each is one warning per code and cable, its
+ *  message naming the first time and pose, counted per instant with the spacing as its period. Writes at most
+ *  max entries to out and returns their number (*dropped, may be NULL: distinct findings beyond max), or -1
+ *  when out of memory. Touches nothing of the run; allocates its own work memory. */
+CDPR_API int cdpr_sim_preflight(const cdpr_sim *sim, cdpr_warning *out, int max, long *dropped);
 
 /** What the stages of a sample hand each other (cdpr/block.h); a block may read and write it. */
 CDPR_API cdpr_signals *cdpr_sim_signals(cdpr_sim *sim);
