@@ -15,7 +15,10 @@ fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
 "$CDPR" run --quiet -o "$T/run" --set simulation.sample_rate=1e5 --set simulation.duration=130 --set output.rate=100 \
     --set output.columns='[pose]' --set control.enabled=true --set sensors.ideal=true --set wind.enabled=false \
     --set damper.enabled=false >"$T/out" 2>"$T/err" || fail "the run stopped: exit $? ($(tail -1 "$T/err"))"
-grep -q '"status": "complete"' "$T/run/summary.json" 2>/dev/null || fail "status is not complete"
+# it ends complete (with warnings: the paper robot's upper and lower cables cross, preflight_cable_contact),
+# and no warning says the numbers broke on the way
+grep -Eq '"status": "complete(_with_warnings)?"' "$T/run/summary.json" 2>/dev/null || fail "status is not complete"
+grep -Eq '"code": "(nonfinite_output|tower_solve_failed)"' "$T/run/summary.json" && fail "a numerical warning in the run"
 rows=$(($(wc -l <"$T/run/timeseries.csv") - 1))
 [ "$rows" -eq 13001 ] || fail "$rows rows, expected 13001 (0 to 130 s at 100 Hz)"
 last=$(tail -1 "$T/run/timeseries.csv" | cut -d, -f1)
