@@ -16,6 +16,10 @@ endforeach()
 file(GLOB CDPR_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.sh)
 foreach(sh ${CDPR_CLI_TESTS})
   get_filename_component(name ${sh} NAME_WE)
+  # the no-mutable-static-data check reads the objects' sections, where ASan puts its own globals' metadata
+  if(CDPR_SANITIZE AND name STREQUAL "cli_sweep_globals")
+    continue()
+  endif()
   add_test(NAME ${name} COMMAND bash ${sh} $<TARGET_FILE:cdpr_cli> ${PROJECT_SOURCE_DIR})
 endforeach()
 # The programs of examples/embed, run with asserted results (their exit status).
