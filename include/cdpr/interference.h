@@ -38,6 +38,8 @@ CDPR_API cdpr_status cdpr_interference_create(const cdpr_model *model, const cdp
                                               double clearance, cdpr_interference **out, char *err, size_t err_size);
 /** Frees it (NULL is fine). */
 CDPR_API void cdpr_interference_destroy(cdpr_interference *itf);
+/** m, the radius of cable i (0-based) that the contact rule uses (from its cross-section area). */
+CDPR_API double cdpr_interference_cable_radius(const cdpr_interference *itf, int i);
 
 /** Interference at one pose. */
 typedef struct cdpr_interference_result {

@@ -316,3 +316,5 @@ long cdpr_interference_along(const cdpr_interference *itf, const cdpr_trajectory
     }
     return tr->samples;
 }
+
+double cdpr_interference_cable_radius(const cdpr_interference *itf, int i) { return itf->radius[i]; }

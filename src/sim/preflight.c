@@ -56,7 +56,7 @@ int cdpr_sim_preflight(const cdpr_sim *s, cdpr_warning *out, int max, long *drop
     int end_extra = T - (double)n_inst * dt > 1e-9 * dt;
     finder f = {out, 0, max, 0, dt};
     cdpr_plant_work *w = cdpr_plant_work_create(m);
-    double *l0 = calloc((size_t)(3 * nc + 1), sizeof(double)), *rate = l0 ? l0 + nc : NULL, *radius = l0 ? l0 + 2 * nc : NULL;
+    double *l0 = calloc((size_t)(2 * nc + 1), sizeof(double)), *rate = l0 ? l0 + nc : NULL;
     cdpr_interference *itf = NULL;
     char err[128];
     if (nc <= 64) cdpr_interference_create(m, NULL, 0, 0.0, &itf, err, sizeof err); /* more: not checked */
@@ -66,7 +66,6 @@ int cdpr_sim_preflight(const cdpr_sim *s, cdpr_warning *out, int max, long *drop
         cdpr_interference_destroy(itf);
         return -1;
     }
-    for (int i = 0; i < nc; ++i) radius[i] = 0.5 * cdpr_cable_diameter(m->cables[i].def.area);
     cdpr_pose guess;
     int have_guess = 0;
     for (long k = 0; k <= n_inst + end_extra; ++k) {
@@ -130,13 +129,14 @@ int cdpr_sim_preflight(const cdpr_sim *s, cdpr_warning *out, int max, long *drop
         if (itf) {
             cdpr_interference_result ir;
             cdpr_interference_eval(itf, target, NULL, &ir);
-            /* contact: closer than the cables' radii (the platform: one radius) */
-            if (ir.pair[0] >= 0 && ir.cable_cable < radius[ir.pair[0]] + radius[ir.pair[1]])
+            /* contact: closer than the cables' radii (the platform: one radius), the interference module's rule */
+            if (ir.pair[0] >= 0 &&
+                ir.cable_cable < cdpr_interference_cable_radius(itf, ir.pair[0]) + cdpr_interference_cable_radius(itf, ir.pair[1]))
                 find(&f, t, "preflight_cable_contact", 0, ir.cable_cable,
                      "at t = %.3f s, the platform at its target (%.3f, %.3f, %.3f) m, cables %d and %d touch (%d "
                      "contacts); the model lets cables pass through each other", t, ts.p.x, ts.p.y, ts.p.z,
                      ir.pair[0] + 1, ir.pair[1] + 1, ir.contacts);
-            if (ir.platform_cable >= 0 && ir.cable_platform < radius[ir.platform_cable])
+            if (ir.platform_cable >= 0 && ir.cable_platform < cdpr_interference_cable_radius(itf, ir.platform_cable))
                 find(&f, t, "preflight_platform_contact", ir.platform_cable + 1, ir.cable_platform,
                      "at t = %.3f s, the platform at its target (%.3f, %.3f, %.3f) m, cable %d touches or passes "
                      "through the platform (its anchors' hull)", t, ts.p.x, ts.p.y, ts.p.z, ir.platform_cable + 1);
