@@ -1,14 +1,18 @@
 # A large robot with sagging ropes (issue 14): four 40 m steel towers 100 m apart (at (+-50, +-50)), a 2 t
 # platform, 24 mm Dyneema ropes that hang under their weight (sag: irvine, 975 kg/m^3: 4.3 N/m).
 # A robot file: the keys of a scenario's `robot:` section; the other sections take their defaults (the
-# platform held at (0, 0, 4) with pre-tensioned rest lengths computed for straight cables). Compare:
-#   cdpr run examples/large-sag.yaml -o out/sag
-#   cdpr run examples/large-sag.yaml --set robot.cable_defaults.sag=none -o out/straight
-# Measured (10 s held at the target, both commands above): the platform hangs 69.0 mm low with straight
-# cables and 71.0 mm with sag; the lower ropes, 70 m nearly level, carry 1.55 kN straight but 6.62 kN with
-# sag, because the straight rest lengths ignore the ~0.4 m mid-span sag (w L^2 / 8H) and its ~6 mm of chord
-# shortening (w^2 L^3 / 24 H^2), comparable to their 8 mm elastic stretch: there sag sets the lower
-# ropes' tensions that the estimator reads (docs/model.md, sagging cables). Rest lengths with sag: not done.
+# platform held at (0, 0, 4) with pre-tensioned rest lengths, computed with the catenary for sagging cables).
+# Compare:
+#   cdpr run examples/large-sag.yaml --set simulation.duration=10 -o out/sag
+#   cdpr run examples/large-sag.yaml --set simulation.duration=10 --set robot.cable_defaults.sag=none -o out/straight
+# Measured (10 s held at the target, both commands above): the platform hangs 73.5 mm low with sag and 69.0 mm
+# with straight cables: with rigid towers both hold the target (tests/cli_sag_statics.sh: 5.5e-10 m), so this
+# is the towers' bending, more with sag because the upper ropes carry the lower ropes' weight too (11.2 kN
+# against 10.6 kN). The lower ropes, 70 m nearly level, at 2 kN sag by 1.3 m at mid-span (w L^2 / 8H) and hang
+# 66 mm longer than their chord (w^2 L^3 / 24 H^2), against 2.4 mm of elastic stretch: their rest lengths make
+# up for it (docs/model.md, sagging cables), and they carry 1.99 kN with sag (1.55 kN straight: there the
+# towers' bending slackens them). With the straight cables' rest lengths (before issue 14 item 2) they were
+# pulled taut to 6.62 kN and the platform hung 71.0 mm low.
 gravity: [0, 0, -9.81]
 damping: {linear: 50, angular: 20}
 tower_coupling: paper

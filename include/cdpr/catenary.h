@@ -98,6 +98,15 @@ CDPR_API int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0,
                                  const double rates[3], cdpr_catenary_memory *mem, cdpr_catenary_solution *out,
                                  cdpr_catenary_lin *lin);
 
+/** The rest length (m) at which the cable, at rest over span and rise (m), pulls its distal end A with the
+ *  tension T (N): Newton on l0 with the catenary's sensitivity d(H, V) / d l0, from the straight cable's rest
+ *  length for T. out (may be NULL) receives the solution there (its stretch is the rope's stretch, so
+ *  l0 + stretch is its hanging arc length), dHV (may be NULL) d(H, V) / d l0 there (N/m). Returns the rest
+ *  length, or NAN when no rest length gives T (a rope that pulls less than its own weight asks for, or a solve
+ *  failing). */
+CDPR_API double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double span, double rise, double T,
+                                          cdpr_catenary_solution *out, double dHV[2]);
+
 /** The point of the rope at rest-length coordinate s in [0, l0] from the distal end, in the plane
  *  coordinates above (x horizontal toward B, z up, from A), for the state x. */
 CDPR_API void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, double s, double *px,

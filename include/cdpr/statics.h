@@ -38,7 +38,8 @@ CDPR_API double cdpr_condensed_yaw_stiffness(const double K[36]);
 
 /** Tension distribution at pose for rigid towers: the tensions closest to T_ref (least squares) within
  *  [max(f_min, 1 N), f_max] whose wrench holds the platform's weight (the CLOSEST method of
- *  cdpr/distribution.h); T has n_cables entries. Returns 0, -2 when no such tensions exist (the cables
+ *  cdpr/distribution.h); T has n_cables entries. Sagging cables pull along their catenaries' end tangents for
+ *  the tensions found (solved again until the weight is held to 1e-12 of it; up to CDPR_TD_MAX_CABLES cables). Returns 0, -2 when no such tensions exist (the cables
  *  cannot hold the platform there; T then shows why: the closest tensions without the ceilings, with a
  *  cable above its f_max, or failing that with cables held at their floors), -1 when out of memory. */
 CDPR_API int cdpr_tension_distribution(const cdpr_model *model, cdpr_pose pose, const double *T_ref, double *T);
@@ -54,8 +55,18 @@ CDPR_API int cdpr_tension_solver_solve(cdpr_tension_solver *solver, cdpr_pose po
 /** Frees a solver (NULL is fine). */
 CDPR_API void cdpr_tension_solver_destroy(cdpr_tension_solver *solver);
 
-/** Rest lengths at which the cables carry tensions T at pose when the towers are rigid (eq. 3-4 inverted). */
+/** Rest lengths at which the cables carry tensions T (at the platform end) at pose when the towers are rigid:
+ *  eq. 3-4 inverted for a straight cable, the catenary's (cdpr_catenary_rest_length) for a sagging one (NAN
+ *  where no rest length gives T). */
 CDPR_API void cdpr_rest_lengths_for_tensions(const cdpr_model *model, cdpr_pose pose, const double *T, double *l0);
+
+/** The lengths (m) of the cables as they hang at pose carrying T with rigid towers: the chord |l_i| of a
+ *  straight cable, the stretched arc length l0 + stretch of a sagging one (the `rigid` rest lengths with sag). */
+CDPR_API void cdpr_hanging_lengths_for_tensions(const cdpr_model *model, cdpr_pose pose, const double *T, double *len);
+
+/** 1 when a cable of the model sags (sag: irvine): its pull is then along its catenary's end tangent, and the
+ *  tension distribution above is solved with those tangents. */
+CDPR_API int cdpr_cables_sag(const cdpr_model *model);
 
 #ifdef __cplusplus
 }

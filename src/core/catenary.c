@@ -314,3 +314,38 @@ void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, d
     *px = part.xc + lam * x->H * s;
     *pz = part.zc + lam * (x->V * s + 0.5 * w * s * s);
 }
+
+double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double span, double rise, double T,
+                                 cdpr_catenary_solution *out, double dHV[2])
+{
+    double C = sqrt(span * span + rise * rise);
+    double l0 = cdpr_cable_rest_length_for_force(law, C, T);
+    cdpr_catenary_memory mem = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}, {{0.0}}, {0.0}, 0};
+    cdpr_catenary_solution x = {0.0, 0.0, 0.0, 0.0};
+    cdpr_catenary_lin lin;
+    double last = HUGE_VAL;
+    for (int it = 0; it < 60; ++it) {
+        if (!(l0 > 0.0) || cdpr_catenary_solve(law, w, l0, span, rise, NULL, &mem, &x, &lin) < 0) break;
+        double TA = sqrt(x.H * x.H + x.V * x.V), f = TA - T;
+        /* d T_A / d l0 from the solution's sensitivity (column l0 of S) */
+        double slope = (x.H * lin.S[0][2] + x.V * lin.S[1][2]) / TA;
+        if (!(slope < 0.0)) break; /* a longer rope always pulls less; anything else is no solution */
+        double step = -f / slope;
+        /* a step of more than half the rest length is cut to half of it */
+        if (l0 + step < 0.5 * l0) step = -0.5 * l0;
+        if (step > 0.5 * l0) step = 0.5 * l0;
+        if (fabs(f) <= 1e-14 * T || fabs(step) <= 1e-15 * l0 || (fabs(step) >= last && fabs(f) <= 1e-12 * T)) {
+            if (out) *out = x;
+            if (dHV) { /* at the solution itself (lin is the linearisation before the solve's last step) */
+                cdpr_catenary_linearize(law, w, l0, span, rise, &x, &lin);
+                dHV[0] = lin.S[0][2];
+                dHV[1] = lin.S[1][2];
+            }
+            return l0;
+        }
+        last = fabs(step);
+        l0 += step;
+    }
+    if (out) *out = (cdpr_catenary_solution){0.0, 0.0, 0.0, 0.0};
+    return (double)NAN;
+}

@@ -19,7 +19,8 @@ struct rest_window {
     const cdpr_model *model;
     const cdpr_trajectory *traj;
     const cdpr_sim_def *def;
-    cdpr_tension_solver *solver; /* the pre-tension distribution, prepared (NULL: rigid mode, or too many cables) */
+    cdpr_tension_solver *solver; /* the pre-tension distribution, prepared (NULL: rigid mode without sag, or too
+                                    many cables) */
     double *scratch;             /* 3 n doubles (T, l0(t + h), l0(t - h)) */
 };
 
@@ -32,9 +33,24 @@ static void pretensions(const cdpr_model *m, const cdpr_sim_def *def, double *tr
     }
 }
 
+/* The rest lengths of the mode for the tensions T of the pre-tension distribution at pose: those that carry T
+ * (pretension), or the cables' hanging lengths under T (rigid with sagging cables: the chord of a straight
+ * cable, the arc length of a sagging one, so that only the stretch shows as pose error, as without sag). */
+static void lengths_of_mode(const cdpr_model *m, const cdpr_sim_def *def, cdpr_pose pose, const double *T, double *l0)
+{
+    if (def->rest_mode == CDPR_REST_RIGID) cdpr_hanging_lengths_for_tensions(m, pose, T, l0);
+    else cdpr_rest_lengths_for_tensions(m, pose, T, l0);
+}
+
+/* 1 when the mode needs the pre-tension distribution: pretension, or rigid with a sagging cable. */
+static int needs_distribution(const cdpr_model *m, const cdpr_sim_def *def)
+{
+    return def->rest_mode != CDPR_REST_RIGID || cdpr_cables_sag(m);
+}
+
 int cdpr_rest_lengths_for_pose(const cdpr_model *m, const cdpr_sim_def *def, cdpr_pose pose, double *l0)
 {
-    if (def->rest_mode == CDPR_REST_RIGID) {
+    if (!needs_distribution(m, def)) {
         cdpr_cable_vectors(m, pose, NULL, l0);
         return 0;
     }
@@ -47,13 +63,13 @@ int cdpr_rest_lengths_for_pose(const cdpr_model *m, const cdpr_sim_def *def, cdp
     }
     pretensions(m, def, tref);
     int rc = cdpr_tension_distribution(m, pose, tref, tt);
-    if (rc == 0) cdpr_rest_lengths_for_tensions(m, pose, tt, l0);
+    if (rc == 0) lengths_of_mode(m, def, pose, tt, l0);
     if (tref != Tref) { free(tref); free(tt); }
     return rc;
 }
 
 /* cdpr_rest_lengths_at with the window's prepared distribution (the same numbers; nothing allocated), or
- * without one (rigid mode; more cables than the prepared distribution takes: allocates). */
+ * without one (rigid mode without sag; more cables than the prepared distribution takes: allocates). */
 static int rest_lengths_by(const rest_window *w, double t, double *l0)
 {
     if (!w->solver) return cdpr_rest_lengths_at(w->model, w->traj, w->def, t, l0);
@@ -62,7 +78,7 @@ static int rest_lengths_by(const rest_window *w, double t, double *l0)
     cdpr_pose pose = {ts.p, {ts.rpy[0], ts.rpy[1], ts.rpy[2]}};
     double *tt = w->scratch;
     int rc = cdpr_tension_solver_solve(w->solver, pose, tt);
-    if (rc == 0) cdpr_rest_lengths_for_tensions(w->model, pose, tt, l0);
+    if (rc == 0) lengths_of_mode(w->model, w->def, pose, tt, l0);
     return rc;
 }
 
@@ -185,12 +201,12 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, con
     w->def = def;
     w->scratch = malloc(sizeof(double) * 3 * (size_t)(n > 0 ? n : 1));
     if (!w->scratch) return CDPR_ERR_NOMEM;
-    if (def->rest_mode != CDPR_REST_RIGID) {
+    if (needs_distribution(m, def)) {
         pretensions(m, def, w->scratch);
         w->solver = cdpr_tension_solver_create(m, w->scratch); /* NULL past CDPR_TD_MAX_CABLES: the whole table */
     }
     /* a window needs nodes computed during the run without allocating: rigid mode, or the prepared distribution */
-    int windowed = nodes > CDPR_REST_TABLE_WINDOW && (def->rest_mode == CDPR_REST_RIGID || w->solver);
+    int windowed = nodes > CDPR_REST_TABLE_WINDOW && (!needs_distribution(m, def) || w->solver);
     w->cap = windowed ? CDPR_REST_TABLE_WINDOW : nodes;
     w->l0 = malloc(sizeof(double) * (size_t)(w->cap * n));
     w->rate = malloc(sizeof(double) * (size_t)(w->cap * n));

@@ -1,0 +1,281 @@
+/* test_sag_statics.c — statics and inverse kinematics with sagging cables (issue 14, item 2), against values
+ * computed independently: the catenary solved forward from the rest length found (the tension asked for), the
+ * straight cable's rest length (w -> 0), finite differences of the catenary, Ernst's equivalent modulus of a
+ * sagging cable, the platform's net wrench recomputed from the tensions and end tangents, the chord shortening
+ * of the parabola w^2 l^3 / 24 H^2, and the translational stiffness assembled by hand from each catenary's
+ * implicit sensitivity. */
+#include <string.h>
+
+#include "cdpr/catenary.h"
+#include "cdpr/fk.h"
+#include "cdpr/plant.h"
+#include "cdpr/sim.h"
+#include "cdpr/statics.h"
+#include "cdpr_test.h"
+#include "test_robots.h"
+
+static const double AREA = TEST_PI * 0.006 * 0.006; /* 12 mm rope */
+
+static cdpr_cable_law rope_law(void)
+{
+    cdpr_cable_law law = {130e9 * AREA, 1e8 * AREA, 5.0, 2e5};
+    return law;
+}
+
+static double rope_weight(double density) { return cdpr_catenary_weight(density, AREA, 9.81); }
+
+static double end_tension(const cdpr_cable_law *law, double w, double l0, double span, double rise,
+                          cdpr_catenary_solution *out)
+{
+    cdpr_catenary_solution x;
+    assert_true(cdpr_catenary_solve(law, w, l0, span, rise, NULL, NULL, &x, NULL) > 0);
+    if (out) *out = x;
+    return sqrt(x.H * x.H + x.V * x.V);
+}
+
+/* The rest length for a tension: solved forward (cold), the catenary pulls with that tension to 1e-12; its
+ * d(H, V)/d l0 equals central differences of the forward solve; w -> 0 gives eq. 3-4 inverted. */
+static void test_rest_length_for_a_tension(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = rope_law();
+    double w = rope_weight(975.0);
+    const double geo[][2] = {{14.0, 8.0}, {19.5, 0.0}, {10.0, -3.0}, {0.5, 12.0}, {60.0, -2.0}};
+    const double tension[] = {3000.0, 500.0, 60.0};
+    for (int g = 0; g < 5; ++g)
+        for (int k = 0; k < 3; ++k) {
+            double span = geo[g][0], rise = geo[g][1], T = tension[k], dHV[2];
+            cdpr_catenary_solution x;
+            double l0 = cdpr_catenary_rest_length(&law, w, span, rise, T, &x, dHV);
+            if (!(l0 > 0.0)) print_error("no rest length: span %g rise %g T %g\n", span, rise, T);
+            assert_true(l0 > 0.0);
+            cdpr_catenary_solution y;
+            /* a forward solve stops within ~1e-12 of its tensions (cdpr_catenary_apply), 5e-11 at 60 N where the
+             * law's activation is not yet saturated (measured) */
+            assert_rel(end_tension(&law, w, l0, span, rise, &y), T, 1e-10);
+            assert_rel(y.H, x.H, 1e-11);
+            /* a step well below the stretch (the scale on which H(l0) curves): 1e-8 l0 */
+            double h = 1e-8 * l0, Hp, Hm, Vp, Vm;
+            cdpr_catenary_solution s;
+            end_tension(&law, w, l0 + h, span, rise, &s);
+            Hp = s.H, Vp = s.V;
+            end_tension(&law, w, l0 - h, span, rise, &s);
+            Hm = s.H, Vm = s.V;
+            double scale = fabs((Hp - Hm) / (2 * h)) + fabs((Vp - Vm) / (2 * h));
+            assert_near(dHV[0], (Hp - Hm) / (2 * h), 1e-6 * scale);
+            assert_near(dHV[1], (Vp - Vm) / (2 * h), 1e-6 * scale);
+        }
+    /* weightless: the straight cable's rest length for the force */
+    double w0 = rope_weight(1e-9);
+    for (int g = 0; g < 4; ++g) {
+        double span = geo[g][0], rise = geo[g][1], C = sqrt(span * span + rise * rise);
+        double l0 = cdpr_catenary_rest_length(&law, w0, span, rise, 2000.0, NULL, NULL);
+        assert_rel(l0, cdpr_cable_rest_length_for_force(&law, C, 2000.0), 1e-13);
+    }
+    /* no rope over a 20 m level span pulls with 10 N: its ends carry half its weight (> 10 N) at least */
+    assert_true(isnan(cdpr_catenary_rest_length(&law, w, 20.0, 0.0, 10.0, NULL, NULL)));
+}
+
+/* Ernst's equivalent modulus: a taut, nearly level rope of chord L and tension T has the axial stiffness
+ * (E S / L) / (1 + (w L)^2 E S / (12 T^3)), the sag's contribution the second term (first order in the sag
+ * ratio w L / T; here w L / T ~ 0.03, so its error is ~1e-3). The catenary's, by a central difference of the
+ * chord at fixed rest length, and by its sensitivity d H / d span, agree with it; the straight cable's would
+ * be E S / L, 2.7 times stiffer. */
+static void test_sag_axial_stiffness_is_ernsts(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = rope_law();
+    double w = rope_weight(975.0), L = 20.0, T = 700.0;
+    double l0 = cdpr_catenary_rest_length(&law, w, L, 0.0, T, NULL, NULL);
+    double h = 1e-6;
+    cdpr_catenary_solution xp, xm, x;
+    end_tension(&law, w, l0, L + h, 0.0, &xp);
+    end_tension(&law, w, l0, L - h, 0.0, &xm);
+    double k_fd = (xp.H - xm.H) / (2 * h);
+    cdpr_catenary_lin lin;
+    assert_true(cdpr_catenary_solve(&law, w, l0, L, 0.0, NULL, NULL, &x, &lin) > 0);
+    double k_ernst = (law.ES / L) / (1.0 + (w * L) * (w * L) * law.ES / (12.0 * x.H * x.H * x.H));
+    print_message("axial stiffness: catenary %.6g N/m (sensitivity %.6g), Ernst %.6g, straight %.6g\n", k_fd,
+                  lin.S[0][0], k_ernst, law.ES / L);
+    assert_rel(k_fd, k_ernst, 1e-3);
+    assert_rel(lin.S[0][0], k_fd, 1e-5);
+    assert_true(law.ES / L > 2.5 * k_fd);
+}
+
+/* ---- the robot ---- */
+
+static void square_sag(test_robot *r, double density)
+{
+    test_square_robot(r, 1);
+    for (int i = 0; i < 8; ++i) {
+        r->cables[i].sag = CDPR_SAG_IRVINE;
+        r->cables[i].density = density;
+    }
+}
+
+static const double T_REF[8] = {2000, 2000, 2000, 2000, 600, 600, 600, 600};
+
+/* The net wrench (N, N*m about the centre of mass) on the platform at pose under rest lengths l0, from the
+ * plant's tensions and end tangents of a fresh work (cold catenary starts), over the weight. */
+static double net_over_weight(const cdpr_model *m, const double *l0, cdpr_pose pose, double *T)
+{
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    double y[CDPR_NY];
+    cdpr_plant_inputs in = {l0, NULL, {0, 0, 0}, {0, 0, 0}};
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    cdpr_vec3 F = cdpr_v3_scale(m->gravity, m->mass), M = cdpr_v3(0, 0, 0);
+    for (int i = 0; i < m->n_cables; ++i) {
+        cdpr_vec3 f = cdpr_v3_scale(w->tangent[i], w->tension[i]);
+        F = cdpr_v3_add(F, f);
+        M = cdpr_v3_add(M, cdpr_v3_cross(w->arm[i], f));
+        if (T) T[i] = w->tension[i];
+    }
+    assert_int_equal(w->sag_failures, 0);
+    cdpr_plant_work_destroy(w);
+    return fmax(cdpr_v3_norm(F), cdpr_v3_norm(M)) / (m->mass * 9.81);
+}
+
+/* Pre-tensioned rest lengths with sag (rigid towers): at the target the platform is in equilibrium to 1e-9 of
+ * its weight and the cables carry the distribution's tensions; the straight cables' rest lengths leave it
+ * off balance by a few per cent of its weight; the static equilibrium and the elasto-static forward
+ * kinematics from those rest lengths find the target. */
+static void test_pretension_rest_lengths_hold_the_target(void **state)
+{
+    (void)state;
+    test_robot r, s;
+    square_sag(&r, 975.0);
+    test_square_robot(&s, 1);
+    cdpr_model *m = test_build(&r), *ms = test_build(&s);
+    const cdpr_pose targets[] = {{{0.0, 0.0, 4.0}, {0, 0, 0}}, {{1.5, -0.8, 5.0}, {0.0, 0.0, 0.0}},
+                                 {{-2.0, 1.0, 4.5}, {0, 0, 0}}};
+    for (int k = 0; k < 3; ++k) {
+        cdpr_pose target = targets[k];
+        double T[8], l0[8], Tp[8], Ts[8], l0s[8];
+        assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+        cdpr_rest_lengths_for_tensions(m, target, T, l0);
+        double res = net_over_weight(m, l0, target, Tp);
+        print_message("target %d: net wrench / weight %.3g\n", k, res);
+        assert_true(res < 1e-9);
+        for (int i = 0; i < 8; ++i) assert_rel(Tp[i], T[i], 1e-9);
+        /* the straight cables' rest lengths on the sagging robot */
+        assert_int_equal(cdpr_tension_distribution(ms, target, T_REF, Ts), 0);
+        cdpr_rest_lengths_for_tensions(ms, target, Ts, l0s);
+        double off = net_over_weight(m, l0s, target, NULL);
+        print_message("          with the straight rest lengths: %.3g\n", off);
+        assert_true(off > 1e-2);
+        /* from a guess 5 cm off, the equilibrium is the target */
+        cdpr_plant_work *w = cdpr_plant_work_create(m);
+        cdpr_pose guess = target, eq;
+        guess.p.z -= 0.05;
+        guess.p.x += 0.03;
+        double rr;
+        assert_int_equal(cdpr_static_equilibrium(m, w, l0, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), guess, &eq, &rr), CDPR_OK);
+        assert_near(cdpr_v3_norm(cdpr_v3_sub(eq.p, target.p)), 0.0, 1e-9);
+        for (int a = 0; a < 3; ++a) assert_near(eq.rpy[a], target.rpy[a], 1e-9);
+        cdpr_fk_elastic_result fr;
+        double Tf[8];
+        assert_int_equal(cdpr_fk_elastic(m, w, l0, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), NULL, Tf, &fr), CDPR_OK);
+        assert_near(cdpr_v3_norm(cdpr_v3_sub(fr.pose.p, target.p)), 0.0, 1e-9);
+        assert_true(fr.relative_residual < 1e-9);
+        assert_true(fr.stable);
+        for (int i = 0; i < 8; ++i) assert_rel(Tf[i], T[i], 1e-7);
+        cdpr_plant_work_destroy(w);
+    }
+    cdpr_model_destroy(m);
+    cdpr_model_destroy(ms);
+}
+
+/* Rigid mode with sag: a straight cable's rest length is its chord; a sagging one's is its hanging arc
+ * length under the pre-tension distribution, longer than the chord by the catenary's arc excess (for the
+ * nearly level lower cables ~ w^2 l^3 / 24 H^2, the parabola's) plus its stretch; weightless, the chord. */
+static void test_rigid_rest_lengths_with_sag(void **state)
+{
+    (void)state;
+    test_robot r, z;
+    square_sag(&r, 975.0);
+    square_sag(&z, 1e-9);
+    for (int i = 0; i < 4; ++i) r.cables[i].sag = CDPR_SAG_NONE; /* upper cables straight, lower ones sag */
+    cdpr_model *m = test_build(&r), *mz = test_build(&z);
+    cdpr_sim_def def = cdpr_default_sim_def();
+    def.rest_mode = CDPR_REST_RIGID;
+    def.pretension_upper = 2000.0;
+    def.pretension_lower = 600.0;
+    cdpr_pose target = {{0.0, 0.0, 4.0}, {0, 0, 0}};
+    double l0[8], chord[8], T[8], lz[8];
+    assert_int_equal(cdpr_rest_lengths_for_pose(m, &def, target, l0), 0);
+    cdpr_cable_vectors(m, target, NULL, chord);
+    assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+    for (int i = 0; i < 4; ++i) assert_true(l0[i] == chord[i]);
+    for (int i = 4; i < 8; ++i) {
+        cdpr_catenary_solution x;
+        cdpr_vec3 v[8];
+        cdpr_cable_vectors(m, target, v, NULL);
+        double span = sqrt(v[i].x * v[i].x + v[i].y * v[i].y);
+        double l0i = cdpr_catenary_rest_length(&m->cables[i].law, m->cables[i].weight, span, v[i].z, T[i], &x, NULL);
+        assert_rel(l0[i], l0i + x.stretch, 1e-15);
+        double w = m->cables[i].weight, excess = w * w * span * span * span / (24.0 * x.H * x.H);
+        print_message("lower cable %d: hanging length - chord %.6g mm, parabola %.6g mm\n", i + 1,
+                      1e3 * (l0[i] - chord[i]), 1e3 * excess);
+        assert_rel(l0[i] - chord[i], excess, 2e-2); /* the chord rises 0.25 m over 13.8 m: not quite level */
+    }
+    assert_int_equal(cdpr_rest_lengths_for_pose(mz, &def, target, lz), 0);
+    for (int i = 0; i < 8; ++i) assert_rel(lz[i], chord[i], 1e-12);
+    cdpr_model_destroy(m);
+    cdpr_model_destroy(mz);
+}
+
+/* The translational stiffness with sag (rigid towers) equals the sum of the cables' end stiffnesses assembled
+ * from each catenary's implicit sensitivity d(H, V)/d(span, rise): f_i = H e_h + V e_z with e_h the chord's
+ * horizontal direction; a platform displacement dx shortens the chord (d span = -e_h . dx, d rise = -dz) and
+ * turns e_h by -(I - e_h e_h^T) dx_h / span. */
+static void test_stiffness_with_sag(void **state)
+{
+    (void)state;
+    test_robot r;
+    square_sag(&r, 975.0);
+    cdpr_model *m = test_build(&r);
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    cdpr_pose target = {{1.0, -0.5, 4.5}, {0, 0, 0}};
+    double T[8], l0[8], K[36], Kh[9] = {0};
+    assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+    cdpr_rest_lengths_for_tensions(m, target, T, l0);
+    assert_int_equal(cdpr_static_stiffness(m, w, l0, target, K), 0);
+    cdpr_vec3 v[8];
+    cdpr_cable_vectors(m, target, v, NULL);
+    for (int i = 0; i < 8; ++i) {
+        double span = sqrt(v[i].x * v[i].x + v[i].y * v[i].y), ex = v[i].x / span, ey = v[i].y / span;
+        cdpr_catenary_solution x;
+        cdpr_catenary_lin lin;
+        assert_true(cdpr_catenary_solve(&m->cables[i].law, m->cables[i].weight, l0[i], span, v[i].z, NULL, NULL, &x,
+                                        &lin) > 0);
+        double e[3] = {ex, ey, 0.0};
+        for (int j = 0; j < 3; ++j) { /* a unit displacement along axis j */
+            double dspan = -e[j], drise = j == 2 ? -1.0 : 0.0;
+            double dH = lin.S[0][0] * dspan + lin.S[0][1] * drise, dV = lin.S[1][0] * dspan + lin.S[1][1] * drise;
+            double dj[3] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, 0.0};
+            double de[2] = {-(dj[0] - ex * (ex * dj[0] + ey * dj[1])) / span, -(dj[1] - ey * (ex * dj[0] + ey * dj[1])) / span};
+            double df[3] = {dH * ex + x.H * de[0], dH * ey + x.H * de[1], dV};
+            for (int a = 0; a < 3; ++a) Kh[3 * a + j] -= df[a];
+        }
+    }
+    double big = 0.0;
+    for (int a = 0; a < 9; ++a) big = fmax(big, fabs(Kh[a]));
+    for (int a = 0; a < 3; ++a)
+        for (int j = 0; j < 3; ++j) assert_near(K[6 * a + j], Kh[3 * a + j], 1e-6 * big);
+    print_message("k_zz with sag %.6g N/m (by hand %.6g)\n", K[14], Kh[8]);
+    cdpr_plant_work_destroy(w);
+    cdpr_model_destroy(m);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_rest_length_for_a_tension),
+        cmocka_unit_test(test_sag_axial_stiffness_is_ernsts),
+        cmocka_unit_test(test_pretension_rest_lengths_hold_the_target),
+        cmocka_unit_test(test_rigid_rest_lengths_with_sag),
+        cmocka_unit_test(test_stiffness_with_sag),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
