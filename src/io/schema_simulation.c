@@ -59,7 +59,10 @@ static const schema_field simulation_fields[] = {
     {.key = "sampled_inputs", .type = ST_BOOL, .offset = offsetof(cdpr_sim_def, sampled_inputs), .unit = "",
      .doc = "true: hold the open-loop rest lengths constant between samples too"},
     {.key = "rest_lengths", .type = ST_ENUM, .offset = offsetof(cdpr_sim_def, rest_mode), .unit = "",
-     .doc = "open-loop rest lengths: rigid inverse kinematics (eq. 1) or a pretensioned distribution", .aux = &rest_enum},
+     .doc = "open-loop rest lengths: rigid inverse kinematics (eq. 1) or a pretensioned distribution; with sagging "
+            "cables both use the catenary (`rigid`: a sagging cable's hanging length under the pretension "
+            "distribution; docs/model.md)",
+     .aux = &rest_enum},
     {.key = "pretension", .type = ST_MAP, .offset = 0, .unit = "N", .doc = "reference tensions by cable role",
      .aux = &pretension_table},
     {.key = "rest_table_rate", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, rest_table_rate), .unit = "Hz",
