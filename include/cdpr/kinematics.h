@@ -5,6 +5,11 @@
  * r is the platform origin, R its rotation, a_i the undeformed proximal anchor, b_i the distal
  * anchor in the platform frame. Moments in J^T are taken about the platform origin, in world axes.
  * A cable of tension f_i pulls the platform with the wrench f_i * (column i of J^T).
+ *
+ * A cable whose proximal anchor is a swivel pulley (cdpr_pulley_def) runs winch -> pulley entry -> wrap -> exit
+ * (tangent) point -> distal anchor; its l_i is the free segment from the distal anchor to the exit point, and its
+ * length the whole run (what stretches and what the winch pays out). J^T keeps the form above with u_i along the
+ * free segment, which is minus the gradient of the whole run's length in the pose (docs/model.md, "Pulleys").
  */
 #ifndef CDPR_KINEMATICS_H
 #define CDPR_KINEMATICS_H
@@ -30,11 +35,38 @@ static inline cdpr_vec3 cdpr_cable_vector(cdpr_vec3 a, cdpr_vec3 b, cdpr_mat3 R,
     return cdpr_v3_sub(cdpr_v3_sub(a, cdpr_m3_mul_v(R, b)), r);
 }
 
-/** Cable vectors l_i (eq. 1) and lengths |l_i| at a pose; l and length have n_cables entries (either may be NULL). */
+/** The rope of a cable over its swivel pulley (docs/model.md, "Pulleys"): all lengths in m, world frame. */
+typedef struct cdpr_pulley_run {
+    cdpr_vec3 centre;     /**< m, the pulley's centre: r from the swivel axis, toward the distal anchor */
+    cdpr_vec3 exit;       /**< m, tangent point where the rope leaves the pulley toward the platform */
+    cdpr_vec3 unit;       /**< u: unit vector from the distal anchor to the exit point (the free segment) */
+    cdpr_vec3 normal;     /**< n: unit normal of the pulley's plane, axis x radial direction */
+    cdpr_vec3 winch_dir;  /**< unit vector from the entry point toward the winch */
+    double swivel;        /**< rad, the pulley plane's angle about the axis from the model's reference direction */
+    double wrap;          /**< rad, the angle the rope wraps on the pulley, from the entry to the exit point */
+    double free_length;   /**< m, exit point -> distal anchor */
+    double winch_length;  /**< m, winch -> entry point */
+    double length;        /**< m, the whole run: winch_length + radius * wrap + free_length */
+    double kappa;         /**< 1, r (1 + cos phi) / rho: how far the exit point swings with the distal anchor (normal to
+                               the pulley's plane, per unit of the anchor's motion along n) */
+} cdpr_pulley_run;
+
+/** The run of a pulley cable (model cable c with has_pulley) with the pulley's entry point at `entry` and the
+ *  distal anchor at `distal` (both m, world). Not finite when the distal anchor lies on the swivel axis or inside the
+ *  pulley's circle. The one copy of the pulley's kinematics: kinematics, plant and statics call it. */
+CDPR_API cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal);
+
+/** Per N of tension, the force of a pulley cable's rope on its tower at the pulley (the resultant of the free and
+ *  the winch segments, both pulling away from the pulley): winch_dir - unit. */
+static inline cdpr_vec3 cdpr_pulley_pull(const cdpr_pulley_run *run) { return cdpr_v3_sub(run->winch_dir, run->unit); }
+
+/** Cable vectors l_i (eq. 1) and lengths at a pose; l and length have n_cables entries (either may be NULL). For a
+ *  point anchor length = |l_i|; for a pulley l_i is the free segment (distal anchor -> exit point) and length the
+ *  whole run (winch -> platform). */
 CDPR_API void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 *l, double *length);
 
 /** J^T (eq. 2) at a pose, stored column by column: JT[6*i + k], k = 0..2 force, 3..5 moment about the
- *  platform origin (world axes). JT has 6*n_cables entries. */
+ *  platform origin (world axes). JT has 6*n_cables entries. For a pulley u_i is along the free segment. */
 CDPR_API void cdpr_structure_matrix(const cdpr_model *model, cdpr_pose pose, double *JT);
 
 #ifdef __cplusplus

@@ -41,6 +41,17 @@ typedef enum cdpr_sag_model {
     CDPR_SAG_IRVINE = 1 /**< Irvine's elastic catenary under the rope's weight (cdpr/catenary.h) */
 } cdpr_sag_model;
 
+/** A swivel pulley at a cable's proximal anchor, and the winch the rope runs to (docs/model.md, "Pulleys"). The
+ *  cable's proximal anchor (tower + height, or point) is then the pulley's entry point: where the swivel axis meets
+ *  the rope's centre line as it reaches the pulley from the winch. */
+typedef struct cdpr_pulley_def {
+    int enabled;     /**< 1 = the proximal anchor is a swivel pulley; 0 = a point anchor (the paper's) */
+    double radius;   /**< m, radius r of the rope's centre line on the pulley; typical 0.1-0.3 */
+    cdpr_vec3 axis;  /**< swivel axis (world; any length, normalised by the model), pointing from the winch's side into
+                          the pulley: the rope enters the pulley travelling along it; default (0, 0, 1), up the tower */
+    cdpr_vec3 winch; /**< m, world point where the rope leaves the winch drum (fixed to the ground) */
+} cdpr_pulley_def;
+
 /** A cable from a proximal anchor (on a tower or a fixed world point) to a platform anchor. */
 typedef struct cdpr_cable_def {
     int tower;            /**< index of the tower holding the proximal anchor, or -1 for a fixed point */
@@ -57,6 +68,7 @@ typedef struct cdpr_cable_def {
     cdpr_cable_role role; /**< upper / lower / other */
     cdpr_sag_model sag;   /**< none (massless, straight) or irvine (hangs under its weight) */
     double density;       /**< kg/m^3 of the rope (weight per length density * area * g); Dyneema 975 */
+    cdpr_pulley_def pulley; /**< optional swivel pulley at the proximal anchor (disabled: a point anchor) */
 } cdpr_cable_def;
 
 /** The rigid platform. */
@@ -153,6 +165,9 @@ typedef struct cdpr_cable {
     cdpr_vec3 proximal;  /**< m, world position of the undeformed proximal anchor a_i */
     cdpr_vec3 distal_c;  /**< m, distal anchor relative to the centre of mass, platform frame */
     double weight;       /**< N/m, weight per rest length of a sagging cable, density * area * g (0 for sag none) */
+    int has_pulley;      /**< 1 when the proximal anchor is a swivel pulley (def.pulley) */
+    cdpr_vec3 swivel_axis; /**< unit swivel axis of the pulley (world) */
+    cdpr_vec3 swivel_ref;  /**< unit vector normal to the axis: where the swivel angle is zero */
 } cdpr_cable;
 
 /** The immutable robot model. Create with cdpr_model_create, free with cdpr_model_destroy. */
@@ -170,6 +185,7 @@ typedef struct cdpr_model {
     double damping_linear, damping_angular; /**< media damping (eq. 5's D) */
     cdpr_tower_coupling tower_coupling;     /**< see cdpr_tower_coupling */
     int n_sag;             /**< number of cables with sag irvine */
+    int n_pulleys;         /**< number of cables whose proximal anchor is a swivel pulley */
 } cdpr_model;
 
 /** Validates def and builds a model (allocated; the caller owns it). On failure returns

@@ -49,12 +49,20 @@ typedef struct cdpr_plant_inputs {
 /** Scratch memory and the results of the last evaluation; one per simulation (not shared between threads).
  *  All arrays have n_cables entries (tower arrays n_towers) and are owned by the work object. */
 typedef struct cdpr_plant_work {
-    double *length;        /**< m, geometric length |l_i| between the undeformed anchors (the chord) */
+    double *length;        /**< m, geometric length |l_i| between the undeformed anchors (the chord); over a pulley
+                                the whole run, winch -> pulley -> distal anchor */
+    double *free_length;   /**< m, the straight free segment to the platform: length for a point anchor, exit
+                                point -> distal anchor over a pulley */
     double *length_rate;   /**< m/s, its rate */
     double *stretch;       /**< m, dl = |l_i| - l0 - e_i */
     double *tension;       /**< N, cable tension f_i (eq. 3-4) */
     double *elongation;    /**< m, e_i: tower deflection seen as cable elongation (eq. 7) */
-    cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i), along the chord */
+    cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i), along the chord (over a
+                                pulley, along the free segment toward the exit point) */
+    cdpr_vec3 *pull;       /**< per N of tension, the force of cable i on its proximal anchor: -u_i, or over a pulley
+                                the resultant of its free and winch segments (the tower carries its horizontal part) */
+    cdpr_vec3 *swivel_normal; /**< over a pulley: sqrt(kappa) n, n the normal of the pulley's plane (cdpr_pulley_run);
+                                   zero for a point anchor */
     cdpr_vec3 *tangent;    /**< unit vector along which cable i pulls the platform: u_i for a straight cable, the
                                 catenary's end tangent for a sagging one (tension * tangent is the force) */
     cdpr_vec3 *distal_velocity; /**< m/s, velocity of each distal anchor, world */

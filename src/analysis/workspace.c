@@ -244,8 +244,7 @@ static void eval_point(cdpr_workspace *ws, ws_thread *th, cdpr_pose target, cdpr
                 o->flags |= CDPR_WS_ESTIMATOR_DONE;
                 double rise[CDPR_EST_MAX_CABLES], low = HUGE_VAL;
                 for (int i = 0; i < n; ++i)
-                    rise[i] = cdpr_rise_angle(cdpr_v3_add(cdpr_v3_scale(th->work->unit[i], th->work->length[i]),
-                                                          th->work->anchor_disp[i]));
+                    rise[i] = cdpr_rise_angle(cdpr_plant_deformed_cable_vector(th->work, i));
                 for (int k = 0; k < ws->est.n_lower; ++k) low = fmin(low, th->work->tension[ws->est.lower[k]]);
                 cdpr_est_input ei = {th->work->tension, th->l0, rise, th->work->elongation, {eq.rpy[0], eq.rpy[1], eq.rpy[2]},
                                      target.p};

@@ -46,6 +46,7 @@ cdpr_cable_def cdpr_default_cable_def(void)
     c.role = CDPR_ROLE_OTHER;
     c.sag = CDPR_SAG_NONE;
     c.density = 975.0;
+    c.pulley.axis = cdpr_v3(0.0, 0.0, 1.0);
     return c;
 }
 
@@ -131,6 +132,33 @@ static void validate_towers(const cdpr_robot_def *def, cdpr_issue_sink *s)
     }
 }
 
+/* A swivel pulley: a positive radius, a swivel axis, a winch away from the entry point; no sag over it. */
+static void validate_pulley(const cdpr_robot_def *def, const cdpr_cable_def *c, int i, cdpr_issue_sink *s)
+{
+    const cdpr_pulley_def *p = &c->pulley;
+    char f[96];
+#define PF(name) (snprintf(f, sizeof f, "cables[%d].pulley.%s", i + 1, name), f)
+    if (!(p->radius > 0.0) || !isfinite(p->radius))
+        cdpr_issue_report(s, PF("radius"), "must be a positive length in m (got %g)", p->radius);
+    if (!finite3(p->axis) || !(cdpr_v3_norm(p->axis) > 0.0))
+        cdpr_issue_report(s, PF("axis"), "must be a finite, nonzero direction");
+    if (!finite3(p->winch)) cdpr_issue_report(s, PF("winch"), "must be finite");
+    else if (!(cdpr_v3_norm(cdpr_v3_sub(p->winch, proximal_of(def, c))) > 1e-9))
+        cdpr_issue_report(s, PF("winch"), "coincides with the pulley's entry point (the cable's proximal anchor)");
+    if (c->sag == CDPR_SAG_IRVINE) {
+        snprintf(f, sizeof f, "cables[%d].sag", i + 1);
+        cdpr_issue_report(s, f, "irvine over a pulley is not modelled: a cable with a pulley is straight (sag none)");
+    } else if (c->tower >= 0) {
+        for (int k = 0; k < def->n_cables; ++k)
+            if (def->cables[k].tower == c->tower && def->cables[k].sag == CDPR_SAG_IRVINE) {
+                cdpr_issue_report(s, PF("radius"), "tower %d carries sagging cable %d: a pulley is not modelled on a "
+                                                   "tower whose cables sag", c->tower + 1, k + 1);
+                break;
+            }
+    }
+#undef PF
+}
+
 static void validate_cable(const cdpr_robot_def *def, int i, cdpr_issue_sink *s)
 {
     const cdpr_cable_def *c = &def->cables[i];
@@ -160,6 +188,7 @@ static void validate_cable(const cdpr_robot_def *def, int i, cdpr_issue_sink *s)
     if (c->sag == CDPR_SAG_IRVINE && (def->gravity.x != 0.0 || def->gravity.y != 0.0 || !(def->gravity.z <= 0.0)))
         cdpr_issue_report(s, CF("sag"), "irvine hangs the cable in the vertical plane: gravity must point along -z "
                                         "(got (%g, %g, %g))", def->gravity.x, def->gravity.y, def->gravity.z);
+    if (c->pulley.enabled) validate_pulley(def, c, i, s);
     for (int k = 0; k < i; ++k) {
         const cdpr_cable_def *o = &def->cables[k];
         cdpr_vec3 d1 = cdpr_v3_sub(proximal_of(def, c), proximal_of(def, o));
@@ -245,6 +274,18 @@ double cdpr_cantilever_influence(double EI, double z, double a)
 }
 
 
+/* The swivel frame of a pulley cable: the unit axis, and the reference direction of zero swivel (world x, or y when
+ * the axis is nearly along x, made normal to the axis). */
+static void pulley_frame(cdpr_cable *c)
+{
+    cdpr_vec3 a = cdpr_v3_scale(c->def.pulley.axis, 1.0 / cdpr_v3_norm(c->def.pulley.axis));
+    cdpr_vec3 x = fabs(a.x) < 0.9 ? cdpr_v3(1.0, 0.0, 0.0) : cdpr_v3(0.0, 1.0, 0.0);
+    x = cdpr_v3_axpy(x, -cdpr_v3_dot(x, a), a);
+    c->has_pulley = 1;
+    c->swivel_axis = a;
+    c->swivel_ref = cdpr_v3_scale(x, 1.0 / cdpr_v3_norm(x));
+}
+
 cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char *err, size_t err_size)
 {
     *out = NULL;
@@ -277,6 +318,8 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
         c->distal_c = cdpr_v3_sub(c->def.distal, def->platform.com);
         c->weight = c->def.sag == CDPR_SAG_IRVINE ? c->def.density * c->def.area * (0.0 - def->gravity.z) : 0.0;
         m->n_sag += c->def.sag == CDPR_SAG_IRVINE;
+        if (c->def.pulley.enabled) pulley_frame(c);
+        m->n_pulleys += c->has_pulley;
         if (c->def.tower >= 0) { /* validated: at most CDPR_MAX_CABLES_PER_TOWER per tower */
             cdpr_tower *t = &m->towers[c->def.tower];
             if (t->n_cables >= CDPR_MAX_CABLES_PER_TOWER) {

@@ -144,6 +144,9 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
     const cdpr_model *m = def->model;
     if (!m) return fail(err, err_size, "estimator.model: a model is required");
     if (m->n_cables > CDPR_EST_MAX_CABLES) return fail(err, err_size, "estimator.model: more than 32 cables");
+    if (m->n_pulleys > 0) /* eq. 8-17 and the cables' fit take every cable straight from its anchor point */
+        return fail(err, err_size, "estimator.model: the estimator assumes point anchors; this robot's cables run over "
+                                   "pulleys (not modelled by eq. 8-17)");
     if (!(def->sign_k >= 0.0) || !isfinite(def->sign_k) || !isfinite(def->sign_c))
         return fail(err, err_size, "estimator.sign_k/sign_c: must be finite, k >= 0");
     if (!(def->tilt_max > 0.0) || !(def->coplanar_tol >= 0.0) || !(def->inconsistency_max >= 0.0))

@@ -512,6 +512,27 @@ static void cable_after(io_binder *b, const ynode *map, const char *path, void *
     }
 }
 
+/* A cable's optional swivel pulley: present = enabled (written back only then). */
+static void pulley_after(io_binder *b, const ynode *map, const char *path, void *base)
+{
+    (void)b;
+    (void)map;
+    (void)path;
+    ((cdpr_pulley_def *)base)->enabled = 1;
+}
+
+static int pulley_given(const void *base) { return ((const cdpr_pulley_def *)base)->enabled; }
+
+static const schema_field pulley_fields[] = {
+    {.key = "radius", .type = ST_DOUBLE, .offset = offsetof(cdpr_pulley_def, radius), .flags = SF_REQUIRED, .unit = "m",
+     .doc = "radius of the rope's centre line on the pulley"},
+    {.key = "axis", .type = ST_VEC, .offset = offsetof(cdpr_pulley_def, axis), .n = 3, .unit = "1",
+     .doc = "swivel axis through the anchor, along the rope as it arrives from the winch (default: up the tower)"},
+    {.key = "winch", .type = ST_VEC, .offset = offsetof(cdpr_pulley_def, winch), .n = 3, .flags = SF_REQUIRED, .unit = "m",
+     .doc = "world point where the rope leaves the winch; the run winch -> pulley -> platform stretches"},
+};
+static const schema_table pulley_table = {pulley_fields, 3, pulley_after, pulley_given};
+
 static const schema_field cable_fields[] = {
     {.key = "name", .type = ST_CUSTOM, .unit = "", .doc = "optional label (letters, digits, '_', '-')", .aux = &name_custom},
     {.key = "role", .type = ST_ENUM, .offset = offsetof(cdpr_cable_def, role), .unit = "",
@@ -524,9 +545,12 @@ static const schema_field cable_fields[] = {
      .default_doc = "one of tower, point", .doc = "fixed proximal anchor a_i in the world frame (instead of tower + height)"},
     {.key = "distal", .type = ST_VEC, .offset = offsetof(cdpr_cable_def, distal), .n = 3, .flags = SF_REQUIRED, .unit = "m",
      .doc = "distal anchor b_i in the platform frame (eq. 1)"},
+    {.key = "pulley", .type = ST_MAP, .offset = offsetof(cdpr_cable_def, pulley), .unit = "",
+     .doc = "the proximal anchor is a swivel pulley's entry point, the rope running on to a winch (absent: a point "
+            "anchor; docs/model.md, Pulleys)", .aux = &pulley_table},
     CABLE_PROPERTY_FIELDS,
 };
-static const schema_table cable_table = {cable_fields, 16, cable_after, NULL};
+static const schema_table cable_table = {cable_fields, 17, cable_after, NULL};
 
 /* A cable's keys that come from cable_defaults are marked at the default, and their problems are reported at
  * robot.cable_defaults.<key> (once, not once per cable). */

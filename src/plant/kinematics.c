@@ -1,11 +1,51 @@
-/* kinematics.c — eq. 1 and eq. 2 of the paper. */
+/* kinematics.c — eq. 1 and eq. 2 of the paper, and the swivel pulley's run (docs/model.md, "Pulleys"). */
 #include "cdpr/kinematics.h"
+
+#include <math.h>
+
+/* In the pulley's plane, spanned by the radial direction e_r (from the swivel axis toward the distal anchor) and
+ * the axis a, the centre sits at C = entry + r e_r and the rope enters at the entry point (angle pi about C) moving
+ * along a. Going round, it leaves at the angle phi where the distal anchor, at distance D from C and angle psi,
+ * lies along the tangent: phi = psi + acos(r / D). The wrap is pi - phi and the free segment sqrt(D^2 - r^2). */
+cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal)
+{
+    cdpr_pulley_run run;
+    const cdpr_vec3 a = c->swivel_axis;
+    const double r = c->def.pulley.radius;
+    cdpr_vec3 v = cdpr_v3_sub(distal, entry);
+    double h = cdpr_v3_dot(v, a);
+    cdpr_vec3 vr = cdpr_v3_axpy(v, -h, a);
+    double rho = cdpr_v3_norm(vr);
+    cdpr_vec3 er = cdpr_v3_scale(vr, 1.0 / rho);
+    cdpr_vec3 side = cdpr_v3_cross(a, c->swivel_ref);
+    run.swivel = atan2(cdpr_v3_dot(v, side), cdpr_v3_dot(v, c->swivel_ref));
+    run.normal = cdpr_v3_cross(a, er);
+    double s = rho - r, D = hypot(s, h);
+    double phi = atan2(h, s) + acos(r / D);
+    run.wrap = CDPR_PI - phi;
+    run.free_length = sqrt((D - r) * (D + r));
+    run.centre = cdpr_v3_axpy(entry, r, er);
+    run.exit = cdpr_v3_axpy(cdpr_v3_axpy(run.centre, r * cos(phi), er), r * sin(phi), a);
+    run.unit = cdpr_v3_scale(cdpr_v3_sub(run.exit, distal), 1.0 / run.free_length);
+    run.kappa = r * (1.0 + cos(phi)) / rho;
+    cdpr_vec3 wv = cdpr_v3_sub(c->def.pulley.winch, entry);
+    run.winch_length = cdpr_v3_norm(wv);
+    run.winch_dir = cdpr_v3_scale(wv, 1.0 / run.winch_length);
+    run.length = run.winch_length + r * run.wrap + run.free_length;
+    return run;
+}
 
 void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 *l, double *length)
 {
     cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     for (int i = 0; i < model->n_cables; ++i) {
         const cdpr_cable *c = &model->cables[i];
+        if (c->has_pulley) {
+            cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal)));
+            if (l) l[i] = cdpr_v3_scale(run.unit, run.free_length);
+            if (length) length[i] = run.length;
+            continue;
+        }
         cdpr_vec3 li = cdpr_cable_vector(c->proximal, c->def.distal, R, pose.p);
         if (l) l[i] = li;
         if (length) length[i] = cdpr_v3_norm(li);
@@ -18,8 +58,13 @@ void cdpr_structure_matrix(const cdpr_model *model, cdpr_pose pose, double *JT)
     for (int i = 0; i < model->n_cables; ++i) {
         const cdpr_cable *c = &model->cables[i];
         cdpr_vec3 rb = cdpr_m3_mul_v(R, c->def.distal);
-        cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(c->proximal, rb), pose.p);
-        cdpr_vec3 u = cdpr_v3_scale(li, 1.0 / cdpr_v3_norm(li));
+        cdpr_vec3 u;
+        if (c->has_pulley) {
+            u = cdpr_pulley_geometry(c, c->proximal, cdpr_v3_add(pose.p, rb)).unit;
+        } else {
+            cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(c->proximal, rb), pose.p);
+            u = cdpr_v3_scale(li, 1.0 / cdpr_v3_norm(li));
+        }
         cdpr_vec3 m = cdpr_v3_cross(rb, u);
         double *col = JT + 6 * i;
         col[0] = u.x; col[1] = u.y; col[2] = u.z;

@@ -13,8 +13,8 @@
 cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 {
     size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
-    size_t bytes = sizeof(cdpr_plant_work) + n * sizeof(cdpr_catenary_memory) + 5 * n * sizeof(double) +
-                   5 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
+    size_t bytes = sizeof(cdpr_plant_work) + n * sizeof(cdpr_catenary_memory) + 6 * n * sizeof(double) +
+                   7 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
     cdpr_plant_work *w = calloc(1, bytes);
     if (!w) return NULL;
     w->sag_memory = (cdpr_catenary_memory *)(w + 1);
@@ -24,8 +24,11 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
     w->stretch = d; d += n;
     w->tension = d; d += n;
     w->elongation = d; d += n;
+    w->free_length = d; d += n;
     cdpr_vec3 *v = (cdpr_vec3 *)d;
     w->unit = v; v += n;
+    w->pull = v; v += n;
+    w->swivel_normal = v; v += n;
     w->anchor_disp = v; v += n;
     w->arm = v; v += n;
     w->tangent = v; v += n;
@@ -62,13 +65,26 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
         w->arm[i] = arm;
         cdpr_vec3 p = cdpr_v3_add(b->rc, arm);
         cdpr_vec3 vp = cdpr_v3_add(b->vc, cdpr_v3_cross(b->w_world, arm));
-        cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
-        double L = cdpr_v3_norm(l);
-        cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / L);
+        cdpr_vec3 u;
+        if (c->has_pulley) { /* the whole run stretches; the free segment pulls the platform */
+            cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, p);
+            u = run.unit;
+            w->length[i] = run.length;
+            w->free_length[i] = run.free_length;
+            w->pull[i] = cdpr_pulley_pull(&run);
+            w->swivel_normal[i] = cdpr_v3_scale(run.normal, sqrt(run.kappa));
+        } else {
+            cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
+            double L = cdpr_v3_norm(l);
+            u = cdpr_v3_scale(l, 1.0 / L);
+            w->length[i] = L;
+            w->free_length[i] = L;
+            w->pull[i] = cdpr_v3(-u.x, -u.y, -u.z);
+            w->swivel_normal[i] = cdpr_v3(0, 0, 0);
+        }
         w->unit[i] = u;
         w->tangent[i] = u;
         w->distal_velocity[i] = vp;
-        w->length[i] = L;
         w->length_rate[i] = -cdpr_v3_dot(u, vp);
         w->elongation[i] = 0.0;
         w->anchor_disp[i] = cdpr_v3(0, 0, 0);
@@ -128,8 +144,8 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
     const double *C = tw->influence;
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
-        hx[a] = -w->unit[i].x;
-        hy[a] = -w->unit[i].y;
+        hx[a] = w->pull[i].x;
+        hy[a] = w->pull[i].y;
         g[a] = w->length[i] - in->rest_length[i];
         grate[a] = w->length_rate[i] - rest_rate(in, i);
         cdpr_cable_voigt_coefficients(&m->cables[i].law, in->rest_length[i], &kel[a], &cel[a]);
@@ -247,7 +263,8 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
 /* ---- phase 3: the wrench of the cables about the centre of mass (eq. 2, 5) ----
  * Each cable pulls its distal anchor with T along u; under the reciprocal coupling along
  * u + (d - (u . d) u) / L, the force derived from the energy whose stretch is L + u . d - l0 (d the
- * anchor's displacement), so that forces and stiffness are symmetric. */
+ * anchor's displacement), so that forces and stiffness are symmetric. Over a pulley L is the free segment's
+ * length and the exit point's swing adds -kappa (n . d) n (docs/model.md, "Pulleys"). */
 
 static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in)
 {
@@ -260,13 +277,18 @@ static void wrench(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inp
             /* minus the gradient of the stretch L + u . d - l0 in the distal anchor (docs/model.md); a
              * tower with a sagging cable keeps the catenary's end tangents (plant_sag.c) */
             cdpr_vec3 d = w->anchor_disp[i];
-            dir = cdpr_v3_axpy(dir, 1.0 / w->length[i], cdpr_v3_axpy(d, -cdpr_v3_dot(dir, d), dir));
+            cdpr_vec3 t = cdpr_v3_axpy(d, -cdpr_v3_dot(dir, d), dir);
+            if (m->cables[i].has_pulley) { /* the exit point swings with the pulley's plane: -kappa (n . d) n */
+                cdpr_vec3 sn = w->swivel_normal[i];
+                t = cdpr_v3_axpy(t, -cdpr_v3_dot(sn, d), sn);
+            }
+            dir = cdpr_v3_axpy(dir, 1.0 / w->free_length[i], t);
         }
         cdpr_vec3 f = cdpr_v3_scale(dir, w->tension[i]);
         if (in->cable_drag > 0.0) { /* wind drag on the straight cable; the platform carries half of it */
             double D = cdpr_cable_diameter(m->cables[i].def.area);
             cdpr_vec3 drag = cdpr_cable_drag(in->air_density, in->cable_drag, D, in->wind_velocity,
-                                             cdpr_v3_scale(w->unit[i], w->length[i]));
+                                             cdpr_v3_scale(w->unit[i], w->free_length[i]));
             f = cdpr_v3_axpy(f, 0.5, drag);
         }
         F = cdpr_v3_add(F, f);
@@ -386,5 +408,5 @@ cdpr_vec3 cdpr_plant_moment_about_com(const cdpr_model *m, const double *y, cdpr
 
 cdpr_vec3 cdpr_plant_deformed_cable_vector(const cdpr_plant_work *w, int i)
 {
-    return cdpr_v3_add(cdpr_v3_scale(w->unit[i], w->length[i]), w->anchor_disp[i]);
+    return cdpr_v3_add(cdpr_v3_scale(w->unit[i], w->free_length[i]), w->anchor_disp[i]);
 }

@@ -210,7 +210,9 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
     for (int i = 0; i < n; ++i) {
         cdpr_vec3 arm = cdpr_m3_mul_v(R, m->cables[i].distal_c);
         cdpr_vec3 l = cdpr_v3_sub(m->cables[i].proximal, cdpr_v3_add(c, arm));
-        cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / cdpr_v3_norm(l));
+        cdpr_vec3 u = m->cables[i].has_pulley ? cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal,
+                                                                     cdpr_v3_add(c, arm)).unit
+                                              : cdpr_v3_scale(l, 1.0 / cdpr_v3_norm(l));
         cdpr_vec3 mo = cdpr_v3_cross(arm, u);
         double col[6] = {u.x, u.y, u.z, mo.x, mo.y, mo.z};
         for (int k = 0; k < 6; ++k) W[6 * i + k] = col[k];
@@ -453,6 +455,14 @@ int cdpr_tension_distribution(const cdpr_model *m, cdpr_pose pose, const double 
     return -2;
 }
 
+/* The length of straight cable i with chord li at the pose: |li|, or over a pulley the whole run, winch -> platform. */
+static double run_length(const cdpr_model *m, int i, cdpr_pose pose, cdpr_mat3 R, cdpr_vec3 li)
+{
+    const cdpr_cable *c = &m->cables[i];
+    if (!c->has_pulley) return cdpr_v3_norm(li);
+    return cdpr_pulley_geometry(c, c->proximal, cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal))).length;
+}
+
 void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const double *T, double *l0)
 {
     int n = m->n_cables;
@@ -463,7 +473,7 @@ void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const d
         if (m->cables[i].def.sag == CDPR_SAG_IRVINE)
             l0[i] = sag_cable_at(m, li, i, T[i], NULL, NULL, NULL);
         else
-            l0[i] = cdpr_cable_rest_length_for_force(&m->cables[i].law, cdpr_v3_norm(li), T[i]);
+            l0[i] = cdpr_cable_rest_length_for_force(&m->cables[i].law, run_length(m, i, pose, R, li), T[i]);
     }
 }
 
@@ -477,7 +487,7 @@ void cdpr_hanging_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, cons
             cdpr_catenary_solution x;
             len[i] = sag_cable_at(m, li, i, T[i], &x, NULL, NULL) + x.stretch;
         } else {
-            len[i] = cdpr_v3_norm(li);
+            len[i] = run_length(m, i, pose, R, li);
         }
     }
 }
