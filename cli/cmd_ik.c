@@ -198,8 +198,11 @@ int cmd_ik(int argc, char **argv)
     } else {
         printf("pose: x %.4f m, y %.4f m, z %.4f m, roll %.4f deg, pitch %.4f deg, yaw %.4f deg\n", pose.p.x, pose.p.y,
                pose.p.z, pose.rpy[0] * 180 / PI, pose.rpy[1] * 180 / PI, pose.rpy[2] * 180 / PI);
-        printf("%-6s %10s %10s %10s %11s   %-57s\n", "cable", "lx [m]", "ly [m]", "lz [m]", "|l| [m]",
-               "J^T column: ux uy uz | mx my mz [m]");
+        if (m->n_pulleys > 0)
+            printf("over a pulley: l is the free segment (platform -> the pulley's exit point), length the whole run "
+                   "(winch -> pulley -> platform)\n");
+        printf("%-6s %10s %10s %10s %11s   %-57s\n", "cable", "lx [m]", "ly [m]", "lz [m]",
+               m->n_pulleys > 0 ? "length [m]" : "|l| [m]", "J^T column: ux uy uz | mx my mz [m]");
         for (int i = 0; i < n; ++i) {
             const double *c = JT + 6 * i;
             printf("%-6d %10.5f %10.5f %10.5f %11.6f   %8.5f %8.5f %8.5f | %8.5f %8.5f %8.5f\n", i + 1, l[i].x, l[i].y,

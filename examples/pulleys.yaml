@@ -56,8 +56,8 @@ robot:
     force_max: 20000        # ten times the working tension, well below a 12 mm HMPE rope's ~100 kN break load
 
   # The paper's anchors, each now a pulley's entry point. Upper cables from the tower tops to the
-  # BOTTOM rim, lower cables at 4.25 m to the TOP rim, so the lower cables lie in the horizontal plane z = 4.25 m when the platform is at its 4 m
-  # target (section III.C). Distal anchors: the rim corner facing the cable's tower, r = 0.4 m.
+  # BOTTOM rim, lower cables at 4.25 m to the TOP rim, so the lower cables lie in the horizontal
+  # plane z = 4.25 m when the platform is at its 4 m target (section III.C). Distal anchors: the rim corner facing the cable's tower, r = 0.4 m.
   # Crossing the rims keeps every pose of |x|, |y| <= 8 m at 4 m height holdable with all cables
   # taut; with the upper cables on the top rim the pre-tension distribution fails 1.5 m off centre.
   cables:
