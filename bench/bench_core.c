@@ -1,7 +1,9 @@
 /* bench_core.c — cost of one right-hand-side evaluation of the paper robot, and the real-time factor of
  * the paper's trajectory open-loop and with inputs sampled at 1 kHz (issue: core, item 11).
  * A program, not a test: it prints figures. Usage: bench_core [repeats]
- * Run `valgrind --tool=callgrind bench_core 1` for instruction counts that do not depend on the load. */
+ * Run `valgrind --tool=callgrind bench_core 1` for instruction counts that do not depend on the load;
+ * `bench_core closed 60` or `bench_core full 60` runs only the closed loop (bare, or the final configuration)
+ * over 60 s, for callgrind's instructions per sample. */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
 #include <stdlib.h>
@@ -186,9 +188,25 @@ static int rhs_only(long N)
     return 0;
 }
 
+/* `bench_core closed|full [duration]`: one closed-loop run (bare, or with wind and damper), for callgrind. */
+static int one_run(const char *which, const char *duration)
+{
+    char dur[64];
+    snprintf(dur, sizeof dur, "simulation.duration=%s", duration ? duration : "0");
+    const char *bare[] = {"control.enabled=true", "wind.enabled=false", "damper.enabled=false", "filter.enabled=true", dur};
+    const char *full[] = {"control.enabled=true", "wind.enabled=true", "damper.enabled=true", "filter.enabled=true", dur};
+    run_fig f;
+    if (run(strcmp(which, "full") == 0 ? full : bare, duration ? 5 : 4, &f, NULL, NULL) != 0) return 1;
+    printf("%s: %.1f s simulated in %.3f s (rtf %.0f), %ld steps, %ld rhs\n", which, f.sim_t, f.wall, f.sim_t / f.wall,
+           f.steps, f.rhs);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 2 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]));
+    if (argc > 1 && (strcmp(argv[1], "closed") == 0 || strcmp(argv[1], "full") == 0))
+        return one_run(argv[1], argc > 2 ? argv[2] : NULL);
     int repeats = argc > 1 ? atoi(argv[1]) : 3;
     if (repeats < 1) repeats = 1;
     const char *open_loop[] = {"control.enabled=false", "wind.enabled=false", "damper.enabled=false",

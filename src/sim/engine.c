@@ -63,6 +63,7 @@ static cdpr_status integrate_to(cdpr_sim *s, double t)
 
 static void dispatch_samples(cdpr_sim *s)
 {
+    cdpr_sim_forget_stage(s); /* the blocks may set inputs */
     s->warn_period = s->sample_dt;
     for (int k = 0; k < s->n_blocks; ++k) {
         const cdpr_block *b = &s->blocks[s->sample_order[k]];
@@ -87,6 +88,7 @@ static cdpr_status sample_phase(cdpr_sim *s)
             if (s->l0_data[i] != s->held_l0[i]) changed = 1;
             s->held_l0[i] = s->l0_data[i];
         }
+        if (changed) cdpr_sim_forget_stage(s);
     }
     if (s->closes_loop) {
         /* the corrections before the sample, to see whether any changed */
@@ -120,6 +122,7 @@ static double row_time(const cdpr_sim *s, long r) { return (double)r / s->out.ra
 static cdpr_status advance(cdpr_sim *s, double t_target)
 {
     if (s->run.failed) return CDPR_ERR_SOLVER;
+    cdpr_sim_forget_stage(s); /* the caller may have set inputs since the last call */
     if (!s->sampled) return integrate_to(s, t_target);
     for (;;) {
         double ts = sample_time(s, s->run.sample_index);
@@ -222,6 +225,7 @@ cdpr_status cdpr_sim_set_state(cdpr_sim *s, const double *y)
     for (int k = 0; k < CDPR_NY; ++k)
         if (!isfinite(y[k])) return CDPR_ERR_INPUT;
     memcpy(s->run.y, y, sizeof s->run.y);
+    cdpr_sim_forget_stage(s);
     if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
     s->run.stats.resets++;
     s->run.failed = 0;

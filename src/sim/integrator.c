@@ -38,6 +38,8 @@ struct cdpr_integrator {
     cdpr_rhs_fn f;
     void *user;
     long base_steps, base_rhs, base_fails; /* SUNDIALS counters of the runs before the last re-init */
+    int lin_stale; /* CVODE after a re-init: its linear solver's counters still hold the banked values until the
+                      next solve re-initialises them */
     char flag_name[64];
 };
 
@@ -169,6 +171,7 @@ static int evolve(cdpr_integrator *it, double tout, double *y, int stop)
     default:
         if (stop) CVodeSetStopTime(it->mem, tout);
         flag = CVode(it->mem, tout, it->y, &tret, CV_NORMAL);
+        it->lin_stale = 0; /* the first solve after a re-init zeroes the linear solver's counters */
         break;
     }
     if (flag < 0) return flag;
@@ -183,13 +186,15 @@ int cdpr_integrator_interpolate_to(cdpr_integrator *it, double tout, double *y) 
 int cdpr_integrator_reset(cdpr_integrator *it, double t, const double *y)
 {
     if (it->dp) return cdpr_dopri_reset(it->dp, t, y);
-    /* CVodeReInit zeroes CVODE's counters (ARKODE's reset keeps them): bank them first */
+    /* CVodeReInit zeroes CVODE's counters at once and its linear solver's (the finite-difference Jacobian's
+     * evaluations) at the next solve (ARKODE's reset keeps them all): bank them first */
     if (it->method == CDPR_METHOD_BDF) {
         long s, nf, etf;
         sundials_counters(it, &s, &nf, &etf);
         it->base_steps += s;
         it->base_rhs += nf;
         it->base_fails += etf;
+        it->lin_stale = 1;
     }
     memcpy(N_VGetArrayPointer(it->y), y, sizeof(double) * (size_t)it->n);
     switch (it->method) {
@@ -221,7 +226,7 @@ static void sundials_counters(const cdpr_integrator *it, long *steps, long *rhs_
         CVodeGetNumSteps(it->mem, &s);
         CVodeGetNumRhsEvals(it->mem, &nf);
         CVodeGetNumLinRhsEvals(it->mem, &nfls);
-        nf += nfls;
+        if (!it->lin_stale) nf += nfls; /* stale ones are banked already */
         CVodeGetNumErrTestFails(it->mem, &etf);
         break;
     }

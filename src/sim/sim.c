@@ -37,8 +37,19 @@ void cdpr_sim_fill_inputs(const cdpr_sim *s, double t, const double *y, double *
     }
 }
 
+#define SWAP(type, a, b) do { type tmp_ = (a); (a) = (b); (b) = tmp_; } while (0)
+
 void cdpr_sim_evaluate_data_at(cdpr_sim *s, double t)
 {
+    if (s->stage_valid && t == s->stage_t && memcmp(s->stage_y, s->run.y, sizeof s->stage_y) == 0) {
+        /* the integrator's last stage (in a sampled run, the first-same-as-last stage at the sample instant)
+         * is this evaluation: trade the work areas instead of repeating it */
+        SWAP(cdpr_plant_work *, s->work, s->data);
+        SWAP(double *, s->l0_rhs, s->l0_data);
+        SWAP(double *, s->l0_rate_rhs, s->l0_rate_data);
+        s->stage_valid = 0;
+        return;
+    }
     cdpr_plant_inputs in;
     cdpr_sim_fill_inputs(s, t, s->run.y, s->l0_data, s->l0_rate_data, &in);
     cdpr_plant_forces(s->model, s->data, &in, s->run.y);
@@ -51,7 +62,13 @@ static int sim_rhs(double t, const double *y, double *ydot, void *user)
     cdpr_sim *s = user;
     cdpr_plant_inputs in;
     cdpr_sim_fill_inputs(s, t, y, s->l0_rhs, s->l0_rate_rhs, &in);
-    return cdpr_plant_rhs(s->model, s->work, &in, y, ydot);
+    int rc = cdpr_plant_rhs(s->model, s->work, &in, y, ydot);
+    s->stage_valid = rc == 0 && s->stage_reuse;
+    if (s->stage_valid) {
+        s->stage_t = t;
+        memcpy(s->stage_y, y, sizeof s->stage_y);
+    }
+    return rc;
 }
 
 /* ---- set-up checks ---- */
@@ -290,6 +307,7 @@ static cdpr_status allocate(cdpr_sim *s)
         !s->work || !s->data)
         return CDPR_ERR_NOMEM;
     s->sig.n_cables = s->model->n_cables;
+    s->stage_reuse = s->model->n_sag == 0;
     s->sig.sensitivity = (double)NAN;
     return CDPR_OK;
 }

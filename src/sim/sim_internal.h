@@ -99,6 +99,12 @@ struct cdpr_sim {
     cdpr_plant_work *work;          /* the right-hand side's evaluations */
     cdpr_plant_work *data;          /* the plant at the current state (cdpr_sim_plant) */
     double warn_period;             /* s, the period of the phase that reports (cdpr_sim_warn's duration) */
+    /* the right-hand side's last evaluation, taken as the plant at the current state when it was made at that
+     * very point with the inputs still in force (cdpr_sim_evaluate_data_at): a cache, not run state */
+    int stage_reuse;                /* 1 when an evaluation depends on (t, y, inputs) alone: no sagging cable,
+                                       whose catenary solve starts from its work area's last solution */
+    int stage_valid;                /* s->work and s->l0_rhs hold the evaluation at (stage_t, stage_y) */
+    double stage_t, stage_y[CDPR_NY];
     char err[256];
 };
 
@@ -106,9 +112,14 @@ struct cdpr_sim {
  * state y), using the rest-length arrays l0 / l0_rate. No allocation. */
 void cdpr_sim_fill_inputs(const cdpr_sim *s, double t, const double *y, double *l0, double *l0_rate,
                           cdpr_plant_inputs *in);
-/* Evaluates the plant at the current state into s->data (inputs at the state's time, or at t). */
+/* Evaluates the plant at the current state into s->data (inputs at the state's time, or at t). When the
+ * right-hand side's last evaluation was at exactly this time and state and nothing that sets the inputs ran
+ * since (cdpr_sim_forget_stage), it is taken instead, bit for bit the same. */
 void cdpr_sim_evaluate_data(cdpr_sim *s);
 void cdpr_sim_evaluate_data_at(cdpr_sim *s, double t);
+/* Something that sets the plant's inputs may have run (a sample, a held value, a new state, a caller between
+ * calls): the right-hand side's last evaluation is no longer the plant at the current state. */
+static inline void cdpr_sim_forget_stage(cdpr_sim *s) { s->stage_valid = 0; }
 /* The sample phase at the current time: the plant at the current state, then every block's sample in
  * stage order. */
 void cdpr_sim_sample_now(cdpr_sim *s);

@@ -114,6 +114,7 @@ cdpr_status cdpr_sim_restore(cdpr_sim *s, const void *buf, size_t size)
         p += k;
     }
     s->err[0] = '\0';
+    cdpr_sim_forget_stage(s);
     memcpy(s->data->sag_memory, sag_data, n * sizeof(cdpr_catenary_memory));
     cdpr_sim_evaluate_data(s); /* the plant at the restored state; then the counters and warm starts as saved */
     memcpy(s->data->sag_memory, sag_data, n * sizeof(cdpr_catenary_memory));
