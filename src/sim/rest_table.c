@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "cdpr/statics.h"
 #include "sim/sim_internal.h"
@@ -22,6 +23,9 @@ struct rest_window {
     cdpr_tension_solver *solver; /* the pre-tension distribution, prepared (NULL: rigid mode without sag, or too
                                     many cables) */
     double *scratch;             /* 3 n doubles (T, l0(t + h), l0(t - h)) */
+    /* the last evaluation, 2 n doubles (rest lengths, then rates) at last_t (NAN: none): a step's stages come
+     * back to the same instants (RK4's two midpoints, its end and the next step's start) */
+    double last_t, *last;
 };
 
 /* The pre-tensions by role: T_ref of the distribution. */
@@ -167,6 +171,7 @@ static void window_free(rest_window *w)
     free(w->l0);
     free(w->rate);
     free(w->scratch);
+    free(w->last);
     cdpr_tension_solver_destroy(w->solver);
     free(w);
 }
@@ -200,7 +205,9 @@ cdpr_status cdpr_rest_table_build(cdpr_rest_table *tab, const cdpr_model *m, con
     w->traj = traj;
     w->def = def;
     w->scratch = malloc(sizeof(double) * 3 * (size_t)(n > 0 ? n : 1));
-    if (!w->scratch) return CDPR_ERR_NOMEM;
+    w->last = malloc(sizeof(double) * 2 * (size_t)(n > 0 ? n : 1));
+    w->last_t = (double)NAN;
+    if (!w->scratch || !w->last) return CDPR_ERR_NOMEM;
     if (needs_distribution(m, def)) {
         pretensions(m, def, w->scratch);
         w->solver = cdpr_tension_solver_create(m, w->scratch); /* NULL past CDPR_TD_MAX_CABLES: the whole table */
@@ -238,16 +245,17 @@ size_t cdpr_rest_table_bytes(const cdpr_rest_table *tab)
     return tab->win ? 2 * sizeof(double) * (size_t)(tab->win->cap * tab->n_cables) : 0;
 }
 
-void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate)
+/* The cubic Hermite interpolant of the nodes at t (clamped to the table): rest lengths and rates. */
+static void hermite(const cdpr_rest_table *tab, double t, double *l0, double *rate)
 {
     int n = tab->n_cables;
+    rest_window *w = tab->win;
     double u = t / tab->dt;
     if (u < 0.0) u = 0.0;
     long k = u < (double)tab->n_nodes ? (long)u : tab->n_nodes;
     if (k > tab->n_nodes - 2) k = tab->n_nodes - 2;
     double s = u - (double)k;
     if (s > 1.0) s = 1.0;
-    rest_window *w = tab->win;
     if (k < w->first || k + 1 >= w->first + w->cap) /* outside the window: hold from a node before k on */
         fill_window(w, tab, k >= 2 ? k - 2 : 0);
     double s2 = s * s, s3 = s2 * s, h = tab->dt;
@@ -257,8 +265,20 @@ void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, doub
     const double *a = w->l0 + (k - w->first) * n, *b = a + n, *ma = w->rate + (k - w->first) * n, *mb = ma + n;
     for (int i = 0; i < n; ++i) {
         l0[i] = a[i] + h01 * (b[i] - a[i]) + h * (h10 * ma[i] + h11 * mb[i]);
-        if (rate) rate[i] = d01 * (b[i] - a[i]) + d10 * ma[i] + d11 * mb[i];
+        rate[i] = d01 * (b[i] - a[i]) + d10 * ma[i] + d11 * mb[i];
     }
+}
+
+void cdpr_rest_table_eval(const cdpr_rest_table *tab, double t, double *l0, double *rate)
+{
+    int n = tab->n_cables;
+    rest_window *w = tab->win;
+    if (t != w->last_t) {
+        hermite(tab, t, w->last, w->last + n);
+        w->last_t = t;
+    }
+    memcpy(l0, w->last, sizeof(double) * (size_t)n);
+    if (rate) memcpy(rate, w->last + n, sizeof(double) * (size_t)n);
 }
 
 void cdpr_rest_table_free(cdpr_rest_table *tab)

@@ -301,21 +301,34 @@ static const cdpr_block_ops corrections_ops = {
 
 /* ---- wind (a continuous load): pulsations on the platform and drag on the cables (III.E) ---- */
 
+/* The wind at the last instant asked: a step's stages come back to the same instants (RK4's two midpoints,
+ * its end and the next step's start). A cache of a function of t alone, so not part of the run state. */
+typedef struct wind_memo {
+    double t; /* NAN: none */
+    cdpr_vec3 force, moment, velocity;
+} wind_memo;
+
 typedef struct wind_block {
     cdpr_wind *wind; /* NULL: no wind, the columns stay 0 */
+    wind_memo *memo;
 } wind_block;
 
 static void wind_load(const void *self, const cdpr_sim *sim, double t, const double *y, cdpr_plant_inputs *in)
 {
     const wind_block *b = self;
     if (!b->wind) return;
-    cdpr_vec3 F, M;
-    cdpr_wind_eval(b->wind, t, &F, &M);
+    const cdpr_wind_def *wd = cdpr_wind_get_def(b->wind);
+    wind_memo *mo = b->memo;
+    if (t != mo->t) {
+        cdpr_wind_eval(b->wind, t, &mo->force, &mo->moment);
+        if (wd->cable_drag_coefficient > 0.0) mo->velocity = cdpr_wind_velocity(b->wind, t);
+        mo->t = t;
+    }
+    cdpr_vec3 F = mo->force, M = mo->moment;
     in->force = cdpr_v3_add(in->force, F);
     in->moment = cdpr_v3_add(in->moment, cdpr_plant_moment_about_com(cdpr_sim_model(sim), y, F, M));
-    const cdpr_wind_def *wd = cdpr_wind_get_def(b->wind);
     if (wd->cable_drag_coefficient > 0.0) {
-        in->wind_velocity = cdpr_wind_velocity(b->wind, t);
+        in->wind_velocity = mo->velocity;
         in->cable_drag = wd->cable_drag_coefficient;
         in->air_density = wd->air_density;
     }
@@ -347,7 +360,10 @@ static void wind_record(void *self, const cdpr_sim *sim, double t, double *row)
 static void wind_destroy(void *self)
 {
     wind_block *b = self;
-    if (b) cdpr_wind_destroy(b->wind);
+    if (b) {
+        cdpr_wind_destroy(b->wind);
+        free(b->memo);
+    }
     free(b);
 }
 
@@ -519,12 +535,18 @@ int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdp
     }
     wind_block *wb = calloc(1, sizeof *wb);
     if (!wb) return -1;
+    wb->memo = calloc(1, sizeof *wb->memo);
+    if (!wb->memo) {
+        free(wb);
+        return -1;
+    }
+    wb->memo->t = (double)NAN;
     if (mods && mods->wind && mods->wind->enabled) {
         cdpr_wind_def wd = *mods->wind;
         wd.span = s->duration + 1.0; /* no repetition within the run (streamed beyond one table) */
         char err[256] = "";
         if (cdpr_wind_create(&wd, &wb->wind, err, sizeof err) != CDPR_OK) {
-            free(wb);
+            wind_destroy(wb);
             return -cdpr_sim_module_error(fn, user, "wind", err);
         }
     }
