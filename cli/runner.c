@@ -272,7 +272,7 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
         info.message = res->message;
         info.duration = T;
         info.stats = res->stats;
-        info.method = cdpr_method_name(sc->simulation.method);
+        info.method = cdpr_method_name(cdpr_sim_method(sim));
         info.wall_time = res->wall_time;
         const char *extra_names[] = {"estimator_sensitivity_mm_per_N"};
         double extra_values[] = {1e3 * cdpr_sim_estimator_sensitivity(sim)};

@@ -3,7 +3,8 @@
  * The paper robot (the embedded scenario, open loop, no wind) settles for 2 s and starts along its
  * figure-eight; over the first 10 s the platform's position and attitude are compared at every output
  * row with a reference computed by the built-in Dormand-Prince at a tolerance 1e4 times tighter. Each
- * method (arkode-dp45: ARKODE's ERK with the same tableau; dirk: ARKODE's SDIRK; bdf: CVODE) at
+ * method (arkode-dp45: ARKODE's ERK with the same tableau; rk43: the built-in RK4 with its third-order estimate;
+ * dirk: ARKODE's SDIRK; bdf: CVODE) at
  * rtol = atol = 1e-7 must agree within 1e-6 m and 1e-6 rad: ten times its tolerance, a bound on the
  * global error of an adaptive method over a few periods of a damped problem. The same run with
  * sampled inputs (the method restarts at every 1 ms sample) is checked too.
@@ -96,12 +97,15 @@ static void test_dp45_sampled(void **state) { (void)state; compare("dp45", 1); }
 static void test_arkode_dp45_sampled(void **state) { (void)state; compare("arkode-dp45", 1); }
 static void test_dirk_sampled(void **state) { (void)state; compare("dirk", 1); }
 static void test_bdf_sampled(void **state) { (void)state; compare("bdf", 1); }
+static void test_rk43(void **state) { (void)state; compare("rk43", 0); }
+static void test_rk43_sampled(void **state) { (void)state; compare("rk43", 1); }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_dp45),         cmocka_unit_test(test_arkode_dp45),         cmocka_unit_test(test_dirk),
         cmocka_unit_test(test_bdf),          cmocka_unit_test(test_dp45_sampled),        cmocka_unit_test(test_arkode_dp45_sampled),
+        cmocka_unit_test(test_rk43),         cmocka_unit_test(test_rk43_sampled),
         cmocka_unit_test(test_dirk_sampled), cmocka_unit_test(test_bdf_sampled),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

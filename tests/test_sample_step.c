@@ -7,7 +7,13 @@
  *    sample.
  * 2. Counters: every method's right-hand-side count equals the calls a counting right-hand side saw
  *    (SUNDIALS' finite-difference Jacobians included), summed over restarts at every sample; for the
- *    built-in method also a hand count: one evaluation per restart plus six per attempted step.
+ *    built-in methods also a hand count: one evaluation per restart plus six (dp45) or four (rk43) per
+ *    attempted step.
+ * 3. The cheaper method of the 1 ms steps (rk43: classical RK4, third-order first-same-as-last estimate) has
+ *    the order it claims: on a linear system with a closed-form solution, halving a fixed step divides the
+ *    error by 2^4 (Dormand-Prince's by 2^5); `auto` picks it exactly when every sample (100 Hz or more) stops
+ *    the integrator;
+ *    and the closed loop it integrates stays within the tolerance (1e-6 m, 1e-6 rad) of Dormand-Prince's.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -109,10 +115,10 @@ static void check_reuse(const char *method)
                   "%ld of %ld cells differ\n",
                   method, a.samples, a.rhs, a.load_calls, b.load_calls, differ, a.n_rows * a.n_cols);
     assert_int_equal(differ, 0);
-    /* the built-in method ends every sample interval on its first-same-as-last stage at the sample instant,
+    /* the built-in methods end every sample interval on their first-same-as-last stage at the sample instant,
      * so every sample's plant comes from it; a SUNDIALS method's last evaluation is not at the final
      * state, so nothing is reused and nothing changes */
-    if (strcmp(method, "dp45") == 0) assert_int_equal(b.load_calls - a.load_calls, a.samples);
+    if (strcmp(method, "dp45") == 0 || strcmp(method, "rk43") == 0) assert_int_equal(b.load_calls - a.load_calls, a.samples);
     else assert_true(b.load_calls - a.load_calls >= 0);
     free(a.rows);
     free(b.rows);
@@ -120,6 +126,7 @@ static void check_reuse(const char *method)
 
 static void test_stage_reuse_dp45(void **state) { (void)state; check_reuse("dp45"); }
 static void test_stage_reuse_bdf(void **state) { (void)state; check_reuse("bdf"); }
+static void test_stage_reuse_rk43(void **state) { (void)state; check_reuse("rk43"); }
 
 /* ---- counters on a small case: y' = -y + u, u piecewise constant, restarted at every sample ---- */
 
@@ -159,8 +166,9 @@ static void check_counters(cdpr_method method)
                   steps, fails, rhs, o.calls);
     assert_true(steps >= samples);
     assert_int_equal(rhs, o.calls);
-    if (method == CDPR_METHOD_DP45) /* one derivative per restart (and at the start), six per attempted step */
-        assert_int_equal(rhs, samples + 6 * (steps + fails));
+    /* one derivative per restart (and at the start), then six or four per attempted step */
+    if (method == CDPR_METHOD_DP45) assert_int_equal(rhs, samples + 6 * (steps + fails));
+    if (method == CDPR_METHOD_RK43) assert_int_equal(rhs, samples + 4 * (steps + fails));
     cdpr_integrator_destroy(it);
 }
 
@@ -168,13 +176,147 @@ static void test_counters_dp45(void **state) { (void)state; check_counters(CDPR_
 static void test_counters_arkode(void **state) { (void)state; check_counters(CDPR_METHOD_ARK_DP45); }
 static void test_counters_dirk(void **state) { (void)state; check_counters(CDPR_METHOD_DIRK); }
 static void test_counters_bdf(void **state) { (void)state; check_counters(CDPR_METHOD_BDF); }
+static void test_counters_rk43(void **state) { (void)state; check_counters(CDPR_METHOD_RK43); }
+
+/* ---- the order of each built-in pair: fixed steps on the small system, u = 1, from rest ---- */
+
+/* |y(1) - exact| with steps of h (the tolerance so loose that no step is refused or shortened). */
+static double fixed_step_error(cdpr_erk_tableau tab, double h)
+{
+    small_ode o = {0, 1.0};
+    double y[2] = {0.0, 0.0};
+    cdpr_dopri *d = cdpr_dopri_create(tab, 2, 0.0, y, 1.0, 1.0, h, h, small_rhs, &o);
+    assert_non_null(d);
+    assert_int_equal(cdpr_dopri_advance_to(d, 1.0, y), 0);
+    long steps, rhs, rejected;
+    cdpr_dopri_stats(d, &steps, &rhs, &rejected);
+    assert_int_equal(rejected, 0);
+    assert_true(labs(steps - lround(1.0 / h)) <= 1);
+    cdpr_dopri_destroy(d);
+    /* y0' = 1 - y0, y1' = y0 - 2 y1: y0 = 1 - e^-t, y1 = 1/2 - e^-t + e^-2t / 2 */
+    double e1 = exp(-1.0), y0 = 1.0 - e1, y1 = 0.5 - e1 + 0.5 * exp(-2.0);
+    return fmax(fabs(y[0] - y0), fabs(y[1] - y1));
+}
+
+static void check_order(cdpr_erk_tableau tab, int order)
+{
+    double e1 = fixed_step_error(tab, 0.1), e2 = fixed_step_error(tab, 0.05), e3 = fixed_step_error(tab, 0.025);
+    double p1 = log2(e1 / e2), p2 = log2(e2 / e3);
+    print_message("order %d pair: errors %.3g, %.3g, %.3g at h = 0.1, 0.05, 0.025: observed orders %.2f, %.2f\n", order, e1,
+                  e2, e3, p1, p2);
+    assert_true(fabs(p1 - order) < 0.3);
+    assert_true(fabs(p2 - order) < 0.3);
+}
+
+static void test_order_rk43(void **state) { (void)state; check_order(CDPR_ERK_RK43, 4); }
+static void test_order_dp54(void **state) { (void)state; check_order(CDPR_ERK_DP54, 5); }
+
+/* ---- auto, and the closed loop with rk43 against dp45 ---- */
+
+static cdpr_sim *make_sim(const char *const *extra, int n_extra, cdpr_scenario *sc, cdpr_model **m, cdpr_trajectory **tr)
+{
+    const char *sets[8] = {"simulation.duration=20", "output.rate=50"};
+    int n = 2;
+    for (int k = 0; k < n_extra; ++k) sets[n++] = extra[k];
+    const char *yaml = cdpr_paper_scenario_yaml();
+    assert_int_equal(cdpr_scenario_load_string("paper", yaml, strlen(yaml), sets, n, sc, diag, NULL), CDPR_OK);
+    char err[256];
+    assert_int_equal(cdpr_model_create(&sc->robot, m, err, sizeof err), CDPR_OK);
+    assert_int_equal(cdpr_trajectory_create(&sc->trajectory, tr, err, sizeof err), CDPR_OK);
+    cdpr_sim_modules mods = cdpr_scenario_modules(sc);
+    cdpr_sim *s = NULL;
+    assert_int_equal(cdpr_sim_create_with(*m, *tr, &sc->simulation, &sc->output, &mods, &s, issue, NULL), CDPR_OK);
+    return s;
+}
+
+static void free_sim(cdpr_sim *s, cdpr_scenario *sc, cdpr_model *m, cdpr_trajectory *tr)
+{
+    cdpr_sim_destroy(s);
+    cdpr_trajectory_destroy(tr);
+    cdpr_model_destroy(m);
+    cdpr_scenario_free(sc);
+}
+
+static cdpr_method auto_method(const char *const *extra, int n_extra)
+{
+    cdpr_scenario sc;
+    cdpr_model *m;
+    cdpr_trajectory *tr;
+    cdpr_sim *s = make_sim(extra, n_extra, &sc, &m, &tr);
+    assert_int_equal(sc.simulation.method, CDPR_METHOD_AUTO); /* the embedded scenario's and the default */
+    cdpr_method got = cdpr_sim_method(s);
+    free_sim(s, &sc, m, tr);
+    return got;
+}
+
+static void test_auto(void **state)
+{
+    (void)state;
+    assert_int_equal(cdpr_default_sim_def().method, CDPR_METHOD_AUTO);
+    const char *closed[] = {"control.enabled=true"};
+    const char *open[] = {"control.enabled=false", "simulation.sampled_inputs=false"};
+    const char *held[] = {"control.enabled=false", "simulation.sampled_inputs=true"};
+    assert_int_equal(auto_method(closed, 1), CDPR_METHOD_RK43);
+    assert_int_equal(auto_method(open, 2), CDPR_METHOD_DP45);
+    assert_int_equal(auto_method(held, 2), CDPR_METHOD_RK43);
+    const char *slow[] = {"control.enabled=true", "simulation.sample_rate=50"};
+    assert_int_equal(auto_method(slow, 2), CDPR_METHOD_DP45); /* samples too far apart to cap the step */
+    assert_string_equal(cdpr_method_name(CDPR_METHOD_RK43), "rk43");
+    cdpr_method m;
+    assert_int_equal(cdpr_method_from_name("auto", &m), 0);
+    assert_int_equal(m, CDPR_METHOD_AUTO);
+}
+
+static double *closed_rows(const char *method, long *n_rows, int *n_cols, long *rhs)
+{
+    char m_set[64];
+    snprintf(m_set, sizeof m_set, "simulation.method=%s", method);
+    const char *extra[] = {m_set, "sensors.ideal=true", "control.enabled=true", "wind.enabled=true", "damper.enabled=true"};
+    cdpr_scenario sc;
+    cdpr_model *m;
+    cdpr_trajectory *tr;
+    cdpr_sim *s = make_sim(extra, 5, &sc, &m, &tr);
+    *n_cols = cdpr_sim_columns(s, NULL);
+    *n_rows = cdpr_sim_row_count(s);
+    double *rows = malloc(sizeof(double) * (size_t)(*n_rows * *n_cols));
+    assert_non_null(rows);
+    for (long k = 0; k < *n_rows; ++k) assert_int_equal(cdpr_sim_next_row(s, rows + k * *n_cols), CDPR_OK);
+    *rhs = cdpr_sim_get_stats(s).rhs_evals;
+    free_sim(s, &sc, m, tr);
+    return rows;
+}
+
+static void test_closed_loop_rk43_against_dp45(void **state)
+{
+    (void)state;
+    long na, nb, ra, rb;
+    int ca, cb;
+    double *a = closed_rows("dp45", &na, &ca, &ra), *b = closed_rows("rk43", &nb, &cb, &rb);
+    assert_int_equal(na, nb);
+    assert_int_equal(ca, cb);
+    double dp = 0.0, da = 0.0;
+    for (long k = 0; k < na; ++k) {
+        for (int c = 1; c <= 3; ++c) dp = fmax(dp, fabs(a[k * ca + c] - b[k * ca + c]));
+        for (int c = 4; c <= 6; ++c) da = fmax(da, fabs(a[k * ca + c] - b[k * ca + c]));
+    }
+    print_message("closed loop with wind and damper, 20 s: rk43 (%ld evaluations) against dp45 (%ld): max |position "
+                  "difference| %.3g m, |attitude difference| %.3g rad\n", rb, ra, dp, da);
+    assert_true(7 * rb < 5 * ra + 10 * 1000); /* five evaluations a sample against seven */
+    assert_true(dp < 1e-6 && da < 1e-6);
+    free(a);
+    free(b);
+}
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_stage_reuse_dp45), cmocka_unit_test(test_stage_reuse_bdf),
+        cmocka_unit_test(test_stage_reuse_rk43),
         cmocka_unit_test(test_counters_dp45),    cmocka_unit_test(test_counters_arkode),
         cmocka_unit_test(test_counters_dirk),    cmocka_unit_test(test_counters_bdf),
+        cmocka_unit_test(test_counters_rk43),    cmocka_unit_test(test_order_rk43),
+        cmocka_unit_test(test_order_dp54),       cmocka_unit_test(test_auto),
+        cmocka_unit_test(test_closed_loop_rk43_against_dp45),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

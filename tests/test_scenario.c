@@ -132,7 +132,7 @@ static void test_paper_values(void **state)
     assert_true(t->max_speed == 0.15 && t->max_accel == 0.05 && t->hold_start == 2.0 && t->hold_end == 5.0);
     const cdpr_sim_def *m = &sc.simulation;
     assert_true(m->duration == 0.0 && m->rtol == 1e-6 && m->atol == 1e-6 && m->sample_rate == 1000.0);
-    assert_int_equal(m->method, CDPR_METHOD_DP45);
+    assert_int_equal(m->method, CDPR_METHOD_AUTO);
     assert_int_equal(m->rest_mode, CDPR_REST_PRETENSION);
     assert_int_equal(m->sampled_inputs, 0);
     assert_true(m->pretension_upper == 2000.0 && m->pretension_lower == 2000.0 && m->pretension_other == 1000.0);
@@ -325,7 +325,7 @@ static void test_bad_enum(void **state)
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n    - {tower: 1, height: 9, distal: [0, 0, 0], role: top}\n",
                 "t.yaml:6:54: robot.cables[1].role: ", "unknown value 'top' (allowed: upper, lower, other)");
     expect_fail("robot:\n  towers:\n" TOWER1 PLATFORM "  cables:\n" CABLE1 "simulation: {method: ode45}\n",
-                "t.yaml:7:22: simulation.method: ", "(allowed: dp45, dirk, bdf, arkode-dp45)");
+                "t.yaml:7:22: simulation.method: ", "(allowed: dp45, dirk, bdf, arkode-dp45, rk43, auto)");
 }
 
 static void test_document_errors(void **state)

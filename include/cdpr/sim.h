@@ -43,7 +43,12 @@ typedef enum cdpr_method {
     CDPR_METHOD_DP45 = 0,      /**< explicit Dormand-Prince 5(4), ode45's tableau, built-in lean implementation */
     CDPR_METHOD_DIRK = 1,      /**< implicit SDIRK (ARKODE ARKStep, dense Newton) for stiff settings */
     CDPR_METHOD_BDF = 2,       /**< variable-order BDF (CVODE) for stiff settings */
-    CDPR_METHOD_ARK_DP45 = 3   /**< the same Dormand-Prince 5(4) through ARKODE's ERKStep (the reference) */
+    CDPR_METHOD_ARK_DP45 = 3,  /**< the same Dormand-Prince 5(4) through ARKODE's ERKStep (the reference) */
+    CDPR_METHOD_RK43 = 4,      /**< explicit classical Runge-Kutta 4 with a third-order first-same-as-last error
+                                    estimate, built in: five evaluations a restarted step instead of seven, for steps
+                                    held short by the sample period (docs/model.md) */
+    CDPR_METHOD_AUTO = 5       /**< the default: RK43 when the integrator stops at every sample (a block closes the
+                                    loop, or sampled_inputs) of 100 Hz or more, DP45 otherwise */
 } cdpr_method;
 
 /** How the open-loop commanded rest lengths follow the target pose (docs/model.md). */
@@ -59,7 +64,7 @@ typedef enum cdpr_rest_mode {
 /** Numerical and timing settings of a run. */
 typedef struct cdpr_sim_def {
     double duration;          /**< s, simulated time; 0 = the trajectory's duration */
-    cdpr_method method;       /**< integrator; default DP45 */
+    cdpr_method method;       /**< integrator; default AUTO (cdpr_sim_method: the one a simulation uses) */
     double rtol;              /**< relative tolerance; default 1e-6 */
     double atol;              /**< absolute tolerance (state units: m, m/s, rad/s); default 1e-6 */
     double max_step;          /**< s, largest step; 0 = no limit */
@@ -265,6 +270,8 @@ CDPR_API const cdpr_output_def *cdpr_sim_get_output_def(const cdpr_sim *sim);
 CDPR_API double cdpr_sim_sample_period(const cdpr_sim *sim);
 /** 1 when a block closes the loop (the blocks are sampled at the sample rate). */
 CDPR_API int cdpr_sim_closes_loop(const cdpr_sim *sim);
+/** The integration method the simulation uses: its def's, with CDPR_METHOD_AUTO resolved. */
+CDPR_API cdpr_method cdpr_sim_method(const cdpr_sim *sim);
 /** The blocks of the simulation (built-in first), their number, and block k's first output column. */
 CDPR_API int cdpr_sim_block_count(const cdpr_sim *sim);
 /** Block k (0-based), or NULL. */

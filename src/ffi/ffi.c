@@ -446,7 +446,7 @@ char *cdpr_ffi_sim_summary_json(const cdpr_ffi_sim *s)
     info.message = s->message;
     info.duration = cdpr_sim_duration(s->world.sim);
     info.stats = cdpr_sim_get_stats(s->world.sim);
-    info.method = cdpr_method_name(s->scenario->sc.simulation.method);
+    info.method = cdpr_method_name(cdpr_sim_method(s->world.sim));
     info.wall_time = s->wall_time;
     const char *extra_names[] = {"estimator_sensitivity_mm_per_N"};
     double extra_values[] = {1e3 * cdpr_sim_estimator_sensitivity(s->world.sim)};

@@ -8,8 +8,9 @@ static_assert(sizeof(cdpr_method) == sizeof(int), "enums are bound as int");
 static_assert(sizeof(cdpr_rest_mode) == sizeof(int), "enums are bound as int");
 
 static const schema_enum_value method_values[] = {
-    {"dp45", CDPR_METHOD_DP45}, {"dirk", CDPR_METHOD_DIRK}, {"bdf", CDPR_METHOD_BDF}, {"arkode-dp45", CDPR_METHOD_ARK_DP45}};
-static const schema_enum method_enum = {method_values, 4};
+    {"dp45", CDPR_METHOD_DP45}, {"dirk", CDPR_METHOD_DIRK}, {"bdf", CDPR_METHOD_BDF}, {"arkode-dp45", CDPR_METHOD_ARK_DP45},
+    {"rk43", CDPR_METHOD_RK43}, {"auto", CDPR_METHOD_AUTO}};
+static const schema_enum method_enum = {method_values, 6};
 static const schema_enum_value rest_values[] = {{"rigid", CDPR_REST_RIGID}, {"pretension", CDPR_REST_PRETENSION}};
 static const schema_enum rest_enum = {rest_values, 2};
 
@@ -46,7 +47,7 @@ static const schema_field simulation_fields[] = {
     {.key = "duration", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, duration), .unit = "s",
      .doc = "simulated time; 0 = the trajectory's duration"},
     {.key = "method", .type = ST_ENUM, .offset = offsetof(cdpr_sim_def, method), .unit = "",
-     .doc = "integrator: dp45 (explicit Dormand-Prince 5(4), ode45's tableau, built in), arkode-dp45 (the same through ARKODE), dirk (ARKODE SDIRK) or bdf (CVODE)", .aux = &method_enum},
+     .doc = "integrator: auto (rk43 when every sample of 100 Hz or more stops the integrator, dp45 otherwise), dp45 (explicit Dormand-Prince 5(4), ode45's tableau, built in), rk43 (explicit classical Runge-Kutta 4 with a third-order error estimate, built in), arkode-dp45 (dp45 through ARKODE), dirk (ARKODE SDIRK) or bdf (CVODE)", .aux = &method_enum},
     {.key = "rtol", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, rtol), .unit = "1", .doc = "relative tolerance"},
     {.key = "atol", .type = ST_DOUBLE, .offset = offsetof(cdpr_sim_def, atol), .unit = "state units",
      .doc = "absolute tolerance"},

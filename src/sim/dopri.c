@@ -1,11 +1,17 @@
-/* dopri.c — a lean embedded Runge-Kutta integrator with the Dormand-Prince 5(4) tableau (the one of
- * MATLAB's ode45 and ARKODE's ARKODE_DORMAND_PRINCE_7_4_5), for the sampled-data hot path.
+/* dopri.c — a lean embedded Runge-Kutta integrator for the sampled-data hot path, with two pairs: the
+ * Dormand-Prince 5(4) tableau (the one of MATLAB's ode45 and ARKODE's ARKODE_DORMAND_PRINCE_7_4_5; method
+ * "dp45") and the classical fourth-order Runge-Kutta method with a third-order first-same-as-last error
+ * estimate (method "rk43").
  *
  * Why it exists: a run sampled at 1 kHz restarts the method at every sample; ARKODE's per-step and
  * per-restart overhead then costs more than the right-hand side itself (bench/results/core.txt).
  * This integrator restarts by re-evaluating one stage and keeps its step size across restarts.
+ * Why two pairs: where every 1 ms sample ends the step, the step is held 17 times below what accuracy allows,
+ * and RK4(3) takes it with five evaluations (the restart's, three stages, the last) instead of seven
+ * (docs/model.md: what it changes in the paper runs).
  * Error control: weighted RMS norm with weights 1 / (rtol |y| + atol), as ARKODE; step factor
- * 0.9 err^(-1/5) clamped to [0.2, 5]. Dense output: cubic Hermite from y and f at both ends (FSAL).
+ * 0.9 err^(-1/(q+1)) clamped to [0.2, 5], q = 4 or 3 the order of the embedded estimate. Dense output: cubic
+ * Hermite from y and f at both ends (FSAL).
  * ARKODE stays the reference (method "arkode-dp45") and the home of the implicit methods.
  */
 #include "sim/dopri.h"
@@ -26,8 +32,14 @@ static const double B1 = 35.0 / 384, B3 = 500.0 / 1113, B4 = 125.0 / 192, B5 = -
 static const double E1 = 71.0 / 57600, E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200, E6 = 22.0 / 525,
                     E7 = -1.0 / 40;
 
+/* The classical Runge-Kutta method of order 4 (c = 0, 1/2, 1/2, 1) with a fifth, first-same-as-last stage
+ * k5 = f(t + h, y_new) and the third-order embedding b_hat = (1/6, 1/3, 1/3, 0, 1/6) it allows (it meets the four
+ * conditions of order 3 and fails two of order 4), so the error estimate is y_new - y_hat = h/6 (k4 - k5). */
+static const double R_A = 1.0 / 2, R_B1 = 1.0 / 6, R_B2 = 1.0 / 3, R_E = 1.0 / 6;
+
 struct cdpr_dopri {
     int n;
+    cdpr_erk_tableau tableau;
     double rtol, atol, hmax, h;
     double t;
     double *y, *f;            /* state and derivative at t (f valid when have_f) */
@@ -39,8 +51,8 @@ struct cdpr_dopri {
     long steps, rhs, rejected;
 };
 
-cdpr_dopri *cdpr_dopri_create(int n, double t0, const double *y0, double rtol, double atol, double h0, double hmax,
-                              cdpr_rhs_fn f, void *user)
+cdpr_dopri *cdpr_dopri_create(cdpr_erk_tableau tableau, int n, double t0, const double *y0, double rtol, double atol,
+                              double h0, double hmax, cdpr_rhs_fn f, void *user)
 {
     cdpr_dopri *d = calloc(1, sizeof *d);
     if (!d) return NULL;
@@ -50,6 +62,7 @@ cdpr_dopri *cdpr_dopri_create(int n, double t0, const double *y0, double rtol, d
         return NULL;
     }
     d->n = n;
+    d->tableau = tableau;
     d->y = mem;
     d->f = mem + n;
     d->k2 = mem + 2 * n;
@@ -86,10 +99,46 @@ static int eval(cdpr_dopri *d, double t, const double *y, double *out)
     return d->fn(t, y, out, d->user);
 }
 
+/* The weighted RMS norm of the error estimate e (ARKODE's: weights 1 / (rtol max(|y|, |ynew|) + atol)), or -1
+ * when it is not finite. */
+static double error_norm(const cdpr_dopri *d, const double *e)
+{
+    double sum = 0.0;
+    for (int i = 0; i < d->n; ++i) {
+        double w = d->rtol * fmax(fabs(d->y[i]), fabs(d->ynew[i])) + d->atol;
+        sum += (e[i] / w) * (e[i] / w);
+    }
+    double err = sqrt(sum / d->n);
+    return isfinite(err) ? err : -1.0;
+}
+
+/* One RK4(3) trial step of size h from (t, y, f); the result in ynew, k7 = f(t + h, ynew) (its first-same-as-last
+ * stage). Four evaluations a step (five after a restart) against Dormand-Prince's six (seven). Returns the error
+ * norm, or a negative value when the right-hand side failed. */
+static double trial_rk4(cdpr_dopri *d, double h)
+{
+    int n = d->n, rc = 0;
+    const double *y = d->y, *k1 = d->f;
+    double *yt = d->ytmp;
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + R_A * h * k1[i];
+    rc |= eval(d, d->t + R_A * h, yt, d->k2);
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + R_A * h * d->k2[i];
+    rc |= eval(d, d->t + R_A * h, yt, d->k3);
+    for (int i = 0; i < n; ++i) yt[i] = y[i] + h * d->k3[i];
+    rc |= eval(d, d->t + h, yt, d->k4);
+    for (int i = 0; i < n; ++i) d->ynew[i] = y[i] + h * (R_B1 * (k1[i] + d->k4[i]) + R_B2 * (d->k2[i] + d->k3[i]));
+    rc |= eval(d, d->t + h, d->ynew, d->k7);
+    if (rc != 0) return -1.0;
+    double *e = d->ytmp;
+    for (int i = 0; i < n; ++i) e[i] = R_E * h * (d->k4[i] - d->k7[i]);
+    return error_norm(d, e);
+}
+
 /* One trial step of size h from (t, y, f); the result in ynew, k7 = f(t + h, ynew). Returns the error
  * norm (> 1 rejects), or a negative value when the right-hand side failed (retry smaller). */
 static double trial(cdpr_dopri *d, double h)
 {
+    if (d->tableau == CDPR_ERK_RK43) return trial_rk4(d, h);
     int n = d->n, rc = 0;
     const double *y = d->y, *k1 = d->f;
     double *yt = d->ytmp;
@@ -139,7 +188,8 @@ static int step(cdpr_dopri *d, double t_limit)
             d->rejected++;
             continue;
         }
-        double fac = err > 0.0 ? 0.9 * pow(err, -0.2) : 5.0;
+        /* 0.9 err^(-1/(q+1)), q the order of the embedded solution that estimates the error */
+        double fac = err > 0.0 ? 0.9 * pow(err, d->tableau == CDPR_ERK_RK43 ? -0.25 : -0.2) : 5.0;
         fac = fmin(5.0, fmax(0.2, fac));
         if (err <= 1.0) {
             d->t_prev = d->t;

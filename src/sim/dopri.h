@@ -1,4 +1,6 @@
-/* dopri.h — built-in Dormand-Prince 5(4) integrator (private; see dopri.c). */
+/* dopri.h — built-in explicit embedded Runge-Kutta integrator: Dormand-Prince 5(4) or the classical RK4 with a
+ * third-order first-same-as-last error estimate
+ * (private; see dopri.c). */
 #ifndef CDPR_DOPRI_H
 #define CDPR_DOPRI_H
 
@@ -6,8 +8,11 @@
 
 typedef struct cdpr_dopri cdpr_dopri;
 
-cdpr_dopri *cdpr_dopri_create(int n, double t0, const double *y0, double rtol, double atol, double h0, double hmax,
-                              cdpr_rhs_fn f, void *user);
+/* The embedded pair: Dormand-Prince 5(4) (seven stages) or RK4(3) (five); both first same as last. */
+typedef enum cdpr_erk_tableau { CDPR_ERK_DP54 = 0, CDPR_ERK_RK43 = 1 } cdpr_erk_tableau;
+
+cdpr_dopri *cdpr_dopri_create(cdpr_erk_tableau tableau, int n, double t0, const double *y0, double rtol, double atol,
+                              double h0, double hmax, cdpr_rhs_fn f, void *user);
 void cdpr_dopri_destroy(cdpr_dopri *d);
 /* Steps exactly to tout (never beyond); 0 or -1 on failure. */
 int cdpr_dopri_advance_to(cdpr_dopri *d, double tout, double *y);

@@ -258,6 +258,7 @@ const cdpr_sim_def *cdpr_sim_get_def(const cdpr_sim *s) { return &s->def; }
 const cdpr_output_def *cdpr_sim_get_output_def(const cdpr_sim *s) { return &s->out; }
 double cdpr_sim_sample_period(const cdpr_sim *s) { return s->sample_dt; }
 int cdpr_sim_closes_loop(const cdpr_sim *s) { return s->closes_loop; }
+cdpr_method cdpr_sim_method(const cdpr_sim *s) { return s->method; }
 double cdpr_sim_estimator_sensitivity(const cdpr_sim *s) { return s->sig.sensitivity; }
 
 int cdpr_sim_block_count(const cdpr_sim *s) { return s->n_blocks; }

@@ -123,10 +123,13 @@ cdpr_integrator *cdpr_integrator_create(const cdpr_integrator_opts *o, int n, do
     int flag = -1;
     switch (o->method) {
     case CDPR_METHOD_DP45:
-        it->dp = cdpr_dopri_create(n, t0, y0, o->rtol, o->atol, o->initial_step, o->max_step, f, user);
+    case CDPR_METHOD_RK43:
+        it->dp = cdpr_dopri_create(o->method == CDPR_METHOD_RK43 ? CDPR_ERK_RK43 : CDPR_ERK_DP54, n, t0, y0, o->rtol,
+                                   o->atol, o->initial_step, o->max_step, f, user);
         flag = it->dp ? 0 : -1;
         break;
     case CDPR_METHOD_ARK_DP45: flag = setup_erk(it, o, t0); break;
+    case CDPR_METHOD_AUTO: break; /* resolved by the caller */
     case CDPR_METHOD_DIRK: flag = setup_dirk(it, o, t0); break;
     case CDPR_METHOD_BDF: flag = setup_bdf(it, o, t0); break;
     }

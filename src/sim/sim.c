@@ -369,7 +369,11 @@ cdpr_status cdpr_sim_create_with(const cdpr_model *model, const cdpr_trajectory 
     /* the first sample is at t = 0: the controller acts from the start */
     if (s->closes_loop) cdpr_sim_sample_now(s);
     s->run.sample_index = 1;
-    cdpr_integrator_opts o = {def->method, def->rtol, def->atol, def->initial_step, def->max_step};
+    /* auto: a step that ends at every sample of 100 Hz or more is held below what accuracy allows (1 ms against
+     * ~17 ms for the paper robot), so the pair with the fewest evaluations a step wins (docs/model.md) */
+    int capped = s->sampled && def->sample_rate >= 100.0;
+    s->method = def->method != CDPR_METHOD_AUTO ? def->method : capped ? CDPR_METHOD_RK43 : CDPR_METHOD_DP45;
+    cdpr_integrator_opts o = {s->method, def->rtol, def->atol, def->initial_step, def->max_step};
     char err[256] = "";
     s->integ = cdpr_integrator_create(&o, CDPR_NY, 0.0, s->run.y, sim_rhs, s, err, sizeof err);
     if (!s->integ) {

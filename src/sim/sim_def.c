@@ -9,7 +9,7 @@ cdpr_sim_def cdpr_default_sim_def(void)
 {
     cdpr_sim_def d;
     memset(&d, 0, sizeof d);
-    d.method = CDPR_METHOD_DP45;
+    d.method = CDPR_METHOD_AUTO;
     d.rtol = 1e-6;
     d.atol = 1e-6;
     d.sample_rate = 1000.0;
@@ -27,17 +27,17 @@ cdpr_output_def cdpr_default_output_def(void)
     return o;
 }
 
-static const char *const method_names[] = {"dp45", "dirk", "bdf", "arkode-dp45"};
+static const char *const method_names[] = {"dp45", "dirk", "bdf", "arkode-dp45", "rk43", "auto"};
 static const char *const rest_names[] = {"rigid", "pretension"};
 
 const char *cdpr_method_name(cdpr_method m)
 {
-    return (m >= 0 && m <= CDPR_METHOD_ARK_DP45) ? method_names[m] : "?";
+    return (m >= 0 && m <= CDPR_METHOD_AUTO) ? method_names[m] : "?";
 }
 
 int cdpr_method_from_name(const char *name, cdpr_method *out)
 {
-    for (int i = 0; i <= CDPR_METHOD_ARK_DP45; ++i)
+    for (int i = 0; i <= CDPR_METHOD_AUTO; ++i)
         if (strcmp(name, method_names[i]) == 0) { *out = (cdpr_method)i; return 0; }
     return -1;
 }

@@ -78,6 +78,7 @@ struct cdpr_sim {
     int n_loads, *loads; /* the blocks with a continuous load (called in the right-hand side) */
     int closes_loop;     /* a block closes the loop: blocks are sampled at the sample rate */
     int sampled;         /* the integrator stops at every sample instant (closes_loop or sampled_inputs) */
+    cdpr_method method;  /* the integration method in use (def.method with auto resolved) */
     double sample_dt;    /* s, the blocks' sample period: 1 / sample_rate, or 1 / output rate when they only observe */
     long n_rows;
     int n_cols;
