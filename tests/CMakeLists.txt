@@ -26,6 +26,8 @@ endforeach()
 add_test(NAME embed_custom_controller COMMAND custom_controller 60)
 add_test(NAME embed_estimator_only COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embed_estimator_only.sh
   $<TARGET_FILE:cdpr_cli> $<TARGET_FILE:estimator_only>)
+add_test(NAME embed_loop_response COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/embed_loop_response.sh
+  $<TARGET_FILE:cdpr_cli> $<TARGET_FILE:loop_response> ${PROJECT_SOURCE_DIR})
 # The Python package's tests (python/tests, pytest) against this build's library and command; not under the
 # sanitizers (an instrumented library cannot be loaded into an uninstrumented python3).
 if(NOT CDPR_SANITIZE)
