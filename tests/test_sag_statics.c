@@ -1,12 +1,15 @@
-/* test_sag_statics.c — statics and inverse kinematics with sagging cables (issue 14, item 2), against values
+/* test_sag_statics.c — statics, inverse kinematics and the estimator with sagging cables (issue 14, items 2 and
+ * 4), against values
  * computed independently: the catenary solved forward from the rest length found (the tension asked for), the
  * straight cable's rest length (w -> 0), finite differences of the catenary, Ernst's equivalent modulus of a
  * sagging cable, the platform's net wrench recomputed from the tensions and end tangents, the chord shortening
  * of the parabola w^2 l^3 / 24 H^2, and the translational stiffness assembled by hand from each catenary's
- * implicit sensitivity. */
+ * implicit sensitivity; the chord for a tension against the forward solve; the sag-aware estimator against the
+ * platform's true height. */
 #include <string.h>
 
 #include "cdpr/catenary.h"
+#include "cdpr/estimator.h"
 #include "cdpr/fk.h"
 #include "cdpr/plant.h"
 #include "cdpr/sim.h"
@@ -268,6 +271,76 @@ static void test_stiffness_with_sag(void **state)
     cdpr_model_destroy(m);
 }
 
+/* The chord of a rope pulled with (H, V) is the chord it was solved for (the forward map of the catenary's
+ * equations); the chord for a tension at a chord angle returns the solved rope's chord length and end tangent. */
+static void test_chord_for_a_tension(void **state)
+{
+    (void)state;
+    cdpr_cable_law law = rope_law();
+    double w = rope_weight(975.0);
+    const double geo[][3] = {{14.0, 8.0, 2e-3}, {19.5, 0.0, 5e-4}, {10.0, -3.0, 1e-3}, {17.9, 0.3, 3e-4}, {60.0, -2.0, 0.05}};
+    for (int g = 0; g < 5; ++g) {
+        double span = geo[g][0], rise = geo[g][1], C = hypot(span, rise), l0 = C - geo[g][2], sp, ri, Cc, phi;
+        cdpr_catenary_solution x;
+        double T = end_tension(&law, w, l0, span, rise, &x);
+        cdpr_catenary_chord(&law, w, l0, x.H, x.V, &sp, &ri);
+        /* the solve's own tolerance: ~1e-12 of the tensions, times the chord's compliance */
+        assert_near(sp, span, 1e-10 * C);
+        assert_near(ri, rise, 1e-10 * C);
+        assert_int_equal(cdpr_catenary_chord_for_tension(&law, w, l0, T, atan2(rise, span), &Cc, &phi), 0);
+        assert_near(Cc, C, 1e-10 * C);
+        assert_near(phi, atan2(x.V, x.H), 1e-10);
+    }
+}
+
+/* The paper's estimator on sagging cables (rigid towers, then bending towers): the platform 8 mm below its target,
+ * the rest lengths of the target's pre-tension distribution; the measurement is the plant's tensions at the
+ * platform, the rest lengths and the levels on the ropes at the platform (their end tangents, as the simulation's
+ * levels read them). The straight cables' l0 + stretch miss the sag's arc excess and the levels read the tangent,
+ * so the height comes out 0.1 m off; with sag_correction it is the true height to 1e-7 m (rigid towers) and
+ * 3e-6 m (bending towers). */
+static void test_sag_aware_estimator(void **state)
+{
+    (void)state;
+    for (int rigid = 1; rigid >= 0; --rigid) {
+        test_robot r;
+        square_sag(&r, 975.0);
+        for (int t = 0; t < 4; ++t) r.towers[t].rigid = rigid;
+        cdpr_model *m = test_build(&r);
+        cdpr_pose target = {{0.8, -0.4, 4.0}, {0, 0, 0}}, pose = target;
+        pose.p.z -= 8e-3;
+        double T[8], l0[8], y[CDPR_NY], rise[8];
+        assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+        cdpr_rest_lengths_for_tensions(m, target, T, l0);
+        cdpr_plant_work *w = cdpr_plant_work_create(m);
+        cdpr_plant_inputs in = {l0, NULL, {0, 0, 0}, {0, 0, 0}};
+        cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+        assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+        for (int i = 0; i < 8; ++i) rise[i] = cdpr_rise_angle(w->tangent[i]);
+        cdpr_est_measurement meas = {w->tension, l0, rise, {0, 0, 0}, target.p, {0, 0, 0}};
+        double err[2];
+        for (int c = 0; c < 2; ++c) {
+            cdpr_estimator_def d = cdpr_default_estimator_def();
+            d.model = m;
+            d.sag_correction = c;
+            cdpr_estimator e;
+            assert_int_equal(cdpr_estimator_init(&e, &d, NULL, 0), CDPR_OK);
+            cdpr_est_output o;
+            cdpr_estimator_estimate(&e, &meas, &o, NULL);
+            err[c] = fabs(o.ez - (pose.p.z - target.p.z));
+        }
+        print_message("%s towers: estimator error %.3g m straight, %.3g m with sag_correction\n",
+                      rigid ? "rigid" : "bending", err[0], err[1]);
+        assert_true(err[0] > 5e-3);
+        /* rigid: the chord to rounding (measured 4.4e-8 m, dh/dl* ~ 1700 times the l* error); bending: the
+         * shifts predicted along the first estimate's directions, one step of a contraction as for straight
+         * cables (test_estimator.c), from a first estimate further off (measured 1.9e-6 m) */
+        assert_true(err[1] < (rigid ? 1e-7 : 3e-6));
+        cdpr_plant_work_destroy(w);
+        cdpr_model_destroy(m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -276,6 +349,8 @@ int main(void)
         cmocka_unit_test(test_pretension_rest_lengths_hold_the_target),
         cmocka_unit_test(test_rigid_rest_lengths_with_sag),
         cmocka_unit_test(test_stiffness_with_sag),
+        cmocka_unit_test(test_chord_for_a_tension),
+        cmocka_unit_test(test_sag_aware_estimator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

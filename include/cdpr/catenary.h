@@ -107,6 +107,20 @@ CDPR_API int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0,
 CDPR_API double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double span, double rise, double T,
                                           cdpr_catenary_solution *out, double dHV[2]);
 
+/** The chord (m) of a rope of rest length l0 at rest pulled at its distal end A with (H, V) (N): the span and
+ *  rise of its proximal end B from A, the equations above evaluated with the stretch that carries the mean
+ *  tension (eq. 3-4 inverted, activation included). */
+CDPR_API void cdpr_catenary_chord(const cdpr_cable_law *law, double w, double l0, double H, double V, double *span,
+                                  double *rise);
+
+/** The chord length C (m) of a rope of rest length l0 at rest whose distal end carries the tension T (N) and whose
+ *  chord rises at theta (rad, from A toward B), and the rise angle phi (rad) of its end tangent at A: the rope
+ *  seen by a load cell and a level at the platform. Secant iterations on phi from the straight cable's pull
+ *  with half the rope's weight at each end. Returns 0, or -1 when the iterations do not settle (C and phi are
+ *  then the straight cable's: l0 plus the stretch for T, and theta). */
+CDPR_API int cdpr_catenary_chord_for_tension(const cdpr_cable_law *law, double w, double l0, double T, double theta,
+                                             double *C, double *phi);
+
 /** The point of the rope at rest-length coordinate s in [0, l0] from the distal end, in the plane
  *  coordinates above (x horizontal toward B, z up, from A), for the state x. */
 CDPR_API void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, double s, double *px,

@@ -11,7 +11,9 @@
  *  1. l*_i = l0_i + dl(f_i) + e_i for each lower cable: commanded rest length, static stretch that
  *     carries the measured tension (inverse of eq. 3-4, activation included), and the predicted
  *     displacement e_i of its proximal anchor toward the platform (tower deflection, eq. 7). l*_i is
- *     then the distance from the UNDEFORMED proximal anchor a_i to the distal anchor.
+ *     then the distance from the UNDEFORMED proximal anchor a_i to the distal anchor. With
+ *     def.sag_correction, a sagging cable's l0 + dl is replaced by its catenary's chord (and its level's
+ *     angle by the chord's).
  *  2. The unsigned drop h of the distal anchors below the plane of the lower proximal anchors:
  *     - FRUSTUM: eq. 8-10 for exactly four lower cables (trapezoid heights h1, h2, then h);
  *     - LSQ: Gauss-Newton least squares on the n >= 3 lengths for the platform offset with the
@@ -105,6 +107,11 @@ typedef struct cdpr_estimator_def {
                                   not move; default 1 (no effect on rigid towers) */
     int refine;              /**< 1 = predict the shifts again along the estimated pose and estimate once more
                                   (cdpr_estimator_estimate); default 1 */
+    int sag_correction;      /**< 1 = a cable that sags in the model (sag: irvine) enters as its catenary: l* is the
+                                  chord of a rope of rest length l0 carrying the measured tension with its chord at
+                                  the target's rise angle (cdpr_catenary_chord_for_tension), and its level's
+                                  reading, the end tangent, is turned by the chord's angle over it; 0 = the paper's
+                                  straight cable (l0 + stretch, the level's angle as the chord's); default 0 */
     cdpr_est_method method;  /**< default CDPR_EST_AUTO */
     double sign_k;           /**< 1/rad, k of eq. 13; default 1e4: on the paper robot sigma = 0.90 at a 1 mm drop
                                   (alpha = 2.9e-4 rad), 0.9997 at 3 mm; 4 levels of 0.01 deg noise give alpha noise 3.5e-4 rad */
@@ -127,6 +134,9 @@ typedef struct cdpr_est_input {
                                      platform (tower deflection; cdpr_estimator_predict_shifts); NULL = 0 */
     double rpy[3];              /**< rad, measured roll, pitch, yaw (gyroscope / IMU) */
     cdpr_vec3 target;           /**< m, target position of the platform origin, world frame */
+    const cdpr_vec3 *chord_at;  /**< m, the platform origin at which def.sag_correction takes the cables' chord
+                                     directions; NULL = target (cdpr_estimator_estimate's refinement passes its
+                                     first estimate) */
 } cdpr_est_input;
 
 /** One sample's estimate. */
@@ -175,6 +185,8 @@ typedef struct cdpr_estimator {
     double w_spread;          /**< m, spread of a_z - b_z over the lower cables (0: exact mirror symmetry) */
     /* CDPR_EST_KIND_CABLES: every cable of the model */
     cdpr_cable_law law_all[CDPR_EST_MAX_CABLES];  /**< cable laws of every cable */
+    double weight_all[CDPR_EST_MAX_CABLES];       /**< N/m, weight per length of every cable used by sag_correction
+                                                       (the model's, for sag: irvine; 0 otherwise) */
     int all_tw_n[CDPR_EST_MAX_CABLES];            /**< cables on each cable's tower (0: rigid or fixed anchor) */
     int all_tw_self[CDPR_EST_MAX_CABLES];         /**< the cable's position in that list */
     int all_tw_cable[CDPR_EST_MAX_CABLES][CDPR_MAX_CABLES_PER_TOWER]; /**< their model indices */

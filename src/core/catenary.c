@@ -349,3 +349,48 @@ double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double spa
     if (out) *out = (cdpr_catenary_solution){0.0, 0.0, 0.0, 0.0};
     return (double)NAN;
 }
+
+void cdpr_catenary_chord(const cdpr_cable_law *law, double w, double l0, double H, double V, double *span, double *rise)
+{
+    segment g;
+    rope_segment(w, l0, H, V, &g);
+    double lam = cdpr_cable_stretch_for_force(law, l0, g.mean) / g.mean; /* the stretch per N of mean tension */
+    *span = lam * H + g.xc;
+    *rise = lam * (V + 0.5 * w * l0) + g.zc;
+}
+
+/* The rise angle of the chord (rad) of the rope pulled at A with T along phi. */
+static double chord_angle(const cdpr_cable_law *law, double w, double l0, double T, double phi, double *C)
+{
+    double span, rise;
+    cdpr_catenary_chord(law, w, l0, T * cos(phi), T * sin(phi), &span, &rise);
+    *C = sqrt(span * span + rise * rise);
+    return atan2(rise, span);
+}
+
+int cdpr_catenary_chord_for_tension(const cdpr_cable_law *law, double w, double l0, double T, double theta, double *C,
+                                    double *phi)
+{
+    double straight = l0 + cdpr_cable_stretch_for_force(law, l0, T);
+    *C = straight;
+    *phi = theta;
+    if (!(T > 0.0) || !(fabs(theta) < 1.5)) return -1;
+    /* start: the chord's pull less half the rope's weight at A */
+    double p0 = atan2(T * sin(theta) - 0.5 * w * l0, T * cos(theta)), c0, c1;
+    double g0 = chord_angle(law, w, l0, T, p0, &c0) - theta;
+    double p1 = p0 - g0, g1 = chord_angle(law, w, l0, T, p1, &c1) - theta;
+    for (int it = 0; it < 40; ++it) {
+        if (!isfinite(g1) || !(fabs(p1) < 1.5)) return -1;
+        if (fabs(g1) <= 1e-15 || g1 == g0) {
+            *C = c1;
+            *phi = p1;
+            return 0;
+        }
+        double p2 = p1 - g1 * (p1 - p0) / (g1 - g0);
+        p0 = p1;
+        g0 = g1;
+        p1 = p2;
+        g1 = chord_angle(law, w, l0, T, p1, &c1) - theta;
+    }
+    return -1;
+}

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cdpr/catenary.h"
 #include "cdpr/kinematics.h"
 #include "core/tower.h"
 #include "estimation/est_internal.h"
@@ -169,6 +170,7 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
         est->a_all[i] = m->cables[i].proximal;
         est->b_all[i] = m->cables[i].def.distal;
         est->law_all[i] = m->cables[i].law;
+        est->weight_all[i] = m->cables[i].def.sag == CDPR_SAG_IRVINE ? m->cables[i].weight : 0.0;
         tower_of_cable(m, i, &est->all_tw_n[i], &est->all_tw_self[i], est->all_tw_cable[i], est->all_tw_C[i]);
     }
     for (int k = 0; k < est->n_lower; ++k) {
@@ -204,15 +206,36 @@ static int inputs_finite(const cdpr_estimator *e, const cdpr_est_input *in)
     return 1;
 }
 
-/* Phase 1: l* of every lower cable (eq. 3-4 inverted, plus the tower deflection of eq. 7). */
-static void segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, cdpr_est_output *out)
+/* l* of model cable i carrying f (eq. 3-4 inverted, plus the shift of its anchor, eq. 7); with sag_correction, a
+ * sagging cable's chord for f with the chord rising as at the target (R, target: attitude and position there),
+ * and in *turn the angle (rad) from its end tangent at the platform up to that chord (0 otherwise). */
+static double cable_lstar(const cdpr_estimator *e, int i, double l0, double f, double shift, cdpr_mat3 R,
+                          cdpr_vec3 target, double *turn)
 {
+    *turn = 0.0;
+    double w = e->weight_all[i];
+    if (!e->def.sag_correction || !(w > 0.0) || !(f > 0.0)) return cdpr_lower_segment_length(&e->law_all[i], l0, f, shift);
+    cdpr_vec3 v = cdpr_cable_vector(e->a_all[i], e->b_all[i], R, target);
+    double theta = atan2(v.z, hypot(v.x, v.y)), C, phi;
+    cdpr_catenary_chord_for_tension(&e->law_all[i], w, l0, f, theta, &C, &phi);
+    *turn = theta - phi;
+    return C + shift;
+}
+
+/* Phase 1: l* of every lower cable; rise (n_cables entries) receives the levels' readings turned from the end
+ * tangents to the chords (sag_correction; otherwise as read), when in->rise is given. */
+static void segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, double *rise,
+                            cdpr_est_output *out)
+{
+    cdpr_mat3 R = cdpr_m3_identity(); /* the target attitude is zero (III.D) */
+    if (in->rise) memcpy(rise, in->rise, sizeof(double) * (size_t)e->n_cables);
     for (int k = 0; k < e->n_lower; ++k) {
         int i = e->lower[k];
-        double f = in->tension[i];
+        double f = in->tension[i], turn;
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
         double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
-        L[k] = cdpr_lower_segment_length(&e->law[k], in->rest_length[i], f, shift);
+        L[k] = cable_lstar(e, i, in->rest_length[i], f, shift, R, in->chord_at ? *in->chord_at : in->target, &turn);
+        if (in->rise) rise[i] += turn;
         out->lstar[i] = L[k];
     }
 }
@@ -288,8 +311,11 @@ void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr
         out->valid = !(out->flags & e->def.invalid_mask);
         return;
     }
-    double L[CDPR_EST_MAX_LOWER], W[CDPR_EST_MAX_LOWER], wbar = 0.0;
-    segment_lengths(e, in, L, out);
+    double L[CDPR_EST_MAX_LOWER], W[CDPR_EST_MAX_LOWER], wbar = 0.0, rise[CDPR_EST_MAX_CABLES];
+    segment_lengths(e, in, L, rise, out);
+    cdpr_est_input turned = *in; /* the levels' readings as the chords' angles */
+    if (in->rise) turned.rise = rise;
+    in = &turned;
     level_sign(e, in, out);
     for (int k = 0; k < e->n_lower; ++k) {
         W[k] = e->a[k].z - in->target.z - e->b[k].z; /* lower proximal height above the target distal anchor */
@@ -335,6 +361,20 @@ double cdpr_estimator_sensitivity(const cdpr_estimator *e, const cdpr_est_input 
     return sqrt(ss);
 }
 
+/* With sag_correction, a sagging cable loads its tower with its catenary's horizontal tension H = T cos(phi), phi
+ * its end tangent's rise at the platform, not with T cos(theta) along its chord (rising at theta): the factor
+ * cos(phi) / cos(theta) on its load (1 otherwise). The rope's weight is taken as that of its chord's length (the
+ * rest length is within 0.1 % of it; phi moves by that fraction of its 0.005-0.015 rad turn). */
+static double sag_load_factor(const cdpr_estimator *e, int j, cdpr_mat3 R, cdpr_vec3 position, const double *tension)
+{
+    double w = e->weight_all[j], T = tension[j];
+    if (!e->def.sag_correction || !(w > 0.0) || !(T > 0.0)) return 1.0;
+    cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
+    double span = hypot(l.x, l.y), theta = atan2(l.z, span), C, phi;
+    if (cdpr_catenary_chord_for_tension(&e->law_all[j], w, cdpr_v3_norm(l), T, theta, &C, &phi) != 0) return 1.0;
+    return cos(phi) / cos(theta);
+}
+
 /* The shift of one anchor toward its platform anchor: eq. 7 superposed over the n cables of its tower
  * (influences C, the anchor's own cable at position self), pulling with their tensions along their
  * directions at (R, position), through the model's coupling rule (core/tower.h). */
@@ -342,8 +382,8 @@ static double anchor_shift(const cdpr_estimator *e, int n, const int *cables, co
                            cdpr_vec3 position, const double *tension)
 {
     enum { K = CDPR_MAX_CABLES_PER_TOWER };
-    if (n == 0) return 0.0;
-    double hx[K], hy[K], G[K], sum = 0.0;
+    if (n <= 0 || n > K) return 0.0;
+    double hx[K] = {0}, hy[K] = {0}, G[K], sum = 0.0;
     for (int b = 0; b < n; ++b) {
         int j = cables[b];
         cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
@@ -352,7 +392,7 @@ static double anchor_shift(const cdpr_estimator *e, int n, const int *cables, co
         hy[b] = -l.y / L;
     }
     cdpr_tower_coupling_row(e->coupling, n, C, hx, hy, self, G);
-    for (int b = 0; b < n; ++b) sum += G[b] * tension[cables[b]];
+    for (int b = 0; b < n; ++b) sum += G[b] * tension[cables[b]] * sag_load_factor(e, cables[b], R, position, tension);
     return sum;
 }
 
@@ -368,21 +408,8 @@ void cdpr_estimator_predict_shifts(const cdpr_estimator *e, cdpr_vec3 position, 
                                     position, tension);
         return;
     }
-    for (int k = 0; k < e->n_lower; ++k) {
-        int n = e->tw_n[k];
-        if (n == 0) continue;
-        double hx[K], hy[K], G[K], sum = 0.0;
-        for (int b = 0; b < n; ++b) { /* the horizontal pull of each cable on the tower (core/tower.h) */
-            int j = e->tw_cable[k][b];
-            cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
-            double L = cdpr_v3_norm(l);
-            hx[b] = -l.x / L;
-            hy[b] = -l.y / L;
-        }
-        cdpr_tower_coupling_row(e->coupling, n, e->tw_C[k], hx, hy, e->tw_self[k], G);
-        for (int b = 0; b < n; ++b) sum += G[b] * tension[e->tw_cable[k][b]];
-        shift[e->lower[k]] = sum;
-    }
+    for (int k = 0; k < e->n_lower; ++k)
+        shift[e->lower[k]] = anchor_shift(e, e->tw_n[k], e->tw_cable[k], e->tw_C[k], e->tw_self[k], R, position, tension);
 }
 
 void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement *in, cdpr_est_output *out,
@@ -398,6 +425,7 @@ void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement
         if (e->def.kind == CDPR_EST_KIND_CABLES) p = cdpr_v3_add(p, out->offset);
         else p.z += out->ez;
         cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
+        ei.chord_at = &p;
         cdpr_estimator_step(e, &ei, out);
     }
     if (shift_out) memcpy(shift_out, shift, sizeof(double) * (size_t)e->n_cables);
@@ -445,7 +473,9 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
     for (int i = 0; i < n; ++i) { /* step 1 for every cable */
         double f = in->tension[i];
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
-        L[i] = cdpr_lower_segment_length(&e->law_all[i], in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0);
+        double turn;
+        L[i] = cable_lstar(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R,
+                           in->chord_at ? *in->chord_at : in->target, &turn);
         v[i] = cdpr_v3_sub(e->a_all[i], cdpr_m3_mul_v(R, e->b_all[i]));
     }
     for (int k = 0; k < e->n_lower; ++k) out->lstar[e->lower[k]] = L[e->lower[k]];

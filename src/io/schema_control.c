@@ -43,8 +43,11 @@ static const schema_field est_fields[] = {
     EST(inconsistency_max, ST_DOUBLE, "m", "largest clamped square root before the lengths count as inconsistent"),
     EST(max_iterations, ST_INT, "", "least-squares Gauss-Newton iterations"),
     EST(step_tol, ST_DOUBLE, "m", "least-squares convergence: step norm"),
+    EST(sag_correction, ST_BOOL, "", "true: a sagging cable (sag: irvine) enters as its catenary: l* its chord for the "
+                                     "measured tension, its level's angle turned from the end tangent to the chord "
+                                     "(docs/estimation.md); false: the paper's straight cable"),
 };
-static const schema_table est_table = {est_fields, 9, NULL, NULL};
+static const schema_table est_table = {est_fields, 10, NULL, NULL};
 
 static const schema_field winch_fields[] = {
     {.key = "tau", .type = ST_DOUBLE, .offset = offsetof(cdpr_winch_def, tau), .unit = "s",
