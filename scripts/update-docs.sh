@@ -26,6 +26,8 @@
 # blocks analyses-methods (statics at 3,-2,4 by every method), analyses-modes, analyses-workspace;
 # the figures docs/figures/workspace_slice_z4.png and workspace_cloud.png from that workspace.
 # modes:LABEL:KEY: the linearised plant of examples/paper.yaml (`cdpr modes --json`; see below).
+# sag:CASE:KEY and the block sag-paper: the paper's open_loop and compensated runs with sagging cables
+# (scripts/sag-paper.sh, which also draws docs/figures/sag_paper.png).
 #
 # Typical use after a change of the physics:
 #   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
@@ -38,7 +40,7 @@ while [ $# -gt 0 ]; do
     case "$1" in
     --check) check=1 ;;
     --cdpr) cdpr=$2; shift ;;
-    -h | --help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,33p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "update-docs.sh: unknown option '$1'" >&2; exit 2 ;;
     *) [ -z "$dir" ] || { echo "update-docs.sh: one directory only" >&2; exit 2; }; dir=$1 ;;
     esac
@@ -276,6 +278,12 @@ awk '/^  "(rigid|compliant|estimator|interference_free)": \{/ { c = $1; gsub(/["
     done
 } >"$tmp/block.analyses-workspace"
 
+# ---- what sag does to the paper robot (docs/model.md): DIR's open_loop and compensated against the same runs
+# with sagging cables, with and without the sag-aware estimator (scripts/sag-paper.sh) ----
+bash "$root/scripts/sag-paper.sh" "$cdpr" "$dir" "$tmp/sag" || { echo "update-docs.sh: scripts/sag-paper.sh failed" >&2; exit 1; }
+cp "$tmp/sag/block.sag-paper" "$tmp/block.sag-paper"
+cat "$tmp/sag/values" >>"$tmp/values"
+
 # ---- rewrite the docs (into $tmp/new/, then compare or copy) ----
 status=0
 docs=("$root/README.md" "$root"/docs/*.md "$root/examples/paper.yaml") # the scenario: numbers in its comments
@@ -334,8 +342,8 @@ for k in 01 02 03 04 05 06 07 08 09 10 11; do
     [ $check -eq 1 ] && continue
     cmp -s "$src" "$root/docs/figures/fig$k.png" || { cp "$src" "$root/docs/figures/fig$k.png"; echo "updated docs/figures/fig$k.png"; }
 done
-for f in slice_z4.000:workspace_slice_z4 cloud:workspace_cloud; do
-    src=$an/ws/${f%%:*}.png
+for f in "$an/ws/slice_z4.000:workspace_slice_z4" "$an/ws/cloud:workspace_cloud" "$tmp/sag/sag_paper:sag_paper"; do
+    src=${f%%:*}.png
     [ -s "$src" ] || { echo "update-docs.sh: $src missing (no gnuplot?)"; status=1; continue; }
     [ $check -eq 1 ] && continue
     cmp -s "$src" "$root/docs/figures/${f#*:}.png" || { cp "$src" "$root/docs/figures/${f#*:}.png"; echo "updated docs/figures/${f#*:}.png"; }
