@@ -24,7 +24,8 @@ bash "$SRC/scripts/update-docs.sh" --check --cdpr "$CDPR" "$T/paper" >"$T/check.
     { cat "$T/check.out"; fail "the docs are not what the tool gives: run build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper"; }
 # the check can fail: a copy of the docs with one number changed
 mkdir -p "$T/copy/docs/figures" "$T/copy/scripts" "$T/copy/examples"
-cp "$SRC/README.md" "$T/copy/" && cp "$SRC"/docs/*.md "$T/copy/docs/" && cp "$SRC/scripts/update-docs.sh" "$T/copy/scripts/" &&
+cp "$SRC/README.md" "$T/copy/" && cp "$SRC"/docs/*.md "$T/copy/docs/" &&
+    cp "$SRC/scripts/update-docs.sh" "$SRC/scripts/sag-paper.sh" "$T/copy/scripts/" &&
     cp "$SRC/examples/paper.yaml" "$T/copy/examples/"
 sed -i 's/<!--gen:eff:1:ez-->[^<]*<!--\/gen-->/<!--gen:eff:1:ez-->99.9<!--\/gen-->/' "$T/copy/README.md"
 grep -q '<!--gen:eff:1:ez-->99.9' "$T/copy/README.md" || fail "README.md has no generated eff:1:ez to change"
