@@ -128,11 +128,20 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     int n_pre = opts->n_pre;
     const cdpr_warning *pre = opts->pre;
     if (!pre && opts->preflight) {
-        int found = cli_preflight(sim, opts->label ? opts->label : sc->source, opts->strict, own_pre, &n_pre);
+        int found;
+        if (quiet) { /* a study's run: the findings go to its summary and record, nothing to stderr */
+            long dropped = 0;
+            int n = cdpr_sim_preflight(sim, own_pre, CLI_PREFLIGHT_MAX, &dropped);
+            n_pre = n > 0 ? n : 0;
+            found = n < 0 ? -1 : n + (int)dropped;
+        } else {
+            found = cli_preflight(sim, opts->label ? opts->label : sc->source, opts->strict, own_pre, &n_pre);
+        }
         pre = own_pre;
         if (found > 0 && opts->strict) {
-            fprintf(stderr, "%s: not run: --strict and the pre-flight check found %d problem%s\n",
-                    opts->label ? opts->label : sc->source, found, found == 1 ? "" : "s");
+            if (!quiet)
+                fprintf(stderr, "%s: not run: --strict and the pre-flight check found %d problem%s\n",
+                        opts->label ? opts->label : sc->source, found, found == 1 ? "" : "s");
             if (!opts->world) cdpr_sim_destroy(sim);
             cli_free_world(&w);
             snprintf(res->message, sizeof res->message, "--strict: the pre-flight check found %d problem%s", found,

@@ -260,7 +260,7 @@ char *sweep_run_one(const sweep_spec *spec, long index, const char *out_dir, con
         } else {
             char label[32];
             snprintf(label, sizeof label, "run %ld", index);
-            cli_run_opts o = {.dir = keep ? dir : NULL, .label = label, .quiet = 1, .stop = stop};
+            cli_run_opts o = {.dir = keep ? dir : NULL, .label = label, .quiet = 1, .stop = stop, .preflight = 1};
             int rc = cli_run_scenario(&sc, &o, &res);
             r.sim_time = res.stats.t;
             if (rc == CLI_SIGINT || rc == CLI_SIGTERM) {

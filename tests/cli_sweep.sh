@@ -49,6 +49,8 @@ tmin = min(c["min"] for c in s["tensions"].values()); tmax = max(c["max"] for c 
 if float(row["tension_min"]) != tmin or float(row["tension_max"]) != tmax: bad.append(("tension", row["tension_min"], tmin))
 if float(row["deflection_max"]) != max(s["tower_deflection_max"].values()): bad.append(("deflection_max",))
 if int(row["rhs_evals"]) != s["solver"]["rhs_evals"]: bad.append(("rhs_evals",))
+# the same warnings, the pre-flight's included (the paper robot's crossing cables: at least one)
+if int(row["warnings"]) != len(s["warnings"]) or len(s["warnings"]) < 1: bad.append(("warnings", row["warnings"], len(s["warnings"])))
 if bad: print(bad); sys.exit(1)
 EOF
 
