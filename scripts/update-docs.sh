@@ -284,6 +284,72 @@ bash "$root/scripts/sag-paper.sh" "$cdpr" "$dir" "$tmp/sag" || { echo "update-do
 cp "$tmp/sag/block.sag-paper" "$tmp/block.sag-paper"
 cat "$tmp/sag/values" >>"$tmp/values"
 
+# ---- the paper robot with pulleys (docs/model.md, "Pulleys"): examples/pulleys.yaml against examples/paper.yaml in
+# the same configuration (open loop, no damper, no wind): the block `pulleys` and pul:KEY (kzz_drop, fz_drop: %
+# softer; lower_min_point, lower_min_pulley: the lowest lower tension, N; asym_rec: the stiffness's asymmetry under
+# reciprocal with pulleys) ----
+pul=$tmp/pul
+mkdir -p "$pul"
+open_paper=(--set control.enabled=false --set wind.enabled=false --set damper.enabled=false --set filter.enabled=false)
+"$cdpr" run "$root/examples/paper.yaml" --quiet -o "$pul/point" "${open_paper[@]}" >/dev/null 2>&1 ||
+    { echo "update-docs.sh: cdpr run examples/paper.yaml (open loop) failed" >&2; exit 1; }
+"$cdpr" run "$root/examples/pulleys.yaml" --quiet -o "$pul/pulley" >/dev/null 2>&1 ||
+    { echo "update-docs.sh: cdpr run examples/pulleys.yaml failed" >&2; exit 1; }
+for c in paper reciprocal; do
+    "$cdpr" modes "$root/examples/paper.yaml" --json --set damper.enabled=false --set robot.tower_coupling=$c \
+        >"$pul/point-$c.json" || { echo "update-docs.sh: cdpr modes examples/paper.yaml failed" >&2; exit 1; }
+    "$cdpr" modes "$root/examples/pulleys.yaml" --json --set robot.tower_coupling=$c >"$pul/pulley-$c.json" ||
+        { echo "update-docs.sh: cdpr modes examples/pulleys.yaml failed" >&2; exit 1; }
+done
+python3 - "$pul" "$tmp/block.pulleys" >>"$tmp/values" <<'PY' || { echo "update-docs.sh: the pulley table failed" >&2; exit 1; }
+import json, sys
+d, block = sys.argv[1], sys.argv[2]
+def g3(v):
+    a = abs(v)
+    s = "%.0f" % v if a >= 99.95 else ("%.1f" % v if a >= 9.995 else "%#.3g" % v)
+    return s.rstrip(".")
+def n0(v): return "{:,.0f}".format(v)
+col = {}
+for k in ("point", "pulley"):
+    m = {c: json.load(open("%s/%s-%s.json" % (d, k, c))) for c in ("paper", "reciprocal")}
+    s = json.load(open("%s/%s/summary.json" % (d, k)))
+    t = s["tensions"]
+    up = [t["cable%d" % i] for i in range(1, 5)]
+    lo = [t["cable%d" % i] for i in range(5, 9)]
+    fz = next(x["frequency_hz"] for x in m["paper"]["modes"] if x["dominant"] == "z")
+    col[k] = {
+        "rest": "%.2f / %.2f" % (m["paper"]["rest_lengths"][0], m["paper"]["rest_lengths"][4]),
+        "sag_paper": 1e3 * (m["paper"]["target"][2] - m["paper"]["pose"][2]),
+        "sag_rec": 1e3 * (m["reciprocal"]["target"][2] - m["reciprocal"]["pose"][2]),
+        "kzz": m["paper"]["stiffness"][2][2] / 1e3, "fz": fz,
+        "ez": "%s / %s" % (g3(1e3 * s["errors"]["ez"]["rms"]), g3(1e3 * s["errors"]["ez"]["max_abs"])),
+        "up": "%s–%s" % (n0(min(x["min"] for x in up)), n0(max(x["max"] for x in up))),
+        "lo": "%s–%s" % (n0(min(x["min"] for x in lo)), n0(max(x["max"] for x in lo))),
+        "lomin": min(x["min"] for x in lo),
+        "defl": 1e3 * max(s["tower_deflection_max"].values()),
+        "asym_rec": m["reciprocal"]["stiffness_asymmetry"],
+    }
+rows = [("rest length at the start, upper / lower (m)", lambda c: c["rest"]),
+        ("sag at the start, `paper` coupling (mm)", lambda c: g3(c["sag_paper"])),
+        ("sag at the start, `reciprocal` (mm)", lambda c: g3(c["sag_rec"])),
+        ("vertical stiffness K_zz, `paper` (kN/m)", lambda c: g3(c["kzz"])),
+        ("vertical mode, `paper` (Hz)", lambda c: g3(c["fz"])),
+        ("e_z on the lemniscate, RMS / peak (mm)", lambda c: c["ez"]),
+        ("upper tensions on the lemniscate (N)", lambda c: c["up"]),
+        ("lower tensions on the lemniscate (N)", lambda c: c["lo"]),
+        ("largest tower deflection (mm)", lambda c: g3(c["defl"]))]
+with open(block, "w") as f:
+    f.write("| | point anchors | pulleys |\n|---|---:|---:|\n")
+    for name, fn in rows:
+        f.write("| %s | %s | %s |\n" % (name, fn(col["point"]), fn(col["pulley"])))
+p, q = col["point"], col["pulley"]
+print("pul:kzz_drop\t%.0f" % (100 * (1 - q["kzz"] / p["kzz"])))
+print("pul:fz_drop\t%.0f" % (100 * (1 - q["fz"] / p["fz"])))
+print("pul:lower_min_point\t%.0f" % p["lomin"])
+print("pul:lower_min_pulley\t%.0f" % q["lomin"])
+print("pul:asym_rec\t%.2g" % q["asym_rec"])
+PY
+
 # ---- rewrite the docs (into $tmp/new/, then compare or copy) ----
 status=0
 docs=("$root/README.md" "$root"/docs/*.md "$root/examples/paper.yaml") # the scenario: numbers in its comments
