@@ -155,13 +155,16 @@ static double loop_step_cost(int repeats, double *full)
     return best;
 }
 
-/* `bench_core rhs N`: only N right-hand-side evaluations at the start of the paper run, for
- * `valgrind --tool=callgrind bench_core rhs 100000` (instructions per evaluation = total / N). */
-static int rhs_only(long N)
+/* `bench_core rhs N [FILE]`: only N right-hand-side evaluations at the start of the paper run (or of the scenario
+ * FILE, e.g. examples/pulleys.yaml), for `valgrind --tool=callgrind bench_core rhs 100000` (instructions per
+ * evaluation = total / N). */
+static int rhs_only(long N, const char *file)
 {
     const char *text = cdpr_paper_scenario_yaml();
     cdpr_scenario sc;
-    if (cdpr_scenario_load_string("paper", text, strlen(text), NULL, 0, &sc, diag, NULL) != CDPR_OK) return 1;
+    if (file ? cdpr_scenario_load_file(file, NULL, 0, &sc, diag, NULL) != CDPR_OK
+             : cdpr_scenario_load_string("paper", text, strlen(text), NULL, 0, &sc, diag, NULL) != CDPR_OK)
+        return 1;
     cdpr_model *m = NULL;
     cdpr_trajectory *tr = NULL;
     char err[256];
@@ -204,7 +207,7 @@ static int one_run(const char *which, const char *duration)
 
 int main(int argc, char **argv)
 {
-    if (argc > 2 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]));
+    if (argc > 2 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]), argc > 3 ? argv[3] : NULL);
     if (argc > 1 && (strcmp(argv[1], "closed") == 0 || strcmp(argv[1], "full") == 0))
         return one_run(argv[1], argc > 2 ? argv[2] : NULL);
     int repeats = argc > 1 ? atoi(argv[1]) : 3;

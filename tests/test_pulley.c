@@ -47,7 +47,6 @@ static void check_hand(const cdpr_pulley_run *run, double turn)
     assert_near(run->wrap, wrap, 1e-14);
     assert_near(run->winch_length, 10.0, 1e-14);
     assert_near(run->length, 10.0 + 0.5 * wrap + Lf, 1e-13);
-    assert_near(run->swivel, turn, 1e-14);
     assert_near(run->exit.x, ex * ct, 1e-14);
     assert_near(run->exit.y, ex * st, 1e-14);
     assert_near(run->exit.z, ez, 1e-14);
@@ -81,6 +80,7 @@ static void test_hand_geometry(void **state)
         cdpr_vec3 P = cdpr_v3(3.5 * cos(turn), 3.5 * sin(turn), 6.0);
         cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[0], m->cables[0].proximal, P);
         check_hand(&run, turn);
+        assert_near(cdpr_pulley_swivel(&m->cables[0], m->cables[0].proximal, P), turn, 1e-14);
         /* through the kinematics: the length is the whole run, l the free segment */
         cdpr_pose pose = {P, {0, 0, 0}};
         cdpr_vec3 l;

@@ -42,7 +42,6 @@ typedef struct cdpr_pulley_run {
     cdpr_vec3 unit;       /**< u: unit vector from the distal anchor to the exit point (the free segment) */
     cdpr_vec3 normal;     /**< n: unit normal of the pulley's plane, axis x radial direction */
     cdpr_vec3 winch_dir;  /**< unit vector from the entry point toward the winch */
-    double swivel;        /**< rad, the pulley plane's angle about the axis from the model's reference direction */
     double wrap;          /**< rad, the angle the rope wraps on the pulley, from the entry to the exit point */
     double free_length;   /**< m, exit point -> distal anchor */
     double winch_length;  /**< m, winch -> entry point */
@@ -55,6 +54,10 @@ typedef struct cdpr_pulley_run {
  *  distal anchor at `distal` (both m, world). Not finite when the distal anchor lies on the swivel axis or inside the
  *  pulley's circle. The one copy of the pulley's kinematics: kinematics, plant and statics call it. */
 CDPR_API cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal);
+
+/** The swivel angle (rad, in (-pi, pi]) of a pulley cable's plane about its axis, from the model's reference direction
+ *  (cdpr_cable.swivel_ref), for the entry point and the distal anchor (m, world). */
+CDPR_API double cdpr_pulley_swivel(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal);
 
 /** Per N of tension, the force of a pulley cable's rope on its tower at the pulley (the resultant of the free and
  *  the winch segments, both pulling away from the pulley): winch_dir - unit. */

@@ -6,7 +6,9 @@
 /* In the pulley's plane, spanned by the radial direction e_r (from the swivel axis toward the distal anchor) and
  * the axis a, the centre sits at C = entry + r e_r and the rope enters at the entry point (angle pi about C) moving
  * along a. Going round, it leaves at the angle phi where the distal anchor, at distance D from C and angle psi,
- * lies along the tangent: phi = psi + acos(r / D). The wrap is pi - phi and the free segment sqrt(D^2 - r^2). */
+ * lies along the tangent: phi = psi + alpha, cos alpha = r / D, sin alpha = L_f / D with the free segment
+ * L_f = sqrt(D^2 - r^2). The wrap is pi - phi. cos phi and sin phi follow from the sum of the two angles, so only
+ * the wrap itself needs the angles (two atan2, no trigonometric call). */
 cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal)
 {
     cdpr_pulley_run run;
@@ -17,22 +19,26 @@ cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_
     cdpr_vec3 vr = cdpr_v3_axpy(v, -h, a);
     double rho = cdpr_v3_norm(vr);
     cdpr_vec3 er = cdpr_v3_scale(vr, 1.0 / rho);
-    cdpr_vec3 side = cdpr_v3_cross(a, c->swivel_ref);
-    run.swivel = atan2(cdpr_v3_dot(v, side), cdpr_v3_dot(v, c->swivel_ref));
     run.normal = cdpr_v3_cross(a, er);
-    double s = rho - r, D = hypot(s, h);
-    double phi = atan2(h, s) + acos(r / D);
-    run.wrap = CDPR_PI - phi;
-    run.free_length = sqrt((D - r) * (D + r));
+    double s = rho - r, D2 = s * s + h * h;
+    run.free_length = sqrt(D2 - r * r);
+    double L = run.free_length, cphi = (s * r - h * L) / D2, sphi = (h * r + s * L) / D2;
+    run.wrap = CDPR_PI - atan2(h, s) - atan2(L, r);
     run.centre = cdpr_v3_axpy(entry, r, er);
-    run.exit = cdpr_v3_axpy(cdpr_v3_axpy(run.centre, r * cos(phi), er), r * sin(phi), a);
-    run.unit = cdpr_v3_scale(cdpr_v3_sub(run.exit, distal), 1.0 / run.free_length);
-    run.kappa = r * (1.0 + cos(phi)) / rho;
+    run.exit = cdpr_v3_axpy(cdpr_v3_axpy(run.centre, r * cphi, er), r * sphi, a);
+    run.unit = cdpr_v3_scale(cdpr_v3_sub(run.exit, distal), 1.0 / L);
+    run.kappa = r * (1.0 + cphi) / rho;
     cdpr_vec3 wv = cdpr_v3_sub(c->def.pulley.winch, entry);
     run.winch_length = cdpr_v3_norm(wv);
     run.winch_dir = cdpr_v3_scale(wv, 1.0 / run.winch_length);
-    run.length = run.winch_length + r * run.wrap + run.free_length;
+    run.length = run.winch_length + r * run.wrap + L;
     return run;
+}
+
+double cdpr_pulley_swivel(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal)
+{
+    cdpr_vec3 v = cdpr_v3_sub(distal, entry), side = cdpr_v3_cross(c->swivel_axis, c->swivel_ref);
+    return atan2(cdpr_v3_dot(v, side), cdpr_v3_dot(v, c->swivel_ref));
 }
 
 void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_vec3 *l, double *length)
