@@ -255,6 +255,15 @@ static double tower_shapes(view_data *d, const double *v, double *out)
                 int i = tw->cables[a];
                 double L = cdpr_v3_norm(d->lvec[i]), T = v[d->c.tension[i]];
                 double c = cdpr_cantilever_influence(tw->EI, tp->z[s], m->cables[i].def.height);
+                if (m->cables[i].has_pulley) { /* the pulley's resultant of its free and winch segments */
+                    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+                    cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->cables[i].def.distal));
+                    cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, P);
+                    cdpr_vec3 pull = cdpr_pulley_pull(&run);
+                    dx += c * T * pull.x;
+                    dy += c * T * pull.y;
+                    continue;
+                }
                 dx -= c * T * d->lvec[i].x / L;
                 dy -= c * T * d->lvec[i].y / L;
             }

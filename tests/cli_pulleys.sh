@@ -3,7 +3,8 @@
 # `cdpr check` accepts the example; bad pulley keys are reported as file:line:col with exit status 2; the closed
 # loop (whose estimator assumes point anchors) is refused; `cdpr ik`'s lengths are the whole runs, against the
 # pulley geometry worked out here independently (the tangent from the platform anchor to the pulley's circle,
-# in Python); a run completes, and its resolved.yaml reproduces it byte for byte.
+# in Python); a run completes, and its resolved.yaml reproduces it byte for byte; `cdpr view` rebuilds the towers'
+# deflections from the pulleys' resultants as the plant loads them.
 set -u
 CDPR=$1
 SRC=$2
@@ -92,6 +93,15 @@ python3 -c "import json,sys; s=json.load(open('$T/a/summary.json')); sys.exit(0 
 grep -q "pulley:" "$T/a/resolved.yaml" || fail "resolved.yaml has no pulley"
 "$CDPR" run "$T/a/resolved.yaml" --quiet -o "$T/b" >/dev/null 2>&1 || fail "run of resolved.yaml"
 cmp -s "$T/a/timeseries.csv" "$T/b/timeseries.csv" || fail "resolved.yaml does not reproduce the run"
+
+# ---- the towers' load: cdpr view rebuilds each tower's deflection from the recorded tensions with the pulley's
+# resultant (its own code), and must meet the plant's recorded tips; one winch is off its tower's axis ----
+"$CDPR" run "$EX" --quiet -o "$T/w" --set simulation.duration=5 --set 'robot.cables[5].pulley.winch=[-9,-11,0]' \
+    >/dev/null 2>&1 || fail "run with a winch off the axis"
+"$CDPR" view "$T/w" >"$T/view.out" 2>&1 || fail "view: $(cat "$T/view.out")"
+tip=$(sed -n 's/.*tips within \([-0-9.e+]*\) m of the recorded ones.*/\1/p' "$T/view.out")
+python3 -c "import sys; sys.exit(0 if float('${tip:-nan}') < 1e-9 else 1)" ||
+    fail "view's towers from the pulleys' resultants differ from the plant's by ${tip:-?} m: $(cat "$T/view.out")"
 
 [ $fails -eq 0 ] && echo "cli_pulleys: all checks passed"
 exit $fails

@@ -52,7 +52,8 @@ typedef struct cdpr_plant_work {
     double *length;        /**< m, geometric length |l_i| between the undeformed anchors (the chord); over a pulley
                                 the whole run, winch -> pulley -> distal anchor */
     double *free_length;   /**< m, the straight free segment to the platform: length for a point anchor, exit
-                                point -> distal anchor over a pulley */
+                                point -> distal anchor over a pulley (the length array itself for a model without
+                                pulleys) */
     double *length_rate;   /**< m/s, its rate */
     double *stretch;       /**< m, dl = |l_i| - l0 - e_i */
     double *tension;       /**< N, cable tension f_i (eq. 3-4) */
@@ -60,7 +61,8 @@ typedef struct cdpr_plant_work {
     cdpr_vec3 *unit;       /**< unit vector from the distal to the proximal anchor (u_i), along the chord (over a
                                 pulley, along the free segment toward the exit point) */
     cdpr_vec3 *pull;       /**< per N of tension, the force of cable i on its proximal anchor: -u_i, or over a pulley
-                                the resultant of its free and winch segments (the tower carries its horizontal part) */
+                                the resultant of its free and winch segments (the tower carries its horizontal part);
+                                filled only for a model with pulleys */
     cdpr_vec3 *swivel_normal; /**< over a pulley: sqrt(kappa) n, n the normal of the pulley's plane (cdpr_pulley_run);
                                    zero for a point anchor */
     cdpr_vec3 *tangent;    /**< unit vector along which cable i pulls the platform: u_i for a straight cable, the

@@ -223,7 +223,10 @@ void cdpr_interference_eval(const cdpr_interference *itf, cdpr_pose pose, const 
     cdpr_vec3 D[NMAX], P[NMAX];
     for (int i = 0; i < n; ++i) {
         D[i] = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->cables[i].def.distal));
-        P[i] = disp ? cdpr_v3_add(m->cables[i].proximal, disp[i]) : m->cables[i].proximal;
+        /* a rope over a pulley is straight from the pulley's exit point (cdpr/kinematics.h) */
+        P[i] = m->cables[i].has_pulley ? cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, D[i]).exit
+                                       : m->cables[i].proximal;
+        if (disp) P[i] = cdpr_v3_add(P[i], disp[i]);
     }
     res->cable_cable = (double)INFINITY;
     res->pair[0] = res->pair[1] = -1;

@@ -24,7 +24,9 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
     w->stretch = d; d += n;
     w->tension = d; d += n;
     w->elongation = d; d += n;
-    w->free_length = d; d += n;
+    /* without pulleys the free segment is the chord: the same array, nothing to copy in the right-hand side */
+    w->free_length = model->n_pulleys > 0 ? d : w->length;
+    d += n;
     cdpr_vec3 *v = (cdpr_vec3 *)d;
     w->unit = v; v += n;
     w->pull = v; v += n;
@@ -57,6 +59,20 @@ static body_kin body_from_state(const double *y)
     return b;
 }
 
+/* A cable over a pulley: the whole run stretches, the free segment pulls the platform (cdpr/kinematics.h). */
+static __attribute__((noinline)) void pulley_geometry(const cdpr_cable *c, cdpr_plant_work *w, int i, cdpr_vec3 p,
+                                                     cdpr_vec3 vp)
+{
+    cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, p);
+    w->unit[i] = run.unit;
+    w->tangent[i] = run.unit;
+    w->length[i] = run.length;
+    w->free_length[i] = run.free_length;
+    w->length_rate[i] = -cdpr_v3_dot(run.unit, vp);
+    w->pull[i] = cdpr_pulley_pull(&run);
+    w->swivel_normal[i] = cdpr_v3_scale(run.normal, sqrt(run.kappa));
+}
+
 static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, const body_kin *b)
 {
     for (int i = 0; i < m->n_cables; ++i) {
@@ -65,30 +81,28 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
         w->arm[i] = arm;
         cdpr_vec3 p = cdpr_v3_add(b->rc, arm);
         cdpr_vec3 vp = cdpr_v3_add(b->vc, cdpr_v3_cross(b->w_world, arm));
-        cdpr_vec3 u;
-        if (c->has_pulley) { /* the whole run stretches; the free segment pulls the platform */
-            cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, p);
-            u = run.unit;
-            w->length[i] = run.length;
-            w->free_length[i] = run.free_length;
-            w->pull[i] = cdpr_pulley_pull(&run);
-            w->swivel_normal[i] = cdpr_v3_scale(run.normal, sqrt(run.kappa));
-        } else {
-            cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
-            double L = cdpr_v3_norm(l);
-            u = cdpr_v3_scale(l, 1.0 / L);
-            w->length[i] = L;
-            w->free_length[i] = L;
-            w->pull[i] = cdpr_v3(-u.x, -u.y, -u.z);
-            w->swivel_normal[i] = cdpr_v3(0, 0, 0);
-        }
+        cdpr_vec3 l = cdpr_v3_sub(c->proximal, p);
+        double L = cdpr_v3_norm(l);
+        cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / L);
         w->unit[i] = u;
         w->tangent[i] = u;
         w->distal_velocity[i] = vp;
+        w->length[i] = L;
         w->length_rate[i] = -cdpr_v3_dot(u, vp);
         w->elongation[i] = 0.0;
         w->anchor_disp[i] = cdpr_v3(0, 0, 0);
         (void)in;
+    }
+    if (m->n_pulleys == 0) return; /* free_length is length, pull is not used */
+    for (int i = 0; i < m->n_cables; ++i) {
+        const cdpr_cable *c = &m->cables[i];
+        if (c->has_pulley) {
+            pulley_geometry(c, w, i, cdpr_v3_add(b->rc, w->arm[i]), w->distal_velocity[i]);
+        } else {
+            cdpr_vec3 u = w->unit[i];
+            w->free_length[i] = w->length[i];
+            w->pull[i] = cdpr_v3(-u.x, -u.y, -u.z);
+        }
     }
 }
 
@@ -144,8 +158,9 @@ static inline __attribute__((always_inline)) void tower_solve_k(const cdpr_model
     const double *C = tw->influence;
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
-        hx[a] = w->pull[i].x;
-        hy[a] = w->pull[i].y;
+        /* the horizontal pull on the tower: -u, or over a pulley its resultant (w->pull, kept only then) */
+        hx[a] = m->n_pulleys > 0 ? w->pull[i].x : -w->unit[i].x;
+        hy[a] = m->n_pulleys > 0 ? w->pull[i].y : -w->unit[i].y;
         g[a] = w->length[i] - in->rest_length[i];
         grate[a] = w->length_rate[i] - rest_rate(in, i);
         cdpr_cable_voigt_coefficients(&m->cables[i].law, in->rest_length[i], &kel[a], &cel[a]);
