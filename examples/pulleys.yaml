@@ -129,7 +129,7 @@ trajectory:
 
 simulation:
   duration: 0               # 0 = the trajectory's duration
-  method: dp45              # paper: ode45
+  method: auto              # ode45's tableau (dp45) where steps are free; rk43 where every 1 ms sample stops them
   rtol: 1e-6                # ode45's default relative tolerance
   atol: 1e-6                # 1 um / 1 um/s / 1 urad/s: far below the mm-scale errors studied; tighter only slows ode45
   max_step: 0               # no limit: the error control finds the step
