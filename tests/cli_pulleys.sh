@@ -41,6 +41,22 @@ for want in "bad.yaml:6:66: robot.cables\[1\].pulley.radius: must be a positive 
     grep -q "$want" "$T/err" || fail "bad pulleys: no line '$want' in: $(cat "$T/err")"
 done
 
+# ---- a start with a platform anchor on a pulley's swivel axis: refused where the pulley is ----
+cat >"$T/axis.yaml" <<'YAML'
+robot:
+  platform: {mass: 10, shape: {type: box, size: [0.2, 0.2, 0.2]}}
+  cables:
+    - {point: [0, 0, 10], distal: [0, 0, 0], pulley: {radius: 0.1, winch: [0, 0, 0]}}
+    - {point: [5, 0, 10], distal: [0, 0, 0]}
+    - {point: [0, 5, 10], distal: [0, 0, 0]}
+trajectory: {kind: hold, center: [0, 0, 5]}
+YAML
+"$CDPR" check "$T/axis.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+[ $rc -eq 2 ] || fail "anchor on the swivel axis: exit status $rc, expected 2"
+grep -q "axis.yaml:4:54: robot.cables\[1\].pulley: at the start the platform's anchor (0.000, 0.000, 5.000) m lies on" "$T/err" ||
+    fail "anchor on the swivel axis: $(cat "$T/err")"
+
 # ---- the closed loop's estimator assumes point anchors ----
 "$CDPR" check "$EX" --set control.enabled=true >"$T/out" 2>"$T/err"
 rc=$?

@@ -145,6 +145,13 @@ static void test_structure_matrix_is_gradient(void **state)
         for (int k = 0; k < 3; ++k) pose.rpy[k] = 0.4 * (2 * cdpr_rng_uniform(&rng) - 1);
         double JT[48], lp[8], lm[8];
         cdpr_structure_matrix(m, pose, JT);
+        /* the wrap is never negative (docs/model.md): the swivel keeps the anchor on the centre's side of the axis */
+        cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+        for (int i = 0; i < 8; ++i) {
+            cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->cables[i].def.distal));
+            cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, P);
+            assert_true(run.wrap >= 0.0 && run.wrap < 1.5 * TEST_PI);
+        }
         for (int k = 0; k < 6; ++k) {
             double e[3] = {0, 0, 0};
             e[k % 3] = h;

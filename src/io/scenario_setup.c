@@ -150,9 +150,26 @@ static void check_towers(setup *s, const cdpr_model *m)
     }
 }
 
+/* A rope over a pulley needs its platform anchor outside the pulley's circle and off its swivel axis: checked at the
+ * start (docs/model.md, "Pulleys"). Returns 1 if not. */
+static int check_pulley(setup *s, const cdpr_model *m, cdpr_pose pose, int i)
+{
+    const cdpr_cable *c = &m->cables[i];
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
+    cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, P);
+    if (isfinite(run.length) && isfinite(run.unit.x + run.unit.y + run.unit.z)) return 0;
+    char p[IO_PATH_MAX];
+    snprintf(p, sizeof p, "robot.cables[%d].pulley", i + 1);
+    report(s, p, "at the start the platform's anchor (%.3f, %.3f, %.3f) m lies on the pulley's swivel axis or inside "
+                 "its circle: the rope cannot leave the pulley toward it", P.x, P.y, P.z);
+    return 1;
+}
+
 static void check_cable_lengths(setup *s, const cdpr_model *m, cdpr_pose pose, const double *len)
 {
     for (int i = 0; i < m->n_cables; ++i) {
+        if (m->cables[i].has_pulley && check_pulley(s, m, pose, i)) continue;
         if (len[i] > 1e-6) continue;
         const cdpr_cable *c = &m->cables[i];
         char p[IO_PATH_MAX];
