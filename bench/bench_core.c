@@ -24,6 +24,14 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* s of processor time of this thread: what a run cost, whatever else the shared machine ran meanwhile */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static void diag(void *u, const char *file, int line, int col, const char *path, const char *msg)
 {
     (void)u;
@@ -37,7 +45,7 @@ static void issue(void *u, const char *path, const char *msg)
 }
 
 typedef struct run_fig {
-    double wall, sim_t;
+    double wall, cpu, sim_t;
     long steps, rhs;
 } run_fig;
 
@@ -58,7 +66,7 @@ static int run(const char *const *sets, int n_sets, run_fig *fig, double *state_
     if (cdpr_sim_create_with(m, tr, &sc.simulation, &sc.output, &mods, &s, issue, NULL) != CDPR_OK) return -1;
     int nc = cdpr_sim_columns(s, NULL);
     double *row = malloc(sizeof(double) * (size_t)nc);
-    double t0 = now();
+    double t0 = now(), c0 = cpu_now();
     long k = 0, half = cdpr_sim_row_count(s) / 2;
     while (cdpr_sim_next_row(s, row) == CDPR_OK) {
         if (++k == half && state_mid) {
@@ -67,6 +75,7 @@ static int run(const char *const *sets, int n_sets, run_fig *fig, double *state_
         }
     }
     fig->wall = now() - t0;
+    fig->cpu = cpu_now() - c0;
     cdpr_sim_stats st = cdpr_sim_get_stats(s);
     fig->sim_t = st.t;
     fig->steps = st.steps;
@@ -230,14 +239,19 @@ int main(int argc, char **argv)
         run_fig t;
         run(open_loop, 5, &t, NULL, NULL);
         if (t.wall < a.wall) a.wall = t.wall;
+        if (t.cpu < a.cpu) a.cpu = t.cpu;
         run(physics, 5, &t, NULL, NULL);
         if (t.wall < e.wall) e.wall = t.wall;
+        if (t.cpu < e.cpu) e.cpu = t.cpu;
         run(sampled, 5, &t, NULL, NULL);
         if (t.wall < b.wall) b.wall = t.wall;
+        if (t.cpu < b.cpu) b.cpu = t.cpu;
         run(closed_bare, 4, &t, NULL, NULL);
         if (t.wall < c.wall) c.wall = t.wall;
+        if (t.cpu < c.cpu) c.cpu = t.cpu;
         run(closed_full, 4, &t, NULL, NULL);
         if (t.wall < d.wall) d.wall = t.wall;
+        if (t.cpu < d.cpu) d.cpu = t.cpu;
     }
 
     /* one right-hand-side evaluation at the state halfway through the open-loop run */
@@ -273,8 +287,12 @@ int main(int argc, char **argv)
     printf("rhs_share_open_loop    %.2f   (fraction of the open-loop wall time spent in the right-hand side)\n",
            (double)a.rhs * best_rhs / a.wall);
     printf("rhs_share_sampled      %.2f   (the same, inputs sampled at 1 kHz)\n", (double)b.rhs * best_rhs / b.wall);
-    printf("closed_loop_rtf        %.0f   (estimator + filter blocks + controller at 1 kHz, no wind, no damper: %.3f s)\n", c.sim_t / c.wall, c.wall);
-    printf("full_config_rtf        %.0f   (plus wind pulsations and the damper: %.3f s)\n", d.sim_t / d.wall, d.wall);
+    printf("closed_loop_rtf        %.0f   (estimator + filter blocks + controller at 1 kHz, no wind, no damper: %.3f s, %ld steps, "
+           "%ld rhs; target >= 300)\n", c.sim_t / c.wall, c.wall, c.steps, c.rhs);
+    printf("full_config_rtf        %.0f   (plus wind pulsations and the damper: %.3f s; target >= 300)\n", d.sim_t / d.wall, d.wall);
+    printf("cpu_rtf                %.0f / %.0f / %.0f   (sampled, closed loop, full configuration by this thread's processor "
+           "time, best of the repeats: the figures above without the time the shared machine gave others)\n",
+           b.sim_t / b.cpu, c.sim_t / c.cpu, d.sim_t / d.cpu);
     printf("wind_damper_overhead   %+.1f %%   (full / closed loop - 1; target <= +20 %% with the filter's cost below)\n", 100.0 * (d.wall / c.wall - 1.0));
     printf("estimator_controller_step_us %.3f   (estimator + filter blocks + both PID processes, one sample; target <= 1)\n", loop_us);
     printf("estimate_controller_step_us  %.3f   (the same with the whole input model: shift prediction, estimate, refinement)\n",
