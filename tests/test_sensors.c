@@ -258,6 +258,34 @@ static void test_bias_offsets_and_walk(void **state)
     assert_near(mean, 0.0, 4.0 * 0.5 / sqrt((double)count));
     assert_rel(var, 0.25, 4.0 * sqrt(2.0 / count));
 }
+/* Far into a run the sampling pattern is the same: control sample k is fresh for a 100 Hz channel at 1 kHz
+ * exactly when k is a multiple of 10, also from k = 1e10 on (the longest run allowed, 1e7 s at 1 kHz),
+ * where a floor of k dt rate with a fixed tolerance of 1e-9 lands on the wrong side of a multiple. */
+static void test_sample_pattern_far_into_a_run(void **state)
+{
+    (void)state;
+    cdpr_sensors_def d = quiet_def(2);
+    d.dt = 1e-3;
+    d.force.rate = 100.0;
+    d.level.rate = 250.0;
+    d.imu.rate = 400.0; /* 2.5 samples per 1/100 s: fresh where floor(0.4 k) steps */
+    truth_buf tb;
+    fill_truth(&tb, 2, 1000.0, 0.001, 0.0, 0.0, 0.0);
+    const long long starts[] = {1000, 16384000LL, 10000000007LL, 300000000007LL, 3000000000000007LL};
+    for (size_t j = 0; j < sizeof starts / sizeof starts[0]; ++j) {
+        cdpr_sensors s;
+        assert_int_equal(cdpr_sensors_init(&s, &d), CDPR_OK);
+        for (long long k = starts[j]; k < starts[j] + 200; ++k) {
+            s.step_count = k;
+            cdpr_sensor_readings r;
+            cdpr_sensors_step(&s, &tb.t, &r);
+            assert_int_equal(r.fresh_force, k % 10 == 0);
+            assert_int_equal(r.fresh_level, k % 4 == 0);
+            /* floor(0.4 k) > floor(0.4 (k - 1)) by integers: (2k) / 5 > (2k - 2) / 5 */
+            assert_int_equal(r.fresh_imu, (2 * k) / 5 > (2 * k - 2) / 5);
+        }
+    }
+}
 
 static void test_rise_angle(void **state)
 {
@@ -279,6 +307,7 @@ int main(void)
         cmocka_unit_test(test_sample_and_hold),
         cmocka_unit_test(test_masks),
         cmocka_unit_test(test_bias_offsets_and_walk),
+        cmocka_unit_test(test_sample_pattern_far_into_a_run),
         cmocka_unit_test(test_rise_angle),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

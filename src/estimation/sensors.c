@@ -66,10 +66,18 @@ cdpr_status cdpr_sensors_init(cdpr_sensors *s, const cdpr_sensors_def *def)
 }
 
 /* 1 when a channel of this rate samples at control step k (time k dt): at k = 0 and whenever
- * the count of its sampling instants floor(t * rate) increases. */
+ * the count of its sampling instants floor(t * rate) increases. With whole-number rates (the usual
+ * case: 1 / dt and rate both integers in Hz) the count is floor(k R / F) in integers, exact at any k
+ * (as the engine's sample instants k / f_s are); otherwise in floating point with a tolerance that holds
+ * while k dt rate stays below ~1e6. */
 static int sample_due(const cdpr_channel_def *c, double dt, long long k)
 {
     if (c->rate <= 0.0 || c->rate * dt >= 1.0 || k == 0) return 1;
+    double fs = 1.0 / dt, F = nearbyint(fs), R = nearbyint(c->rate);
+    if (R == c->rate && fabs(fs - F) <= 1e-12 * F && F <= 1e12 && R >= 1.0 && (double)k < 9e18 / R) {
+        long long Fi = (long long)F, Ri = (long long)R;
+        return (k * Ri) / Fi > ((k - 1) * Ri) / Fi;
+    }
     const double eps = 1e-9; /* keeps exact multiples (t * rate = n) from rounding down */
     double now = floor((double)k * dt * c->rate + eps);
     double before = floor((double)(k - 1) * dt * c->rate + eps);
