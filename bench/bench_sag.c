@@ -1,7 +1,8 @@
 /* bench_sag.c — cost of the sagging cable (issue 14, item 1: "cost <= 3x today's right-hand side with sag on").
  * A program, not a test: it prints figures. Usage: bench_sag [repeats]; `bench_sag rhs N none|irvine` only
  * evaluates N right-hand sides at the start state (moving it by 1 nm each time), for callgrind:
- * instructions per evaluation = (total at 2N - total at N) / N.
+ * instructions per evaluation = (total at 2N - total at N) / N; `bench_sag run SECONDS none|irvine` runs the open
+ * loop's first SECONDS (physics only), for callgrind with --toggle-collect=cdpr_plant_rhs.
  *
  * The paper robot's right-hand side with sag none against sag irvine (12 mm Dyneema, 975 kg/m^3):
  *   - at one state (the start), evaluated again and again (the warm start is then the solution);
@@ -160,9 +161,34 @@ static int rhs_only(long N, int sag)
     return 0;
 }
 
+/* The open loop's first `seconds` (physics only), for callgrind with --toggle-collect=cdpr_plant_rhs: the
+ * instructions of an evaluation as the integrator makes them (stages 2-3 ms apart, rejected steps included). */
+static int run_only(double seconds, int sag)
+{
+    setup st;
+    if (load(sag, &st) != 0) return 1;
+    st.sc.simulation.duration = seconds;
+    cdpr_sim *s = NULL;
+    cdpr_sim_modules mods = cdpr_scenario_modules(&st.sc);
+    if (cdpr_sim_create_with(st.m, st.tr, &st.sc.simulation, &st.sc.output, &mods, &s, issue, NULL) != CDPR_OK) return 1;
+    double *row = malloc(sizeof(double) * (size_t)cdpr_sim_columns(s, NULL));
+    const cdpr_plant_work *w = cdpr_sim_plant(s);
+    long it0 = w->tower_iterations_total, ev0 = cdpr_sim_get_stats(s).rhs_evals;
+    while (cdpr_sim_next_row(s, row) == CDPR_OK) {
+    }
+    long ev = cdpr_sim_get_stats(s).rhs_evals - ev0;
+    printf("%.0f s: %ld evaluations, Newton iterations per evaluation %.3f, failures %d\n", seconds, ev,
+           (double)(w->tower_iterations_total - it0) / (double)ev, w->sag_failures);
+    free(row);
+    cdpr_sim_destroy(s);
+    unload(&st);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     if (argc > 3 && strcmp(argv[1], "rhs") == 0) return rhs_only(atol(argv[2]), strcmp(argv[3], "irvine") == 0);
+    if (argc > 3 && strcmp(argv[1], "run") == 0) return run_only(atof(argv[2]), strcmp(argv[3], "irvine") == 0);
     int repeats = argc > 1 ? atoi(argv[1]) : 3;
     if (repeats < 1) repeats = 1;
     setup none, sag;

@@ -90,6 +90,10 @@ CDPR_API cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law,
 CDPR_API int cdpr_catenary_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solution *x,
                                  const double step[3], double tension_scale);
 
+/** 1 when step, from x, is below cdpr_catenary_apply's convergence tolerance (the test apply makes, alone). */
+CDPR_API int cdpr_catenary_step_converged(const cdpr_cable_law *law, double l0, const cdpr_catenary_solution *x,
+                                          const double step[3], double tension_scale);
+
 /** Solves one cable (no tower) for span, rise, l0 with rates = d(span, rise, l0)/dt (NULL = at rest), from
  *  mem (updated; NULL = cold). Fills out and lin (either may be NULL; lin is the last linearisation, before
  *  the last step). Returns the Newton iterations, or -1 when it does not converge (out is then the

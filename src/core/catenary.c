@@ -212,6 +212,15 @@ cdpr_catenary_solution cdpr_catenary_predict(const cdpr_cable_law *law, double w
     return x;
 }
 
+int cdpr_catenary_step_converged(const cdpr_cable_law *law, double l0, const cdpr_catenary_solution *x,
+                                 const double step[3], double tension_scale)
+{
+    double tol = 1e-6 * tension_scale;
+    /* the stretch's tolerance: the same fraction of the stretch, or of the stretch the tension scale makes */
+    double tol_dl = 1e-6 * (fabs(x->stretch) + tension_scale * l0 / law->ES) + 1e-15;
+    return fabs(step[0]) <= tol && fabs(step[1]) <= tol && fabs(step[2]) <= tol_dl;
+}
+
 int cdpr_catenary_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solution *x, const double step[3],
                         double tension_scale)
 {
@@ -219,10 +228,7 @@ int cdpr_catenary_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solu
     if (step[0] < 0.0 && x->H + step[0] < 0.1 * x->H) t = 0.9 * x->H / -step[0];
     double dmax = 8.0 / law->act_b + fabs(x->stretch);
     if (fabs(step[2]) * t > dmax) t = dmax / fabs(step[2]);
-    double tol = 1e-6 * tension_scale;
-    /* the stretch's tolerance: the same fraction of the stretch, or of the stretch the tension scale makes */
-    double tol_dl = 1e-6 * (fabs(x->stretch) + tension_scale * l0 / law->ES) + 1e-15;
-    int converged = fabs(step[0]) <= tol && fabs(step[1]) <= tol && fabs(step[2]) <= tol_dl;
+    int converged = cdpr_catenary_step_converged(law, l0, x, step, tension_scale);
     x->H += t * step[0];
     x->V += t * step[1];
     x->stretch += t * step[2];

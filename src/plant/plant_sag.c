@@ -139,8 +139,7 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
             for (int r = 0; r < 3; ++r) step[a][r] = c[a].lin.step[r] - q[a][r] * de;
             const cdpr_cable_law *law = &m->cables[tw->cables[a]].law;
             double scale = c[a].lin.tension_a + c[a].lin.tension_b;
-            cdpr_catenary_solution probe = c[a].x;
-            converged = cdpr_catenary_apply(law, c[a].l0, &probe, step[a], scale) && converged;
+            converged = cdpr_catenary_step_converged(law, c[a].l0, &c[a].x, step[a], scale) && converged;
             big = big || fabs(step[a][0]) + fabs(step[a][1]) > 1e-3 * scale ||
                   fabs(step[a][2]) > 1e-3 * (fabs(c[a].x.stretch) + scale * c[a].l0 / law->ES);
         }
@@ -170,20 +169,49 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
     return -1;
 }
 
+/* The start made first-order consistent with the tower: the predictions above hold each elongation at the
+ * remembered tensions, but the elongations follow the horizontal tensions (e = G' H), so the predicted changes
+ * dH are solved again with that coupling through the remembered sensitivities, (I + diag(q_H) G') dH = dH_free
+ * with q = d x / d e = S (span0, rise0) / C, and each state moved by -q de (the Newton step's own condensation,
+ * applied to the prediction). Skipped when a memory is empty or the system is singular. */
+static inline __attribute__((always_inline)) void sag_tower_predict_coupling(const cdpr_plant_work *w,
+                                                                            const cdpr_tower *tw, int k,
+                                                                            double Gp[K][K], sag_cable *c)
+{
+    double q[K][3], A[K][K], dH[K];
+    for (int a = 0; a < k; ++a) {
+        const cdpr_catenary_memory *mem = &w->sag_memory[tw->cables[a]];
+        if (!mem->valid) return;
+        double iC = 1.0 / c[a].C;
+        for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * mem->S[r][0] + c[a].rise0 * mem->S[r][1]) * iC;
+        dH[a] = c[a].x.H - mem->x.H;
+    }
+    for (int a = 0; a < k; ++a)
+        for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
+    if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return;
+    double de[K];
+    for (int a = 0; a < k; ++a) { /* the elongation of the coupled prediction less the one the free one was made at */
+        de[a] = -c[a].e;
+        for (int b = 0; b < k; ++b) de[a] += Gp[a][b] * (w->sag_memory[tw->cables[b]].x.H + dH[b]);
+        if (!(c[a].x.H - q[a][0] * de[a] > 0.0)) return;
+    }
+    for (int a = 0; a < k; ++a) { /* (the Newton's linearisation sets the elongations from these H) */
+        c[a].x.H -= q[a][0] * de[a];
+        c[a].x.V -= q[a][1] * de[a];
+        c[a].x.stretch -= q[a][2] * de[a];
+    }
+}
+
 static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c)
 {
     return k == 2 ? sag_tower_newton_k(m, tw, 2, Gp, c) : sag_tower_newton_k(m, tw, k, Gp, c);
 }
 
-void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+/* The bending tower t's k cables; inlined with a constant k for the common k = 2 (cdpr_plant_sag_tower). */
+static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *m, cdpr_plant_work *w,
+                                                             const cdpr_plant_inputs *in, int t, int k)
 {
     const cdpr_tower *tw = &m->towers[t];
-    int k = tw->n_cables;
-    if (!isfinite(tw->EI)) { /* rigid: each cable alone */
-        for (int a = 0; a < k; ++a) cdpr_plant_sag_cable(m, w, in, tw->cables[a]);
-        w->tower_tip[t] = cdpr_v3(0, 0, 0);
-        return;
-    }
     sag_cable c[K];
     double Gp[K][K];
     const double *Cinf = tw->influence;
@@ -206,6 +234,7 @@ void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
         c[a].x = cdpr_catenary_predict(&m->cables[tw->cables[a]].law, c[a].w, c[a].p, c[a].rates,
                                        &w->sag_memory[tw->cables[a]]);
     }
+    sag_tower_predict_coupling(w, tw, k, Gp, c);
     int it = sag_tower_newton(m, tw, k, Gp, c);
     if (it < 0) { /* once more from cold guesses on the undeformed chords */
         for (int a = 0; a < k; ++a) {
@@ -238,4 +267,17 @@ void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
         tip = cdpr_v3_add(tip, cdpr_v3(tw->tip_influence[a] * Ha * c[a].gx, tw->tip_influence[a] * Ha * c[a].gy, 0.0));
     }
     w->tower_tip[t] = tip;
+}
+
+void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
+{
+    const cdpr_tower *tw = &m->towers[t];
+    int k = tw->n_cables;
+    if (!isfinite(tw->EI)) { /* rigid: each cable alone */
+        for (int a = 0; a < k; ++a) cdpr_plant_sag_cable(m, w, in, tw->cables[a]);
+        w->tower_tip[t] = cdpr_v3(0, 0, 0);
+        return;
+    }
+    if (k == 2) sag_tower_k(m, w, in, t, 2);
+    else sag_tower_k(m, w, in, t, k);
 }
