@@ -94,8 +94,8 @@ typedef struct cli_run_result {
 /* Most pre-flight findings kept. */
 #define CLI_PREFLIGHT_MAX 64
 /* The pre-flight check of a set-up simulation (cdpr_sim_preflight) into pre (CLI_PREFLIGHT_MAX entries), printed
- * on stderr as "PREFIX: warning: ..." (or "error" when strict); returns their number (dropped ones included),
- * -1 when out of memory. */
+ * on stderr as "PREFIX: warning: ..." (or "error" when strict), nothing when prefix is NULL (a quiet run);
+ * returns their number (dropped ones included), -1 when out of memory. */
 int cli_preflight(const cdpr_sim *sim, const char *prefix, int strict, cdpr_warning *pre, int *n_pre);
 /* Prints warnings on f, one line each ("PREFIX: warning: ..."), at most CLI_WARNING_LINES, then how many more. */
 void cli_print_warnings(FILE *f, const char *prefix, int n, const cdpr_warning *w, long dropped, double run_time);

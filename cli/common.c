@@ -431,9 +431,10 @@ int cli_preflight(const cdpr_sim *sim, const char *prefix, int strict, cdpr_warn
     int n = cdpr_sim_preflight(sim, pre, CLI_PREFLIGHT_MAX, &dropped);
     *n_pre = n > 0 ? n : 0;
     if (n < 0) {
-        fprintf(stderr, "%s: the pre-flight check ran out of memory\n", prefix);
+        if (prefix) fprintf(stderr, "%s: the pre-flight check ran out of memory\n", prefix);
         return -1;
     }
+    if (!prefix) return n + (int)dropped; /* quiet: the findings go to the caller only */
     char p[512];
     snprintf(p, sizeof p, "%s: pre-flight", prefix);
     print_warning_lines(stderr, p, strict ? "error" : "warning", n, pre, dropped, cdpr_sim_duration(sim));

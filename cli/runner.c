@@ -128,15 +128,9 @@ int cli_run_scenario(const cdpr_scenario *sc, const cli_run_opts *opts, cli_run_
     int n_pre = opts->n_pre;
     const cdpr_warning *pre = opts->pre;
     if (!pre && opts->preflight) {
-        int found;
-        if (quiet) { /* a study's run: the findings go to its summary and record, nothing to stderr */
-            long dropped = 0;
-            int n = cdpr_sim_preflight(sim, own_pre, CLI_PREFLIGHT_MAX, &dropped);
-            n_pre = n > 0 ? n : 0;
-            found = n < 0 ? -1 : n + (int)dropped;
-        } else {
-            found = cli_preflight(sim, opts->label ? opts->label : sc->source, opts->strict, own_pre, &n_pre);
-        }
+        /* a quiet run (a study's) keeps the findings for its summary and record, nothing to stderr */
+        int found = cli_preflight(sim, quiet ? NULL : (opts->label ? opts->label : sc->source), opts->strict, own_pre,
+                                  &n_pre);
         pre = own_pre;
         if (found > 0 && opts->strict) {
             if (!quiet)
