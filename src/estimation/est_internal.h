@@ -25,4 +25,13 @@ typedef struct est_lsq_result {
 void est_lsq_solve(int n, const cdpr_vec3 *v, const double *L, int fold, double wbar, int side, int max_iterations,
                    double step_tol, est_lsq_result *res);
 
+/* The z row of R(rpy) minus that of the identity, (-sin p, cos p sin r, cos p cos r - 1) (frustum.c; yaw drops
+ *  out): (R b)_z - b_z = row . b, the height error of a distal anchor b (cdpr_distal_height_error), for any
+ *  number of anchors from one evaluation of the sines. */
+void est_distal_height_row(const double rpy[3], double row[3]);
+static inline double est_distal_height_dot(const double row[3], cdpr_vec3 b)
+{
+    return row[0] * b.x + row[1] * b.y + row[2] * b.z;
+}
+
 #endif

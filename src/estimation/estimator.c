@@ -331,7 +331,9 @@ void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr
         for (int k = 0; k < e->n_lower; ++k) s += W[k] - L[k] * sin(in->rise[e->lower[k]]);
         out->ez_level = s / e->n_lower;
     }
-    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = cdpr_distal_height_error(in->rpy, e->bu[k]);
+    double row[3];
+    est_distal_height_row(in->rpy, row);
+    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = est_distal_height_dot(row, e->bu[k]);
     out->valid = !(out->flags & e->def.invalid_mask);
 }
 
@@ -540,6 +542,8 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
     } else {
         out->flags |= CDPR_EST_FLAG_NO_LEVELS;
     }
-    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = cdpr_distal_height_error(in->rpy, e->bu[k]);
+    double row[3];
+    est_distal_height_row(in->rpy, row);
+    for (int k = 0; k < e->n_upper; ++k) out->dz_b[e->upper[k]] = est_distal_height_dot(row, e->bu[k]);
     out->valid = !(out->flags & e->def.invalid_mask);
 }

@@ -65,15 +65,23 @@ double cdpr_smooth_sign(double alpha, double k, double c)
     return tanh(0.5 * k * (alpha - c));
 }
 
-double cdpr_distal_height_error(const double rpy[3], cdpr_vec3 b)
+void est_distal_height_row(const double rpy[3], double row[3])
 {
     /* z row of R = Rz(yaw) Ry(pitch) Rx(roll): (-sin p, cos p sin r, cos p cos r); yaw drops out.
      * (R b)_z - b_z is written so that no 1 - cos(.) difference is formed: cos p cos r - 1 =
      * -(2 sin^2(p/2) + 2 sin^2(r/2) - 4 sin^2(p/2) sin^2(r/2)). */
     double r = rpy[0], p = rpy[1];
     double sp2 = sin(0.5 * p), sr2 = sin(0.5 * r);
-    double cpcr_m1 = -(2.0 * sp2 * sp2 + 2.0 * sr2 * sr2 - 4.0 * sp2 * sp2 * sr2 * sr2);
-    return -sin(p) * b.x + cos(p) * sin(r) * b.y + cpcr_m1 * b.z;
+    row[0] = -sin(p);
+    row[1] = cos(p) * sin(r);
+    row[2] = -(2.0 * sp2 * sp2 + 2.0 * sr2 * sr2 - 4.0 * sp2 * sp2 * sr2 * sr2);
+}
+
+double cdpr_distal_height_error(const double rpy[3], cdpr_vec3 b)
+{
+    double row[3];
+    est_distal_height_row(rpy, row);
+    return est_distal_height_dot(row, b);
 }
 
 double cdpr_lower_segment_length(const cdpr_cable_law *law, double l0, double f, double shift)
