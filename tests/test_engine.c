@@ -197,6 +197,50 @@ static void test_step_and_plant(void **state)
     world_free(&w);
 }
 
+/* A caller that writes the corrections between two calls changes an input as a controller would: the
+ * integrator restarts there (its carried stage and, with free steps, the step it took past the current time
+ * were computed with the old ones). Reference: the same change followed by an explicit restart
+ * (cdpr_sim_set_state with the current state). */
+static void run_with_correction(world *w, int explicit_restart, double dl, double *y_end, cdpr_sim_stats *st)
+{
+    cdpr_sim *s = make_sim(w, NULL, 0);
+    assert_int_equal(cdpr_sim_advance_to(s, 1.0), CDPR_OK);
+    cdpr_sim_signals(s)->correction[0] += dl;
+    if (explicit_restart) {
+        double y[CDPR_NY];
+        memcpy(y, cdpr_sim_state(s), sizeof y);
+        assert_int_equal(cdpr_sim_set_state(s, y), CDPR_OK);
+    }
+    assert_int_equal(cdpr_sim_advance_to(s, 3.0), CDPR_OK);
+    memcpy(y_end, cdpr_sim_state(s), sizeof(double) * CDPR_NY);
+    *st = cdpr_sim_get_stats(s);
+    cdpr_sim_destroy(s);
+}
+
+static void test_caller_corrections_restart(void **state)
+{
+    (void)state;
+    const char *const sets[][2] = {{"control.enabled=false", "simulation.method=dp45"},
+                                   {"control.enabled=false", "simulation.method=rk43"}};
+    for (int c = 0; c < 2; ++c) {
+        world w;
+        world_load(&w, sets[c], 2);
+        double ya[CDPR_NY], yb[CDPR_NY], y0[CDPR_NY];
+        cdpr_sim_stats sa, sb, s0;
+        run_with_correction(&w, 1, 0.005, ya, &sa);
+        run_with_correction(&w, 0, 0.005, yb, &sb);
+        run_with_correction(&w, 0, 0.0, y0, &s0);
+        assert_memory_equal(ya, yb, sizeof ya);
+        assert_int_equal(sa.resets, sb.resets);       /* one restart, not two */
+        assert_int_equal(sb.resets, s0.resets + 1);
+        /* and the correction acts: cable 1 (upper) 5 mm longer lets the platform down */
+        assert_true(y0[2] - yb[2] > 1e-4);
+        print_message("%s: a correction set between calls restarts the integrator (%ld restarts; z %.3f mm lower)\n",
+                      sets[c][1], sb.resets, 1e3 * (y0[2] - yb[2]));
+        world_free(&w);
+    }
+}
+
 /* ---- blocks of the caller's own ---- */
 
 typedef struct probe {
@@ -425,6 +469,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_save_restore_continues_bit_for_bit),
         cmocka_unit_test(test_step_and_plant),
+        cmocka_unit_test(test_caller_corrections_restart),
         cmocka_unit_test(test_user_blocks_in_stage_order),
         cmocka_unit_test(test_warnings_collected),
         cmocka_unit_test(test_nominal_model),

@@ -68,7 +68,9 @@ typedef struct cdpr_signals {
     double sensitivity;              /**< m/N, the estimator's sensitivity to the lower load cells at its first
                                           sample (cdpr_estimator_sensitivity); NAN until then */
     double *correction;              /**< m, rest-length correction of each cable (n_cables), added to the
-                                          open-loop commanded rest length; written by CONTROL blocks */
+                                          open-loop commanded rest length; written by CONTROL blocks, or
+                                          by the caller between two calls (the next call then restarts the
+                                          integrator) */
 } cdpr_signals;
 
 /** The operations of a block (see the header comment). */

@@ -105,6 +105,22 @@ static cdpr_status sample_phase(cdpr_sim *s)
         if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
         s->run.stats.resets++;
     }
+    memcpy(s->correction_in_force, s->sig.correction, sizeof(double) * (size_t)n);
+    return CDPR_OK;
+}
+
+/* Corrections written outside a sample (by the caller through cdpr_sim_signals between two calls, or by a
+ * block's start) are an input jump like a controller's: the integrator's carried stage, and with free steps
+ * the step it took past the current time, were computed with the old ones, so it restarts at the current
+ * state. */
+static cdpr_status adopt_corrections(cdpr_sim *s)
+{
+    int n = s->model->n_cables, changed = 0;
+    for (int i = 0; i < n; ++i) changed |= s->correction_in_force[i] != s->sig.correction[i];
+    if (!changed) return CDPR_OK;
+    memcpy(s->correction_in_force, s->sig.correction, sizeof(double) * (size_t)n);
+    if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
+    s->run.stats.resets++;
     return CDPR_OK;
 }
 
@@ -123,6 +139,8 @@ static cdpr_status advance(cdpr_sim *s, double t_target)
 {
     if (s->run.failed) return CDPR_ERR_SOLVER;
     cdpr_sim_forget_stage(s); /* the caller may have set inputs since the last call */
+    cdpr_status st0 = adopt_corrections(s);
+    if (st0 != CDPR_OK) return st0;
     if (!s->sampled) return integrate_to(s, t_target);
     for (;;) {
         double ts = sample_time(s, s->run.sample_index);
@@ -226,6 +244,7 @@ cdpr_status cdpr_sim_set_state(cdpr_sim *s, const double *y)
         if (!isfinite(y[k])) return CDPR_ERR_INPUT;
     memcpy(s->run.y, y, sizeof s->run.y);
     cdpr_sim_forget_stage(s);
+    memcpy(s->correction_in_force, s->sig.correction, sizeof(double) * (size_t)s->model->n_cables);
     if (cdpr_integrator_reset(s->integ, s->run.t, s->run.y) != 0) return fail(s, CDPR_ERR_SOLVER, "integrator restart failed");
     s->run.stats.resets++;
     s->run.failed = 0;

@@ -95,6 +95,7 @@ cdpr_status cdpr_sim_restore(cdpr_sim *s, const void *buf, size_t size)
     s->sig.correction = corr;
     p += sizeof s->sig;
     memcpy(corr, p, n * sizeof(double));
+    memcpy(s->correction_in_force, corr, n * sizeof(double)); /* the restored integrator started with them */
     p += n * sizeof(double);
     memcpy(s->held_l0, p, n * sizeof(double));
     p += n * sizeof(double);
