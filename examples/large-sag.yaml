@@ -13,6 +13,8 @@
 # up for it (docs/model.md, sagging cables), and they carry 1.99 kN with sag (1.55 kN straight: there the
 # towers' bending slackens them). With the straight cables' rest lengths (before issue 14 item 2) they were
 # pulled taut to 6.62 kN and the platform hung 71.0 mm low.
+# The same robot scaled from 20 to 200 m of span, and what stretch, tower bending and sag each do to its static
+# error: docs/model.md, "Where sag enters a large robot's error budget" (scripts/sag-budget.py).
 gravity: [0, 0, -9.81]
 damping: {linear: 50, angular: 20}
 tower_coupling: paper

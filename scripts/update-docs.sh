@@ -28,6 +28,8 @@
 # modes:LABEL:KEY: the linearised plant of examples/paper.yaml (`cdpr modes --json`; see below).
 # sag:CASE:KEY and the block sag-paper: the paper's open_loop and compensated runs with sagging cables
 # (scripts/sag-paper.sh, which also draws docs/figures/sag_paper.png).
+# sagb:SPAN:KEY, sagb:dominant_from and the block sag-budget: the static error budget of examples/large-sag.yaml
+# scaled with its span (scripts/sag-budget.py).
 #
 # Typical use after a change of the physics:
 #   build/cdpr paper --no-run-plots -o out/paper && scripts/update-docs.sh out/paper
@@ -283,6 +285,10 @@ awk '/^  "(rigid|compliant|estimator|interference_free)": \{/ { c = $1; gsub(/["
 bash "$root/scripts/sag-paper.sh" "$cdpr" "$dir" "$tmp/sag" || { echo "update-docs.sh: scripts/sag-paper.sh failed" >&2; exit 1; }
 cp "$tmp/sag/block.sag-paper" "$tmp/block.sag-paper"
 cat "$tmp/sag/values" >>"$tmp/values"
+# ---- where sag enters a large robot's static error budget (docs/model.md): scripts/sag-budget.py ----
+python3 "$root/scripts/sag-budget.py" "$cdpr" "$tmp/sagb" || { echo "update-docs.sh: scripts/sag-budget.py failed" >&2; exit 1; }
+cp "$tmp/sagb/block.sag-budget" "$tmp/block.sag-budget"
+cat "$tmp/sagb/values" >>"$tmp/values"
 
 # ---- the paper robot with pulleys (docs/model.md, "Pulleys"): examples/pulleys.yaml against examples/paper.yaml in
 # the same configuration (open loop, no damper, no wind): the block `pulleys` and pul:KEY (kzz_drop, fz_drop: %
