@@ -25,7 +25,7 @@ bash "$SRC/scripts/update-docs.sh" --check --cdpr "$CDPR" "$T/paper" >"$T/check.
 # the check can fail: a copy of the docs with one number changed
 mkdir -p "$T/copy/docs/figures" "$T/copy/scripts" "$T/copy/examples"
 cp "$SRC/README.md" "$T/copy/" && cp "$SRC"/docs/*.md "$T/copy/docs/" &&
-    cp "$SRC/scripts/update-docs.sh" "$SRC/scripts/sag-paper.sh" "$T/copy/scripts/" &&
+    cp "$SRC/scripts/update-docs.sh" "$SRC/scripts/sag-paper.sh" "$SRC/scripts/sag-budget.py" "$T/copy/scripts/" &&
     cp "$SRC/examples/paper.yaml" "$SRC/examples/pulleys.yaml" "$T/copy/examples/"
 sed -i 's/<!--gen:eff:1:ez-->[^<]*<!--\/gen-->/<!--gen:eff:1:ez-->99.9<!--\/gen-->/' "$T/copy/README.md"
 grep -q '<!--gen:eff:1:ez-->99.9' "$T/copy/README.md" || fail "README.md has no generated eff:1:ez to change"
