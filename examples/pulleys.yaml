@@ -3,11 +3,16 @@
 # sheave, 25 rope diameters, for the 12 mm rope) that swivels about the tower's vertical; the rope runs down
 # the tower's axis to a winch at its foot. What stretches is the whole run (winch -> pulley -> platform, about
 # 32 m for an upper cable instead of 17 m), what the winch pays out is its rest length, and the tower carries
-# the pulley's resultant at the pulley's height (docs/model.md, "Pulleys"). Open loop: the estimator of
-# III.C assumes point anchors and refuses pulleys. Everything else is examples/paper.yaml's. Try:
+# the pulley's resultant at the pulley's height (docs/model.md, "Pulleys"). The lower pulleys sit one radius
+# lower than the paper's anchors (4.10 m), so that their ropes leave the top of the sheaves level with the
+# platform's top rim at the target: the lower cables are horizontal there, as section III.C has them. Open loop as
+# examples/paper.yaml's `open_loop`; the estimator of III.C takes each lower rope from its pulley's exit point
+# (docs/estimation.md, "Pulleys"), so `--set control.enabled=true` closes the loop. Everything else is
+# examples/paper.yaml's. Try:
 #   cdpr check examples/pulleys.yaml
 #   cdpr run examples/pulleys.yaml -o out-pulleys
 #   cdpr ik examples/pulleys.yaml --pose 2,1,4,0,0,0
+#   cdpr run examples/pulleys.yaml --set control.enabled=true -o out-pulleys-closed
 
 robot:
   gravity: [0, 0, -9.81]
@@ -56,8 +61,9 @@ robot:
     force_max: 20000        # ten times the working tension, well below a 12 mm HMPE rope's ~100 kN break load
 
   # The paper's anchors, each now a pulley's entry point. Upper cables from the tower tops to the
-  # BOTTOM rim, lower cables at 4.25 m to the TOP rim, so the lower cables lie in the horizontal
-  # plane z = 4.25 m when the platform is at its 4 m target (section III.C). Distal anchors: the rim corner facing the cable's tower, r = 0.4 m.
+  # BOTTOM rim, lower cables from pulleys entered at 4.10 m to the TOP rim: they leave the sheaves' tops at
+  # 4.25 m, so the lower cables lie in the horizontal plane z = 4.25 m when the platform is at its 4 m target
+  # (section III.C). Distal anchors: the rim corner facing the cable's tower, r = 0.4 m.
   # Crossing the rims keeps every pose of |x|, |y| <= 8 m at 4 m height holdable with all cables
   # taut; with the upper cables on the top rim the pre-tension distribution fails 1.5 m off centre.
   cables:
@@ -91,25 +97,26 @@ robot:
     - name: lower1
       role: lower
       tower: 1
-      height: 4.25          # target height 4 m plus the half height of the platform (top rim)
+      height: 4.10          # the top rim at the target (4 m plus the platform's half height, 4.25 m) less the
+                            # pulley's radius: the rope leaves the sheave's top level with the rim
       distal: [-0.28284271247461906, -0.28284271247461906, 0.25]
       pulley: {radius: 0.15, winch: [-10, -10, 0]}   # as upper1: up the tower's axis from its foot
     - name: lower2
       role: lower
       tower: 2
-      height: 4.25          # as lower1
+      height: 4.10          # as lower1
       distal: [0.28284271247461906, -0.28284271247461906, 0.25]
       pulley: {radius: 0.15, winch: [10, -10, 0]}   # as upper1: up the tower's axis from its foot
     - name: lower3
       role: lower
       tower: 3
-      height: 4.25          # as lower1
+      height: 4.10          # as lower1
       distal: [0.28284271247461906, 0.28284271247461906, 0.25]
       pulley: {radius: 0.15, winch: [10, 10, 0]}   # as upper1: up the tower's axis from its foot
     - name: lower4
       role: lower
       tower: 4
-      height: 4.25          # as lower1
+      height: 4.10          # as lower1
       distal: [-0.28284271247461906, 0.28284271247461906, 0.25]
       pulley: {radius: 0.15, winch: [-10, 10, 0]}   # as upper1: up the tower's axis from its foot
 
@@ -148,4 +155,4 @@ output:
   precision: 10             # enough digits for um-scale errors on 10 m coordinates
 
 control:
-  enabled: false            # open loop: the estimator (eq. 8-17) assumes point anchors
+  enabled: false            # open loop, as examples/paper.yaml's open_loop run; true closes the loop of III.D

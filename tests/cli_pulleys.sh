@@ -1,7 +1,7 @@
 #!/bin/bash
 # cli_pulleys.sh CDPR SRC — swivel pulleys from the robot file (examples/pulleys.yaml; docs/model.md, "Pulleys"):
-# `cdpr check` accepts the example; bad pulley keys are reported as file:line:col with exit status 2; the closed
-# loop (whose estimator assumes point anchors) is refused; `cdpr ik`'s lengths are the whole runs, against the
+# `cdpr check` accepts the example, also in closed loop; bad pulley keys are reported as file:line:col with exit
+# status 2, and so is eq. 8-10's frustum estimator, which needs fixed lower anchors; `cdpr ik`'s lengths are the whole runs, against the
 # pulley geometry worked out here independently (the tangent from the platform anchor to the pulley's circle,
 # in Python); a run completes, and its resolved.yaml reproduces it byte for byte; `cdpr view` rebuilds the towers'
 # deflections from the pulleys' resultants as the plant loads them.
@@ -57,11 +57,18 @@ rc=$?
 grep -q "axis.yaml:4:54: robot.cables\[1\].pulley: at the start the platform's anchor (0.000, 0.000, 5.000) m lies on" "$T/err" ||
     fail "anchor on the swivel axis: $(cat "$T/err")"
 
-# ---- the closed loop's estimator assumes point anchors ----
+# ---- the closed loop: accepted (the estimator takes the lower ropes from the pulleys' exit points); eq. 8-10's
+# frustum, which needs fixed anchors, is refused where the file asks for it ----
 "$CDPR" check "$EX" --set control.enabled=true >"$T/out" 2>"$T/err"
 rc=$?
-[ $rc -eq 2 ] || fail "closed loop with pulleys: exit status $rc, expected 2"
-grep -q "control.estimator.*point anchors" "$T/err" || fail "closed loop with pulleys: $(cat "$T/err")"
+[ $rc -eq 0 ] || fail "closed loop with pulleys: exit status $rc: $(cat "$T/err")"
+sed 's/^  enabled: false .*/  enabled: true\n  estimator:\n    method: frustum/' "$EX" >"$T/frustum.yaml"
+line=$(grep -n "^    method: frustum" "$T/frustum.yaml" | cut -d: -f1)
+"$CDPR" check "$T/frustum.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+[ $rc -eq 2 ] || fail "frustum with pulleys: exit status $rc, expected 2"
+grep -q "frustum.yaml:$line:13: control.estimator.method: FRUSTUM needs fixed lower anchors" "$T/err" ||
+    fail "frustum with pulleys: $(cat "$T/err")"
 
 # ---- cdpr ik: the whole runs at the target, against the geometry by hand ----
 "$CDPR" ik "$EX" --pose 1.5,-2,4,0,0,10 --json >"$T/ik.json" 2>/dev/null || fail "ik: exit status $?"
@@ -76,7 +83,7 @@ px, py, pz, yaw = 1.5, -2.0, 4.0, math.radians(10)
 worst = 0.0
 for i in range(8):
     j = i % 4
-    A = (bases[j][0], bases[j][1], 15.0 if i < 4 else 4.25)
+    A = (bases[j][0], bases[j][1], 15.0 if i < 4 else 4.10)
     b = (c * sx[j], c * sy[j], -0.25 if i < 4 else 0.25)
     P = (px + math.cos(yaw) * b[0] - math.sin(yaw) * b[1], py + math.sin(yaw) * b[0] + math.cos(yaw) * b[1], pz + b[2])
     # the pulley's plane: radial coordinate x (away from the tower's vertical through A), height y

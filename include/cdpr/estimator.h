@@ -13,7 +13,10 @@
  *     displacement e_i of its proximal anchor toward the platform (tower deflection, eq. 7). l*_i is
  *     then the distance from the UNDEFORMED proximal anchor a_i to the distal anchor. With
  *     def.sag_correction, a sagging cable's l0 + dl is replaced by its catenary's chord (and its level's
- *     angle by the chord's).
+ *     angle by the chord's). Over a swivel pulley l* is the whole run (winch -> pulley -> platform, what the
+ *     winch pays out); the estimator takes the run's exit point and wrap at the target pose (at the first
+ *     estimate in the refinement), subtracts the winch segment and the wrap from l*, and uses the free segment
+ *     from that exit point in place of the point anchor in steps 2-3 (LSQ; docs/estimation.md, "Pulleys").
  *  2. The unsigned drop h of the distal anchors below the plane of the lower proximal anchors:
  *     - FRUSTUM: eq. 8-10 for exactly four lower cables (trapezoid heights h1, h2, then h);
  *     - LSQ: Gauss-Newton least squares on the n >= 3 lengths for the platform offset with the
@@ -134,9 +137,9 @@ typedef struct cdpr_est_input {
                                      platform (tower deflection; cdpr_estimator_predict_shifts); NULL = 0 */
     double rpy[3];              /**< rad, measured roll, pitch, yaw (gyroscope / IMU) */
     cdpr_vec3 target;           /**< m, target position of the platform origin, world frame */
-    const cdpr_vec3 *chord_at;  /**< m, the platform origin at which def.sag_correction takes the cables' chord
-                                     directions; NULL = target (cdpr_estimator_estimate's refinement passes its
-                                     first estimate) */
+    const cdpr_vec3 *chord_at;  /**< m, the platform origin at which the cables' geometry is taken: the chord
+                                     directions of def.sag_correction and the exit points (and wraps) of the pulleys;
+                                     NULL = target (cdpr_estimator_estimate's refinement passes its first estimate) */
 } cdpr_est_input;
 
 /** One sample's estimate. */
@@ -151,7 +154,8 @@ typedef struct cdpr_est_output {
     int offset_xy_valid; /**< 1 when offset.x/y were estimated (LSQ) */
     double ez_level; /**< m, vertical error from the levels alone: mean of W_i - l*_i sin(alpha_i) (0 without levels) */
     double tilt;     /**< rad, max(|roll|, |pitch|) measured */
-    double lstar[CDPR_EST_MAX_CABLES]; /**< m, l* per model cable (lower cables; others 0) */
+    double lstar[CDPR_EST_MAX_CABLES]; /**< m, l* per model cable (lower cables; others 0); over a pulley the free
+                                            segment's length, l* minus the winch segment and the wrap */
     double dz_b[CDPR_EST_MAX_CABLES];  /**< m, eq. 17 per model cable (upper cables; others 0) */
     double residual_rms; /**< m, LSQ rms of |v_i - p| - l*_i at the solution (0 for FRUSTUM) */
     int iterations;      /**< LSQ Gauss-Newton iterations taken */
@@ -191,6 +195,11 @@ typedef struct cdpr_estimator {
     int all_tw_self[CDPR_EST_MAX_CABLES];         /**< the cable's position in that list */
     int all_tw_cable[CDPR_EST_MAX_CABLES][CDPR_MAX_CABLES_PER_TOWER]; /**< their model indices */
     double all_tw_C[CDPR_EST_MAX_CABLES][CDPR_MAX_CABLES_PER_TOWER];  /**< m/N, influence of each on the anchor */
+    /* swivel pulleys (docs/estimation.md, "Pulleys"): a pulley cable's straight segment ends at its exit point */
+    int n_pulleys;                                /**< cables of the model that run over a swivel pulley */
+    int n_lower_pulleys;                          /**< of them, lower cables used */
+    cdpr_cable cable_all[CDPR_EST_MAX_CABLES];    /**< the model's cables (the pulley's radius, axis and winch, for
+                                                       cdpr_pulley_geometry; read only for cables with has_pulley) */
 } cdpr_estimator;
 
 /** Defaults: AUTO, eq. 13 k = 1e4 /rad and c = 0, tilt_max 0.5 deg, coplanar_tol 1 cm,

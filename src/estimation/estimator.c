@@ -145,9 +145,6 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
     const cdpr_model *m = def->model;
     if (!m) return fail(err, err_size, "estimator.model: a model is required");
     if (m->n_cables > CDPR_EST_MAX_CABLES) return fail(err, err_size, "estimator.model: more than 32 cables");
-    if (m->n_pulleys > 0) /* eq. 8-17 and the cables' fit take every cable straight from its anchor point */
-        return fail(err, err_size, "estimator.model: the estimator assumes point anchors; this robot's cables run over "
-                                   "pulleys (not modelled by eq. 8-17)");
     if (!(def->sign_k >= 0.0) || !isfinite(def->sign_k) || !isfinite(def->sign_c))
         return fail(err, err_size, "estimator.sign_k/sign_c: must be finite, k >= 0");
     if (!(def->tilt_max > 0.0) || !(def->coplanar_tol >= 0.0) || !(def->inconsistency_max >= 0.0))
@@ -171,6 +168,8 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
         est->b_all[i] = m->cables[i].def.distal;
         est->law_all[i] = m->cables[i].law;
         est->weight_all[i] = m->cables[i].def.sag == CDPR_SAG_IRVINE ? m->cables[i].weight : 0.0;
+        est->cable_all[i] = m->cables[i];
+        est->n_pulleys += m->cables[i].has_pulley;
         tower_of_cable(m, i, &est->all_tw_n[i], &est->all_tw_self[i], est->all_tw_cable[i], est->all_tw_C[i]);
     }
     for (int k = 0; k < est->n_lower; ++k) {
@@ -179,13 +178,18 @@ cdpr_status cdpr_estimator_init(cdpr_estimator *est, const cdpr_estimator_def *d
         est->b[k] = c->def.distal;
         est->law[k] = c->law;
         tower_of_lower(est, m, k);
+        est->n_lower_pulleys += c->has_pulley;
         double w = est->a[k].z - est->b[k].z;
         wmin = fmin(wmin, w);
         wmax = fmax(wmax, w);
     }
     est->w_spread = wmax - wmin;
     for (int k = 0; k < est->n_upper; ++k) est->bu[k] = m->cables[est->upper[k]].def.distal;
-    int frustum = est->n_lower == 4 && frustum_layout(est);
+    /* over a pulley the rope leaves from an exit point that moves with the platform: no fixed frustum */
+    int frustum = est->n_lower == 4 && est->n_lower_pulleys == 0 && frustum_layout(est);
+    if (def->method == CDPR_EST_FRUSTUM && est->n_lower_pulleys > 0)
+        return fail(err, err_size, "estimator.method: FRUSTUM needs fixed lower anchors (eq. 8-10); over a pulley the "
+                                   "rope's exit point moves with the platform (use lsq or auto)");
     if (def->method == CDPR_EST_FRUSTUM && !frustum)
         return fail(err, err_size, "estimator.method: FRUSTUM needs four lower cables in a frustum layout (eq. 8-10)");
     est->method = def->method == CDPR_EST_LSQ ? CDPR_EST_LSQ : (frustum ? CDPR_EST_FRUSTUM : CDPR_EST_LSQ);
@@ -222,22 +226,50 @@ static double cable_lstar(const cdpr_estimator *e, int i, double l0, double f, d
     return C + shift;
 }
 
-/* Phase 1: l* of every lower cable; rise (n_cables entries) receives the levels' readings turned from the end
- * tangents to the chords (sag_correction; otherwise as read), when in->rise is given. */
-static void segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, double *rise,
-                            cdpr_est_output *out)
+/* Where cable i's straight segment ends on its proximal side when its distal anchor is at `distal` (m, world): its
+ * anchor point, or over a swivel pulley the exit point of the run to that distal anchor (cdpr_pulley_geometry, the
+ * plant's copy). *fixed (m) receives the rest of the run, which the free segment's length leaves out: the winch
+ * segment and the wrap (0 for a point anchor). Taken at an estimate P^ of the distal anchor, the free segment
+ * |E(P^) - P| plus that fixed part has the run's value and gradient (-u) at P^: the run is matched to first order,
+ * and the length is off by (kappa / 2 L_f) dn^2 for P off P^ by dn normal to the pulley's plane (docs/estimation.md). */
+static cdpr_vec3 proximal_end(const cdpr_estimator *e, int i, cdpr_vec3 distal, double *fixed)
+{
+    if (!e->cable_all[i].has_pulley) {
+        *fixed = 0.0;
+        return e->a_all[i];
+    }
+    const cdpr_cable *c = &e->cable_all[i];
+    cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, distal);
+    *fixed = run.winch_length + c->def.pulley.radius * run.wrap;
+    return run.exit;
+}
+
+/* Phase 1: l* of every lower cable and the proximal end A of its straight segment (the anchor, or a pulley's exit
+ * point at the geometry's pose; l* is then the free segment's); rise (n_cables entries) receives the levels'
+ * readings turned from the end tangents to the chords (sag_correction; otherwise as read), when in->rise is given.
+ * Returns 0 when a pulley's geometry is not finite at that pose (its distal anchor on the swivel axis). */
+static int segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, cdpr_vec3 *A, double *rise,
+                           cdpr_est_output *out)
 {
     cdpr_mat3 R = cdpr_m3_identity(); /* the target attitude is zero (III.D) */
+    cdpr_vec3 at = in->chord_at ? *in->chord_at : in->target;
+    int finite = 1;
     if (in->rise) memcpy(rise, in->rise, sizeof(double) * (size_t)e->n_cables);
     for (int k = 0; k < e->n_lower; ++k) {
         int i = e->lower[k];
-        double f = in->tension[i], turn;
+        double f = in->tension[i], turn, fixed;
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
         double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
-        L[k] = cable_lstar(e, i, in->rest_length[i], f, shift, R, in->chord_at ? *in->chord_at : in->target, &turn);
+        L[k] = cable_lstar(e, i, in->rest_length[i], f, shift, R, at, &turn);
+        A[k] = proximal_end(e, i, cdpr_v3_add(at, e->b[k]), &fixed);
+        if (e->cable_all[i].has_pulley) {
+            L[k] -= fixed;
+            finite = finite && isfinite(L[k]) && isfinite(A[k].x) && isfinite(A[k].y) && isfinite(A[k].z);
+        }
         if (in->rise) rise[i] += turn;
         out->lstar[i] = L[k];
     }
+    return finite;
 }
 
 /* Phase 2: the signs from the levels (eq. 11-13). */
@@ -256,8 +288,8 @@ static void level_sign(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_e
 }
 
 /* Phase 3: h and ez from the lengths, by eq. 8-10 or by least squares, signed by eq. 14-15. */
-static void vertical_error(const cdpr_estimator *e, const cdpr_est_input *in, const double *L, double wbar,
-                           cdpr_est_output *out)
+static void vertical_error(const cdpr_estimator *e, const cdpr_est_input *in, const double *L, const cdpr_vec3 *A,
+                           double wbar, cdpr_est_output *out)
 {
     out->method = e->method;
     if (e->method == CDPR_EST_FRUSTUM) {
@@ -271,8 +303,17 @@ static void vertical_error(const cdpr_estimator *e, const cdpr_est_input *in, co
         return;
     }
     cdpr_vec3 v[CDPR_EST_MAX_LOWER];
-    for (int k = 0; k < e->n_lower; ++k) v[k] = cdpr_v3_sub(cdpr_v3_sub(e->a[k], in->target), e->b[k]);
-    int fold = e->w_spread <= FOLD_TOL;
+    for (int k = 0; k < e->n_lower; ++k) v[k] = cdpr_v3_sub(cdpr_v3_sub(A[k], in->target), e->b[k]);
+    double spread = e->w_spread;
+    if (e->n_lower_pulleys > 0) { /* the exit points' heights move with the platform */
+        double wmin = HUGE_VAL, wmax = -HUGE_VAL;
+        for (int k = 0; k < e->n_lower; ++k) {
+            wmin = fmin(wmin, A[k].z - e->b[k].z);
+            wmax = fmax(wmax, A[k].z - e->b[k].z);
+        }
+        spread = wmax - wmin;
+    }
+    int fold = spread <= FOLD_TOL;
     int side = (out->alpha - e->def.sign_c >= 0.0 || !in->rise) ? 1 : -1;
     est_lsq_result r;
     est_lsq_solve(e->n_lower, v, L, fold, wbar, side, e->def.max_iterations, e->def.step_tol, &r);
@@ -312,20 +353,27 @@ void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr
         return;
     }
     double L[CDPR_EST_MAX_LOWER], W[CDPR_EST_MAX_LOWER], wbar = 0.0, rise[CDPR_EST_MAX_CABLES];
-    segment_lengths(e, in, L, rise, out);
+    cdpr_vec3 A[CDPR_EST_MAX_LOWER];
+    if (!segment_lengths(e, in, L, A, rise, out)) {
+        memset(out, 0, sizeof *out);
+        out->method = e->method;
+        out->flags = CDPR_EST_FLAG_NONFINITE;
+        out->valid = !(out->flags & e->def.invalid_mask);
+        return;
+    }
     cdpr_est_input turned = *in; /* the levels' readings as the chords' angles */
     if (in->rise) turned.rise = rise;
     in = &turned;
     level_sign(e, in, out);
     for (int k = 0; k < e->n_lower; ++k) {
-        W[k] = e->a[k].z - in->target.z - e->b[k].z; /* lower proximal height above the target distal anchor */
+        W[k] = A[k].z - in->target.z - e->b[k].z; /* lower proximal height above the target distal anchor */
         wbar += W[k];
         if (fabs(W[k]) > e->def.coplanar_tol) out->flags |= CDPR_EST_FLAG_NONCOPLANAR;
     }
     wbar /= e->n_lower;
     out->tilt = fmax(fabs(in->rpy[0]), fabs(in->rpy[1]));
     if (out->tilt > e->def.tilt_max) out->flags |= CDPR_EST_FLAG_TILT;
-    vertical_error(e, in, L, wbar, out);
+    vertical_error(e, in, L, A, wbar, out);
     if (in->rise) { /* the levels alone: l*_i sin(alpha_i) is the drop of anchor i below its proximal anchor */
         double s = 0.0;
         for (int k = 0; k < e->n_lower; ++k) s += W[k] - L[k] * sin(in->rise[e->lower[k]]);
@@ -388,6 +436,15 @@ static double anchor_shift(const cdpr_estimator *e, int n, const int *cables, co
     double hx[K] = {0}, hy[K] = {0}, G[K], sum = 0.0;
     for (int b = 0; b < n; ++b) {
         int j = cables[b];
+        const cdpr_cable *c = &e->cable_all[j];
+        if (c->has_pulley) { /* the pulley's resultant of its two segments, as the plant loads the tower */
+            cdpr_pulley_run run =
+                cdpr_pulley_geometry(c, c->proximal, cdpr_v3_add(position, cdpr_m3_mul_v(R, e->b_all[j])));
+            cdpr_vec3 pull = cdpr_pulley_pull(&run);
+            hx[b] = pull.x;
+            hy[b] = pull.y;
+            continue;
+        }
         cdpr_vec3 l = cdpr_cable_vector(e->a_all[j], e->b_all[j], R, position);
         double L = cdpr_v3_norm(l);
         hx[b] = -l.x / L;
@@ -422,11 +479,13 @@ void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement
     if (predict) cdpr_estimator_predict_shifts(e, in->target, in->target_rpy, in->tension, shift);
     cdpr_est_input ei = {in->tension, in->rest_length, in->rise, shift, {in->rpy[0], in->rpy[1], in->rpy[2]}, in->target};
     cdpr_estimator_step(e, &ei, out);
-    if (predict && e->def.refine && out->valid) {
+    /* the refinement: the shifts and the pulleys' exit points again at the first estimate */
+    int targeted = isfinite(in->target.x) && isfinite(in->target.y) && isfinite(in->target.z);
+    if ((predict || (e->n_pulleys > 0 && targeted)) && e->def.refine && out->valid) {
         cdpr_vec3 p = in->target;
         if (e->def.kind == CDPR_EST_KIND_CABLES) p = cdpr_v3_add(p, out->offset);
         else p.z += out->ez;
-        cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
+        if (predict) cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
         ei.chord_at = &p;
         cdpr_estimator_step(e, &ei, out);
     }
@@ -470,15 +529,28 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
         return;
     }
     double L[CDPR_EST_MAX_CABLES];
-    cdpr_vec3 v[CDPR_EST_MAX_CABLES];
+    cdpr_vec3 v[CDPR_EST_MAX_CABLES], end[CDPR_EST_MAX_CABLES];
     cdpr_mat3 R = cdpr_m3_from_rpy(in->rpy[0], in->rpy[1], in->rpy[2]);
-    for (int i = 0; i < n; ++i) { /* step 1 for every cable */
+    cdpr_vec3 at = in->chord_at ? *in->chord_at : in->target;
+    for (int i = 0; i < n && finite; ++i) { /* step 1 for every cable; over a pulley its free segment */
         double f = in->tension[i];
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
-        double turn;
-        L[i] = cable_lstar(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R,
-                           in->chord_at ? *in->chord_at : in->target, &turn);
-        v[i] = cdpr_v3_sub(e->a_all[i], cdpr_m3_mul_v(R, e->b_all[i]));
+        double turn, fixed;
+        L[i] = cable_lstar(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R, at, &turn);
+        cdpr_vec3 rb = cdpr_m3_mul_v(R, e->b_all[i]);
+        end[i] = proximal_end(e, i, cdpr_v3_add(at, rb), &fixed);
+        if (e->cable_all[i].has_pulley) {
+            L[i] -= fixed;
+            finite = isfinite(L[i]) && isfinite(end[i].x) && isfinite(end[i].y) && isfinite(end[i].z);
+        }
+        v[i] = cdpr_v3_sub(end[i], rb);
+    }
+    if (!finite) { /* a pulley's geometry at that pose: its distal anchor on the swivel axis */
+        memset(out, 0, sizeof *out);
+        out->method = CDPR_EST_LSQ;
+        out->flags = CDPR_EST_FLAG_NONFINITE;
+        out->valid = !(out->flags & e->def.invalid_mask);
+        return;
     }
     for (int k = 0; k < e->n_lower; ++k) out->lstar[e->lower[k]] = L[e->lower[k]];
     cdpr_vec3 p = in->target;
@@ -535,7 +607,7 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
         for (int k = 0; k < e->n_lower; ++k) {
             int i = e->lower[k];
             alpha += in->rise[i];
-            s += e->a[k].z - in->target.z - e->b[k].z - L[i] * sin(in->rise[i]);
+            s += end[i].z - in->target.z - e->b[k].z - L[i] * sin(in->rise[i]);
         }
         out->alpha = alpha;
         out->ez_level = s / e->n_lower;

@@ -445,7 +445,7 @@ static void check_closed_loop(setup *s, const cdpr_model *m)
     cdpr_estimator est;
     cdpr_estimator_def ed = sc->control.estimator;
     ed.model = m;
-    if (cdpr_estimator_init(&est, &ed, err, sizeof err) != CDPR_OK) module_error(s, "control.estimator", err);
+    if (cdpr_estimator_init(&est, &ed, err, sizeof err) != CDPR_OK) module_error(s, "control", err) /* its messages name estimator.<field> */;
 }
 
 /* ---- the robot as built ---- */

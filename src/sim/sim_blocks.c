@@ -453,7 +453,7 @@ static int loop_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_blo
         if (cdpr_estimator_init(&eb->est, &ed, err, sizeof err) == CDPR_OK) eb->active = 1;
         else if (control) {
             free(eb);
-            return -cdpr_sim_module_error(fn, user, "control.estimator", err);
+            return -cdpr_sim_module_error(fn, user, "control", err); /* its messages name estimator.<field> */
         }
     } else if (control) {
         free(eb);
