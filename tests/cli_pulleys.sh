@@ -126,5 +126,76 @@ tip=$(sed -n 's/.*tips within \([-0-9.e+]*\) m of the recorded ones.*/\1/p' "$T/
 python3 -c "import sys; sys.exit(0 if float('${tip:-nan}') < 1e-9 else 1)" ||
     fail "view's towers from the pulleys' resultants differ from the plant's by ${tip:-?} m: $(cat "$T/view.out")"
 
+# ---- the closed loop over pulleys (docs/estimation.md, "Pulleys") ----
+ideal="--set sensors.ideal=true"
+paper_cfg="--set wind.enabled=false --set damper.enabled=false --set filter.enabled=false"
+rms() { python3 -c "import json,sys; print(json.load(open(sys.argv[1] + '/summary.json'))['errors'][sys.argv[2]]['rms'])" "$1" "$2"; }
+# the estimator's error, ideal sensors, open loop: pulleys against the paper's point anchors, both kinds. Over
+# pulleys the length model adds only kappa dn^2 / 2 L_f (nm at these offsets), so the error must stay that of the
+# point anchors (the shifts' prediction, the zero rotation of the paper's kind): within a factor 1.5 of it
+for kind in paper cables; do
+    "$CDPR" run "$EX" --quiet -o "$T/ol_$kind" $ideal --set control.estimator.kind=$kind >/dev/null 2>&1 ||
+        fail "open loop over pulleys, $kind estimator"
+    "$CDPR" run "$SRC/examples/paper.yaml" --quiet -o "$T/olp_$kind" $ideal $paper_cfg --set control.enabled=false \
+        --set control.estimator.kind=$kind >/dev/null 2>&1 || fail "open loop on point anchors, $kind estimator"
+    a=$(rms "$T/ol_$kind" ez_est_error); b=$(rms "$T/olp_$kind" ez_est_error)
+    echo "estimator ($kind) error RMS, ideal sensors: pulleys $a m, point anchors $b m"
+    python3 -c "import sys; a, b = float('$a'), float('$b'); sys.exit(0 if a < 1.5 * b and a > b / 1.5 else 1)" ||
+        fail "estimator ($kind) error over pulleys $a m against $b m on point anchors"
+done
+"$CDPR" run "$EX" --quiet -o "$T/cl" $ideal --set control.enabled=true >/dev/null 2>&1 || fail "closed loop over pulleys"
+"$CDPR" run "$SRC/examples/paper.yaml" --quiet -o "$T/clp" $ideal $paper_cfg --set control.enabled=true >/dev/null 2>&1 ||
+    fail "closed loop on point anchors"
+a=$(rms "$T/cl" ez); b=$(rms "$T/clp" ez)
+echo "compensated e_z RMS, ideal sensors: pulleys $a m, point anchors $b m"
+python3 -c "import sys; sys.exit(0 if float('$a') < 1.5 * float('$b') else 1)" || fail "compensated e_z over pulleys $a m against $b m"
+
+# ---- radius -> 0: the closed loop converges to the point anchors' run. Pulleys of radius r at the paper's anchors,
+# winches r below them on the axis: every length moves by O(r) (the exit point r (1 + cos phi) out and r sin phi up,
+# the run longer by r (1 + wrap)), so the difference must fall linearly with r. The paper's estimator amplifies a
+# length by L/h ~ 1e4 at the sub-millimetre drops of the compensated run, the `cables` fit by ~1: measured 1.9e-5 m
+# (r = 1e-6 m) and 1.9e-7 m (r = 1e-8 m) for the paper's kind, below the output's 1e-9 m for `cables`. Against the
+# point anchors' run with method lsq, which the paper's kind takes over pulleys. ----
+small() {
+    local r=$1 S="" i j b
+    local B=("-10,-10" "10,-10" "10,10" "-10,10")
+    for i in 1 2 3 4; do
+        j=$((i + 4)); b=${B[$((i - 1))]}
+        S="$S --set robot.cables[$i].pulley.radius=$r --set robot.cables[$i].pulley.winch=[$b,$(python3 -c "print(15 - $r)")]"
+        S="$S --set robot.cables[$j].pulley.radius=$r --set robot.cables[$j].height=4.25"
+        S="$S --set robot.cables[$j].pulley.winch=[$b,$(python3 -c "print(4.25 - $r)")]"
+    done
+    echo "$S"
+}
+short="--set simulation.duration=60 --set control.enabled=true"
+for kind in paper cables; do
+    method=auto; [ $kind = paper ] && method=lsq
+    "$CDPR" run "$SRC/examples/paper.yaml" --quiet -o "$T/r0p_$kind" $ideal $paper_cfg $short \
+        --set control.estimator.kind=$kind --set control.estimator.method=$method >/dev/null 2>&1 || fail "r -> 0: point anchors"
+    for r in 1e-6 1e-8; do
+        "$CDPR" run "$EX" --quiet -o "$T/r0_${kind}_$r" $ideal $short --set control.estimator.kind=$kind $(small $r) \
+            >/dev/null 2>&1 || fail "r -> 0: pulleys of radius $r"
+    done
+    python3 - "$T/r0p_$kind" "$T/r0_${kind}_1e-6" "$T/r0_${kind}_1e-8" "$kind" <<'PY' || fail "r -> 0 ($kind estimator)"
+import csv, sys
+ref, a, b, kind = sys.argv[1:5]
+def load(d):
+    return list(csv.DictReader(open(d + "/timeseries.csv")))
+R = load(ref)
+def worst(d, key):
+    rows = load(d)
+    assert len(rows) == len(R)
+    return max(abs(float(x[key]) - float(y[key])) for x, y in zip(rows, R))
+za, zb = worst(a, "z"), worst(b, "z")
+print("r -> 0, %s estimator: closed loop's z off the point anchors' by %.3g m at r = 1e-6, %.3g m at r = 1e-8"
+      % (kind, za, zb))
+if kind == "paper":
+    ok = zb < 1e-6 and 30 < za / max(zb, 1e-300) < 300   # linear in r (a ratio of 100)
+else:
+    ok = za < 1e-8 and zb < 1e-8                         # the output's 1e-9 m digits
+sys.exit(0 if ok else 1)
+PY
+done
+
 [ $fails -eq 0 ] && echo "cli_pulleys: all checks passed"
 exit $fails

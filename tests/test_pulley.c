@@ -6,11 +6,15 @@
  * axes to winches off the axis; the plant's tension (the cable law on the whole run's stretch), its wrench (J^T f)
  * and the tower's deflection (the cantilever formula under the pulley's resultant, by hand); the reciprocal force on
  * the platform against minus the finite-difference gradient of the first-order stretch; the stiffness's symmetry;
- * the pre-tensioned rest lengths' round trip; and the point-anchor robot unchanged.
+ * the pre-tensioned rest lengths' round trip; and the point-anchor robot unchanged. The estimator over pulleys: the
+ * exit point and its swing with the platform by hand; the length model it uses (the free segment from the exit point
+ * at an estimated pose, plus the winch segment and the wrap there) against the run's exact length, off by the
+ * second-order term kappa dn^2 / (2 L_f) that docs/estimation.md states; exact recovery of a known pose.
  */
 #include <float.h>
 #include <stdlib.h>
 
+#include "cdpr/estimator.h"
 #include "cdpr/kinematics.h"
 #include "cdpr/plant.h"
 #include "cdpr/random.h"
@@ -358,6 +362,139 @@ static void test_rest_lengths_round_trip(void **state)
     cdpr_model_destroy(m);
 }
 
+
+/* By hand, the level case: entry A = (0, 0, 10), axis +z, r = 0.5, the distal anchor P = (5.5, 0, 10) level with A:
+ * s = rho - r = 5, h = 0, so cos phi = r / s = 0.1, sin phi = sqrt(0.99): the exit point is E = (r + r cos phi, 0,
+ * 10 + r sin phi) = (0.55, 0, 10 + 0.5 sqrt(0.99)). P moved by d along y (normal to the pulley's plane) turns the plane
+ * by atan(d / 5.5) about the axis: E keeps its distance from the axis to first order, so it moves along y by
+ * 0.55 d / 5.5 = kappa d, kappa = r (1 + cos phi) / rho = 0.1. */
+static void test_exit_point_shift_by_hand(void **state)
+{
+    (void)state;
+    test_robot r;
+    one_pulley_robot(&r, cdpr_v3(0, 0, 0));
+    cdpr_model *m = test_build(&r);
+    const cdpr_cable *c = &m->cables[0];
+    cdpr_pulley_run run = cdpr_pulley_geometry(c, c->proximal, cdpr_v3(5.5, 0, 10));
+    assert_near(run.exit.x, 0.55, 1e-15);
+    assert_near(run.exit.y, 0.0, 1e-15);
+    assert_near(run.exit.z, 10.0 + 0.5 * sqrt(0.99), 1e-14);
+    assert_near(run.kappa, 0.1, 1e-15);
+    double d = 1e-4;
+    cdpr_vec3 ep = cdpr_pulley_geometry(c, c->proximal, cdpr_v3(5.5, d, 10)).exit;
+    cdpr_vec3 em = cdpr_pulley_geometry(c, c->proximal, cdpr_v3(5.5, -d, 10)).exit;
+    assert_near((ep.y - em.y) / (2 * d), 0.1, 1e-9);
+    assert_near((ep.x - em.x) / (2 * d), 0.0, 1e-12);
+    /* moved by d up, in the plane: E slides along the circle, by r dphi with dphi = d / s to first order (psi =
+     * atan2(h, s) turns, alpha = acos(r / D) not: D is stationary at h = 0) */
+    ep = cdpr_pulley_geometry(c, c->proximal, cdpr_v3(5.5, 0, 10 + d)).exit;
+    em = cdpr_pulley_geometry(c, c->proximal, cdpr_v3(5.5, 0, 10 - d)).exit;
+    double cphi = 0.1, sphi = sqrt(0.99);
+    assert_near((ep.x - em.x) / (2 * d), 0.5 * (-sphi) / 5.0, 1e-9);
+    assert_near((ep.z - em.z) / (2 * d), 0.5 * cphi / 5.0, 1e-9);
+    cdpr_model_destroy(m);
+}
+
+/* Rest lengths for which the square pulley robot at pose `truth` carries the tensions f (rigid towers): l0 with
+ * l0 + stretch(f; l0) = the whole run at the truth (the law's stiffness depends on l0: a few fixed-point steps). */
+static void rest_lengths_at(const cdpr_model *m, cdpr_pose truth, const double *f, double *l0)
+{
+    double len[8];
+    cdpr_cable_vectors(m, truth, NULL, len);
+    for (int i = 0; i < m->n_cables; ++i) {
+        l0[i] = len[i];
+        for (int k = 0; k < 20; ++k) l0[i] = len[i] - cdpr_cable_stretch_for_force(&m->cables[i].law, l0[i], f[i]);
+        assert_near(cdpr_lower_segment_length(&m->cables[i].law, l0[i], f[i], 0.0), len[i], 1e-12);
+    }
+}
+
+/* The estimator's length model over a pulley, taken at the target P^ (refine off): the free segment from the exit
+ * point E(P^) plus the winch segment and the wrap at P^. Against the exact run at the true pose it is longer by
+ * kappa dn^2 / (2 L_f) (dn the true anchor's offset from P^ normal to the pulley's plane), to relative order dn / L_f:
+ * off the plane the run grows only through the anchor's distance from the swivel axis, the fixed exit point's
+ * segment through its own length, shorter by about r (1 + cos phi).
+ * Here every lower cable sees an offset of 0.1 m, about half of it normal to its plane. */
+static void test_estimator_length_model(void **state)
+{
+    (void)state;
+    test_robot r;
+    pulley_square_robot(&r, 1, CDPR_TOWER_PAPER, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_vec3 target = cdpr_v3(0.5, -0.3, 4.0), delta = cdpr_v3(0.06, -0.08, -0.01);
+    cdpr_pose truth = {cdpr_v3_add(target, delta), {0, 0, 0}};
+    double f[8], l0[8];
+    for (int i = 0; i < 8; ++i) f[i] = 900.0 + 60.0 * i;
+    rest_lengths_at(m, truth, f, l0);
+    cdpr_estimator_def d = cdpr_default_estimator_def();
+    d.model = m;
+    d.refine = 0;
+    d.coplanar_tol = 1.0; /* the lower ropes leave 0.2 m above the rim */
+    cdpr_estimator est;
+    char err[256];
+    assert_int_equal(cdpr_estimator_init(&est, &d, err, sizeof err), CDPR_OK);
+    cdpr_est_measurement in = {f, l0, NULL, {0, 0, 0}, target, {0, 0, 0}};
+    cdpr_est_output out;
+    cdpr_estimator_estimate(&est, &in, &out, NULL);
+    assert_int_equal(out.method, CDPR_EST_LSQ);
+    for (int i = 4; i < 8; ++i) {
+        const cdpr_cable *c = &m->cables[i];
+        cdpr_vec3 Pt = cdpr_v3_add(truth.p, c->def.distal), Ph = cdpr_v3_add(target, c->def.distal);
+        cdpr_pulley_run at = cdpr_pulley_geometry(c, c->proximal, Ph);
+        double dn = cdpr_v3_dot(cdpr_v3_sub(Pt, Ph), at.normal);
+        double model_error = out.lstar[i] - cdpr_v3_norm(cdpr_v3_sub(at.exit, Pt));
+        double predicted = 0.5 * at.kappa * dn * dn / at.free_length;
+        print_message("pulleys: cable %d: length model off by %.4g m, kappa dn^2 / 2 L_f = %.4g m (dn %.3f m)\n", i + 1,
+                      model_error, predicted, dn);
+        assert_true(predicted > 1e-7);
+        assert_near(model_error, -predicted, 0.02 * predicted); /* the model is the longer */
+    }
+    cdpr_model_destroy(m);
+}
+
+/* A known pose recovered over pulleys (rigid towers, consistent data): both kinds take the exit points again at their
+ * first estimate (the paper's kind at its least-squares offset), whose error is second order in the offset (above),
+ * so that the refined estimate is exact to rounding. */
+static void test_estimator_recovers_pose(void **state)
+{
+    (void)state;
+    for (int tilted = 0; tilted < 2; ++tilted) {
+        test_robot r;
+        pulley_square_robot(&r, 1, CDPR_TOWER_PAPER, tilted);
+        cdpr_model *m = test_build(&r);
+        cdpr_vec3 target = cdpr_v3(0.5, -0.3, 4.0);
+        cdpr_vec3 deltas[2] = {cdpr_v3(0.004, -0.003, -0.008), cdpr_v3(0.0, 0.0, -0.008)};
+        for (int k = 0; k < 2; ++k) {
+            cdpr_pose truth = {cdpr_v3_add(target, deltas[k]), {0, 0, 0}};
+            double f[8], l0[8];
+            for (int i = 0; i < 8; ++i) f[i] = 900.0 + 60.0 * i;
+            rest_lengths_at(m, truth, f, l0);
+            for (int kind = 0; kind < 2; ++kind) {
+                cdpr_estimator_def d = cdpr_default_estimator_def();
+                d.model = m;
+                d.kind = kind ? CDPR_EST_KIND_CABLES : CDPR_EST_KIND_PAPER;
+                d.coplanar_tol = 1.0;
+                cdpr_estimator est;
+                char err[256];
+                assert_int_equal(cdpr_estimator_init(&est, &d, err, sizeof err), CDPR_OK);
+                cdpr_est_measurement in = {f, l0, NULL, {0, 0, 0}, target, {0, 0, 0}};
+                cdpr_est_output out, first;
+                cdpr_estimator_estimate(&est, &in, &out, NULL);
+                est.def.refine = 0;
+                cdpr_estimator_estimate(&est, &in, &first, NULL);
+                double e1 = fabs(first.ez - deltas[k].z), e = fabs(out.ez - deltas[k].z);
+                print_message("pulleys: %s axes, offset %d, %s kind: ez off by %.3g m (first pass %.3g m)\n",
+                              tilted ? "tilted" : "vertical", k + 1, kind ? "cables" : "paper", e, e1);
+                assert_true(out.valid);
+                assert_true(e1 > 1e-12 || k == 1); /* the first pass is off, the vertical offset barely (in-plane) */
+                assert_near(out.offset.x, deltas[k].x, 1e-10);
+                assert_near(out.offset.y, deltas[k].y, 1e-10);
+                assert_near(out.offset.z, deltas[k].z, 1e-10);
+            }
+        }
+        cdpr_model_destroy(m);
+    }
+}
+
 static int issues;
 static void count_issue(void *user, const char *path, const char *message)
 {
@@ -391,6 +528,9 @@ int main(void)
         cmocka_unit_test(test_stiffness_symmetric),
         cmocka_unit_test(test_rest_lengths_round_trip),
         cmocka_unit_test(test_validation),
+        cmocka_unit_test(test_exit_point_shift_by_hand),
+        cmocka_unit_test(test_estimator_length_model),
+        cmocka_unit_test(test_estimator_recovers_pose),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -486,7 +486,12 @@ void cdpr_estimator_estimate(const cdpr_estimator *e, const cdpr_est_measurement
         if (e->def.kind == CDPR_EST_KIND_CABLES) p = cdpr_v3_add(p, out->offset);
         else p.z += out->ez;
         if (predict) cdpr_estimator_predict_shifts(e, p, in->target_rpy, in->tension, shift);
-        ei.chord_at = &p;
+        cdpr_vec3 at = p; /* the paper's kind: the exit points swing with the horizontal offset too (LSQ has it) */
+        if (e->def.kind == CDPR_EST_KIND_PAPER && e->n_lower_pulleys > 0 && out->offset_xy_valid) {
+            at.x += out->offset.x;
+            at.y += out->offset.y;
+        }
+        ei.chord_at = &at;
         cdpr_estimator_step(e, &ei, out);
     }
     if (shift_out) memcpy(shift_out, shift, sizeof(double) * (size_t)e->n_cables);
