@@ -3,9 +3,10 @@
 #
 # PAPER_DIR is the output of `cdpr paper` (its open_loop and compensated runs: massless straight cables). This
 # script runs the same two runs with sagging cables (sag: irvine, Dyneema 975 kg/m^3), once with the paper's
-# estimator and once with control.estimator.sag_correction, and writes into OUT:
+# estimator and once with control.estimator.sag_correction, and the same two runs of examples/pulleys.yaml (straight
+# cables over 0.15 m swivel pulleys; its filter on, as examples/paper.yaml's), and writes into OUT:
 #   block.sag-paper   the Markdown table of docs/model.md ("What sag does to the paper robot");
-#   values            sag:CASE:KEY<TAB>VALUE lines for the prose (CASE straight | sag | corrected; KEY start_ez,
+#   values            sag:CASE:KEY<TAB>VALUE lines for the prose (CASE straight | sag | corrected | pulleys; KEY start_ez,
 #                     ez, est, comp_ez, comp_est in mm, 3 significant digits; up_min, up_max, low_min, low_max
 #                     in N);
 #   sag_paper.png     the figure docs/figures/sag_paper.png (gnuplot): e_z and the estimate along the open loop,
@@ -26,10 +27,15 @@ sag=(--set robot.cable_defaults.sag=irvine --set robot.cable_defaults.density=97
     -o "$out/corrected" >/dev/null 2>"$out/corrected.err" ||
     { cat "$out/corrected.err" >&2; echo "sag-paper.sh: cdpr paper with sag and sag_correction failed" >&2; exit 1; }
 
-python3 - "$paper/runs" "$out/sag/runs" "$out/corrected/runs" "$out" <<'PY'
+pulleys="$(cd "$(dirname "$0")/.." && pwd)/examples/pulleys.yaml"
+"$cdpr" paper "$pulleys" --only open_loop,compensated --no-run-plots --quiet --set filter.enabled=true \
+    -o "$out/pulleys" >/dev/null 2>"$out/pulleys.err" ||
+    { cat "$out/pulleys.err" >&2; echo "sag-paper.sh: cdpr paper examples/pulleys.yaml failed" >&2; exit 1; }
+
+python3 - "$paper/runs" "$out/sag/runs" "$out/corrected/runs" "$out/pulleys/runs" "$out" <<'PY'
 import csv, json, sys
-dirs = dict(zip(("straight", "sag", "corrected"), sys.argv[1:4]))
-out = sys.argv[4]
+dirs = dict(zip(("straight", "sag", "corrected", "pulleys"), sys.argv[1:5]))
+out = sys.argv[5]
 
 def g3(v):
     """3 significant digits, trailing zeros kept, never fewer than the integer digits."""
@@ -74,9 +80,11 @@ with open(out + "/values", "w") as f:
             f.write("sag:%s:%s\t%s\n" % (case, k, x))
 label = {"straight": ("massless, straight (the paper)", "the paper's (eq. 8-15)"),
          "sag": ("sagging (Irvine), 975 kg/m³", "the paper's (eq. 8-15)"),
-         "corrected": ("sagging (Irvine), 975 kg/m³", "`sag_correction: true`")}
+         "corrected": ("sagging (Irvine), 975 kg/m³", "`sag_correction: true`"),
+         "pulleys": ("massless, straight, over 0.15 m pulleys (`examples/pulleys.yaml`)",
+                     "the paper's (eq. 11-15, least squares from the exit points)")}
 with open(out + "/block.sag-paper", "w") as f:
-    f.write("| cables (point anchors only) | estimator | start e_z (mm) | open loop: e_z RMS (mm) | upper tensions (N) "
+    f.write("| cables | estimator | start e_z (mm) | open loop: e_z RMS (mm) | upper tensions (N) "
             "| lower tensions (N) | open loop: estimator error RMS (mm) | compensated: e_z RMS (mm) "
             "| compensated: estimator error RMS (mm) |\n")
     f.write("|---|---|---:|---:|---:|---:|---:|---:|---:|\n")
@@ -87,7 +95,7 @@ with open(out + "/block.sag-paper", "w") as f:
 # every 10th row (10 Hz) for the figure: t, e_z and the estimate of each case, mm
 for run in ("open_loop", "compensated"):
     with open("%s/%s.dat" % (out, run), "w") as f:
-        f.write("# t ez_straight est_straight ez_sag est_sag ez_corrected est_corrected (mm)\n")
+        f.write("# t ez_straight est_straight ez_sag est_sag ez_corrected est_corrected ez_pulleys est_pulleys (mm)\n")
         n = min(len(series[c][run]) for c in dirs)
         for k in range(0, n, 10):
             t = series["straight"][run][k][0]

@@ -18,6 +18,7 @@ if ! command -v nm > /dev/null; then
     exit 1
 fi
 files="estimation/sensors.c estimation/estimator.c estimation/frustum.c estimation/lsq.c core/cable.c core/random.c
+       core/catenary.c plant/kinematics.c
        control/pid.c control/winch.c control/controller.c"
 status=0
 checked=0
