@@ -277,6 +277,28 @@ static double tower_shapes(view_data *d, const double *v, double *out)
     return worst;
 }
 
+/* Over a pulley the rope leaves from its exit point, which moves with the platform: its offset from the entry point
+ * (the anchor the page draws, deflected with its tower) at the row's pose, by the plant's geometry
+ * (cdpr_pulley_geometry); 0 for a point anchor. out has 3 n_cables entries. */
+static void exit_points(const view_data *d, const double *v, double *out)
+{
+    const cdpr_model *m = d->model;
+    cdpr_pose pose = {cdpr_v3(v[d->c.pose[0]], v[d->c.pose[1]], v[d->c.pose[2]]),
+                      {v[d->c.pose[3]], v[d->c.pose[4]], v[d->c.pose[5]]}};
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    for (int i = 0; i < m->n_cables; ++i) {
+        const cdpr_cable *c = &m->cables[i];
+        cdpr_vec3 o = cdpr_v3(0, 0, 0);
+        if (c->has_pulley) {
+            cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
+            o = cdpr_v3_sub(cdpr_pulley_geometry(c, c->proximal, P).exit, c->proximal);
+        }
+        out[3 * i] = o.x;
+        out[3 * i + 1] = o.y;
+        out[3 * i + 2] = o.z;
+    }
+}
+
 /* ---- the platform's drawing ---- */
 
 /* The solid of the platform's mass and inertia (about its centre of mass, platform axes): a cylinder
@@ -378,7 +400,8 @@ static int load_robot(view_data *d, const char *dir, const char *who)
     return 0;
 }
 
-/* Frame layout: t, ref[6], err[6], tension[n_cables], deflection[2 n_samples], wind[3], damper. */
+/* Frame layout: t, ref[6], err[6], tension[n_cables], deflection[2 n_samples], wind[3], damper, and with pulleys
+ * exit[3 n_cables]. */
 static void plan_frames(view_data *d, int max_frames)
 {
     /* every stride-th row and the last: at most max_frames */
@@ -392,7 +415,8 @@ static void plan_frames(view_data *d, int max_frames)
     d->off_defl = d->off_tension + d->model->n_cables;
     d->off_wind = d->off_defl + 2 * d->n_samples;
     d->off_damper = d->off_wind + 3;
-    d->width = d->off_damper + 1;
+    d->off_exit = d->off_damper + 1;
+    d->width = d->off_exit + (d->model->n_pulleys > 0 ? 3 * d->model->n_cables : 0);
     d->n_buckets = d->rows < VIEW_PLOT_BUCKETS ? (int)d->rows : VIEW_PLOT_BUCKETS;
 }
 
@@ -409,6 +433,7 @@ static void record_frame(view_data *d, int fi, const double *v)
     if (diff > d->defl_check) d->defl_check = diff;
     for (int k = 0; k < 3; ++k) fr[d->off_wind + k] = d->c.wind[k] >= 0 ? v[d->c.wind[k]] : 0.0;
     fr[d->off_damper] = d->c.damper >= 0 ? v[d->c.damper] : 0.0;
+    if (d->model->n_pulleys > 0) exit_points(d, v, fr + d->off_exit);
 }
 
 /* Running maxima and the plots' envelopes of one row. */

@@ -48,6 +48,7 @@ typedef struct view_data {
     long stride;
     int n_frames, width;
     int off_ref, off_err, off_tension, off_defl, off_wind, off_damper;
+    int off_exit; /* with pulleys: 3 n_cables offsets of each rope's exit point from its entry point (else none) */
     double *frames;
     view_tower_plan *towers;
     int n_samples;

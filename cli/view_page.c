@@ -179,7 +179,7 @@ static void write_data(FILE *f, const view_data *d)
     write_robot(f, d);
     int wind = d->wind_max > 0.0, damper = m->damper.enabled && d->c.damper >= 0;
     fprintf(f, ",\n\"frames\":{\"n\":%d,\"units\":{\"t\":1,\"ref_pos\":1e-4,\"ref_rot\":1e-6,\"err_pos\":1e-6,"
-               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6},\n\"t\":[",
+               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6,\"exit\":1e-6},\n\"t\":[",
             d->n_frames);
     for (int fi = 0; fi < d->n_frames; ++fi)
         fprintf(f, "%s%.10g%s", fi ? "," : "", d->frames[(size_t)fi * (size_t)d->width], fi % 64 == 63 ? "\n" : "");
@@ -194,6 +194,8 @@ static void write_data(FILE *f, const view_data *d)
     else fputs(",\n\"wind\":null", f);
     if (damper) frame_array(f, d, "damper", d->off_damper, 1, 1e-6);
     else fputs(",\n\"damper\":null", f);
+    if (m->n_pulleys > 0) frame_array(f, d, "exit", d->off_exit, 3 * m->n_cables, 1e-6);
+    else fputs(",\n\"exit\":null", f);
     fputc('}', f);
     write_plots(f, d);
     fputs("}\n", f);

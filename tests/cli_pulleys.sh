@@ -4,7 +4,8 @@
 # status 2, and so is eq. 8-10's frustum estimator, which needs fixed lower anchors; `cdpr ik`'s lengths are the whole runs, against the
 # pulley geometry worked out here independently (the tangent from the platform anchor to the pulley's circle,
 # in Python); a run completes, and its resolved.yaml reproduces it byte for byte; `cdpr view` rebuilds the towers'
-# deflections from the pulleys' resultants as the plant loads them.
+# deflections from the pulleys' resultants as the plant loads them, and draws the ropes from the exit points; the
+# closed loop over pulleys against the point anchors' (the estimator's error, the compensated e_z, radius -> 0).
 set -u
 CDPR=$1
 SRC=$2
@@ -125,6 +126,48 @@ cmp -s "$T/a/timeseries.csv" "$T/b/timeseries.csv" || fail "resolved.yaml does n
 tip=$(sed -n 's/.*tips within \([-0-9.e+]*\) m of the recorded ones.*/\1/p' "$T/view.out")
 python3 -c "import sys; sys.exit(0 if float('${tip:-nan}') < 1e-9 else 1)" ||
     fail "view's towers from the pulleys' resultants differ from the plant's by ${tip:-?} m: $(cat "$T/view.out")"
+# and it draws each rope from its pulley's exit point: the page's offsets of the exit points from the entry points
+# against the tangent from the platform's anchor to the pulley's circle, worked out here from the CSV's poses
+python3 - "$T/w" <<'PY' || fail "view's exit points against the hand geometry"
+import csv, json, math, re, sys
+d = sys.argv[1]
+D = json.loads(re.search(r'<script type="application/json" id="cdpr-data">(.*?)</script>', open(d + "/replay.html").read(),
+                         re.S).group(1))
+F, rows = D["frames"], list(csv.DictReader(open(d + "/timeseries.csv")))
+stride, n, NC, u = D["run"]["stride"], F["n"], len(D["robot"]["cables"]), F["units"]["exit"]
+r = 0.15
+bases = [(-10, -10), (10, -10), (10, 10), (-10, 10)]
+c = 0.28284271247461906
+sx, sy = [-1, 1, 1, -1], [-1, -1, 1, 1]
+worst = 0.0
+for fi in range(0, n, 37):
+    row = rows[fi * stride if fi < n - 1 else len(rows) - 1]   # every stride-th row, and the last
+    px, py, pz = float(row["x"]), float(row["y"]), float(row["z"])
+    ro, pi, ya = float(row["roll"]), float(row["pitch"]), float(row["yaw"])
+    cr, sr, cp, sp, cy, sy_ = math.cos(ro), math.sin(ro), math.cos(pi), math.sin(pi), math.cos(ya), math.sin(ya)
+    Rm = [[cy * cp, cy * sp * sr - sy_ * cr, cy * sp * cr + sy_ * sr],
+          [sy_ * cp, sy_ * sp * sr + cy * cr, sy_ * sp * cr - cy * sr],
+          [-sp, cp * sr, cp * cr]]
+    for i in range(8):
+        j = i % 4
+        A = (bases[j][0], bases[j][1], 15.0 if i < 4 else 4.10)
+        b = (c * sx[j], c * sy[j], -0.25 if i < 4 else 0.25)
+        P = [(px, py, pz)[k] + sum(Rm[k][m] * b[m] for m in range(3)) for k in range(3)]
+        ex_, ey_ = P[0] - A[0], P[1] - A[1]
+        rho = math.hypot(ex_, ey_); er = (ex_ / rho, ey_ / rho)
+        x, y = rho, P[2] - A[2]
+        dx, dy = x - r, y
+        D_ = math.hypot(dx, dy)
+        for sgn in (1, -1):   # the tangent point whose clockwise tangent (sin t, -cos t) points at P
+            t = math.atan2(dy, dx) + sgn * math.acos(r / D_)
+            qx, qy = r + r * math.cos(t), r * math.sin(t)
+            if (x - qx) * math.sin(t) + (y - qy) * (-math.cos(t)) > 0:
+                hand = (qx * er[0], qx * er[1], qy)
+        got = [F["exit"][fi * 3 * NC + 3 * i + k] * u for k in range(3)]
+        worst = max(worst, max(abs(got[k] - hand[k]) for k in range(3)))
+print("view: exit points' offsets within %.3g m of the hand geometry" % worst)
+sys.exit(0 if worst < 2e-6 else 1)   # the page's 1e-6 m units
+PY
 
 # ---- the closed loop over pulleys (docs/estimation.md, "Pulleys") ----
 ideal="--set sensors.ideal=true"

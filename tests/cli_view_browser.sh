@@ -66,6 +66,14 @@ shoot "$T/paper" 0 tension paper_t0
 shoot "$T/paper" 15 tension paper_mid
 python3 "$SRC/tests/browser/check_replay.py" "$T/paper/replay.html" "${shots[@]}" || fail "the paper's replay (above)"
 
+# the paper's robot over swivel pulleys: each rope drawn from its pulley's exit point (frames' "exit")
+"$CDPR" run "$SRC/examples/pulleys.yaml" --quiet --set simulation.duration=30 -o "$T/pulleys" >/dev/null 2>&1 ||
+    die "cdpr run (pulleys) failed"
+"$CDPR" view "$T/pulleys" --quiet || die "cdpr view (pulleys) failed"
+shots=()
+shoot "$T/pulleys" 15 tension pulleys_mid
+python3 "$SRC/tests/browser/check_replay.py" "$T/pulleys/replay.html" "${shots[@]}" || fail "the replay over pulleys (above)"
+
 # slack cables: the paper's robot with its lower cables pretensioned to 50 N only goes slack on
 # two of them; they must be drawn dashed in the slack colour where they are
 "$CDPR" run --quiet --set simulation.duration=30 --set simulation.pretension.lower=50 -o "$T/slack" >/dev/null ||

@@ -550,11 +550,13 @@
     platform.ghost.position.set(refp[0], refp[1], refp[2]);
     platform.ghost.setRotationFromEuler(euler.set(refr[0], refr[1], refr[2], 'ZYX'));
     if (platform.damper && F.damper) platform.damper.rotation.z = E * val(F.damper, 1, 0, U.damper);
-    /* cables: from the (deflected) anchor to the platform's anchor */
+    /* cables: from the (deflected) anchor, or over a pulley from its exit point, to the platform's anchor */
     for (i = 0; i < NC; ++i) {
       var c = cablesG[i], d = c.def;
       if (d.tower >= 0) c.a.copy(towersG[d.tower].points[d.sample + 1]);
       else c.a.set(d.proximal[0], d.proximal[1], d.proximal[2]);
+      if (F.exit) c.a.set(c.a.x + val(F.exit, 3 * NC, 3 * i, U.exit), c.a.y + val(F.exit, 3 * NC, 3 * i + 1, U.exit),
+                          c.a.z + val(F.exit, 3 * NC, 3 * i + 2, U.exit));
       c.b.copy(platform.anchors[i].position);
       platform.group.localToWorld(c.b);
       c.tension = val(F.tension, NC, i, U.tension);
