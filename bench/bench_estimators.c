@@ -1,9 +1,9 @@
-/* bench_estimators.c [KIND] [N] — the cost of one cdpr_estimator_estimate (shift prediction, estimate,
- * refinement) of each estimator kind on the paper robot near its target (lengths and tensions of a rigid
+/* bench_estimators.c [KIND] [N] [FILE] — the cost of one cdpr_estimator_estimate (shift prediction, estimate,
+ * refinement) of each estimator kind on the paper robot (or FILE's, e.g. examples/pulleys.yaml) near its target (lengths and tensions of a rigid
  * robot, not a consistent measurement: only the cost is of interest): N estimates (default 1000) of
  * kind 0 (paper) or 1 (cables), a tension changed a little each time. Counted by instructions, which a
  * shared machine does not change (bench/results/estimators.txt):
- *   valgrind --tool=callgrind --toggle-collect=cdpr_estimator_estimate build/bench/bench_estimators KIND
+ *   valgrind --tool=callgrind --toggle-collect=cdpr_estimator_estimate build/bench/bench_estimators KIND [N FILE]
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +16,9 @@ int main(int argc, char **argv)
     int kind = argc > 1 ? atoi(argv[1]) : 0, n = argc > 2 ? atoi(argv[2]) : 1000;
     cdpr_scenario sc;
     const char *yaml = cdpr_paper_scenario_yaml();
-    if (cdpr_scenario_load_string("paper", yaml, strlen(yaml), NULL, 0, &sc, NULL, NULL) != CDPR_OK) return 1;
+    cdpr_status st = argc > 3 ? cdpr_scenario_load_file(argv[3], NULL, 0, &sc, NULL, NULL)
+                              : cdpr_scenario_load_string("paper", yaml, strlen(yaml), NULL, 0, &sc, NULL, NULL);
+    if (st != CDPR_OK) return 1;
     cdpr_model *m = NULL;
     char err[256] = "";
     if (cdpr_model_create(&sc.robot, &m, err, sizeof err) != CDPR_OK) return 1;

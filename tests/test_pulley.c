@@ -495,6 +495,38 @@ static void test_estimator_recovers_pose(void **state)
     }
 }
 
+/* A target that puts a platform anchor on a pulley's swivel axis leaves its rope no exit point (the geometry is not
+ * finite there): the estimate is flagged NONFINITE and invalid, with zero outputs, for both kinds. */
+static void test_estimator_anchor_on_axis(void **state)
+{
+    (void)state;
+    test_robot r;
+    pulley_square_robot(&r, 1, CDPR_TOWER_PAPER, 0);
+    cdpr_model *m = test_build(&r);
+    const cdpr_cable *c = &m->cables[4]; /* lower, on tower 1's vertical axis through its base */
+    cdpr_vec3 target = cdpr_v3(c->proximal.x - c->def.distal.x, c->proximal.y - c->def.distal.y, 3.0);
+    double f[8], l0[8];
+    for (int i = 0; i < 8; ++i) {
+        f[i] = 1000.0;
+        l0[i] = 20.0;
+    }
+    for (int kind = 0; kind < 2; ++kind) {
+        cdpr_estimator_def d = cdpr_default_estimator_def();
+        d.model = m;
+        d.kind = kind ? CDPR_EST_KIND_CABLES : CDPR_EST_KIND_PAPER;
+        cdpr_estimator est;
+        char err[256];
+        assert_int_equal(cdpr_estimator_init(&est, &d, err, sizeof err), CDPR_OK);
+        cdpr_est_measurement in = {f, l0, NULL, {0, 0, 0}, target, {0, 0, 0}};
+        cdpr_est_output out;
+        cdpr_estimator_estimate(&est, &in, &out, NULL);
+        assert_true(out.flags & CDPR_EST_FLAG_NONFINITE);
+        assert_false(out.valid);
+        assert_near(out.ez, 0.0, 0.0);
+    }
+    cdpr_model_destroy(m);
+}
+
 static int issues;
 static void count_issue(void *user, const char *path, const char *message)
 {
@@ -531,6 +563,7 @@ int main(void)
         cmocka_unit_test(test_exit_point_shift_by_hand),
         cmocka_unit_test(test_estimator_length_model),
         cmocka_unit_test(test_estimator_recovers_pose),
+        cmocka_unit_test(test_estimator_anchor_on_axis),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -213,8 +213,9 @@ static int inputs_finite(const cdpr_estimator *e, const cdpr_est_input *in)
 /* l* of model cable i carrying f (eq. 3-4 inverted, plus the shift of its anchor, eq. 7); with sag_correction, a
  * sagging cable's chord for f with the chord rising as at the target (R, target: attitude and position there),
  * and in *turn the angle (rad) from its end tangent at the platform up to that chord (0 otherwise). */
-static double cable_lstar(const cdpr_estimator *e, int i, double l0, double f, double shift, cdpr_mat3 R,
-                          cdpr_vec3 target, double *turn)
+static inline __attribute__((always_inline)) double cable_lstar(const cdpr_estimator *e, int i, double l0, double f,
+                                                               double shift, cdpr_mat3 R, cdpr_vec3 target,
+                                                               double *turn)
 {
     *turn = 0.0;
     double w = e->weight_all[i];
@@ -244,8 +245,8 @@ static cdpr_vec3 proximal_end(const cdpr_estimator *e, int i, cdpr_vec3 distal, 
     return run.exit;
 }
 
-/* Phase 1: l* of every lower cable and the proximal end A of its straight segment (the anchor, or a pulley's exit
- * point at the geometry's pose; l* is then the free segment's); rise (n_cables entries) receives the levels'
+/* Phase 1: l* of every lower cable and, with pulleys, the proximal end A of its straight segment (the anchor, or a
+ * pulley's exit point at the geometry's pose; l* is then the free segment's; A untouched without pulleys); rise (n_cables entries) receives the levels'
  * readings turned from the end tangents to the chords (sag_correction; otherwise as read), when in->rise is given.
  * Returns 0 when a pulley's geometry is not finite at that pose (its distal anchor on the swivel axis). */
 static int segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, double *L, cdpr_vec3 *A, double *rise,
@@ -261,8 +262,9 @@ static int segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, do
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
         double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
         L[k] = cable_lstar(e, i, in->rest_length[i], f, shift, R, at, &turn);
-        A[k] = proximal_end(e, i, cdpr_v3_add(at, e->b[k]), &fixed);
-        if (e->cable_all[i].has_pulley) {
+        if (e->n_lower_pulleys > 0) A[k] = e->a[k];
+        if (e->n_lower_pulleys > 0 && e->cable_all[i].has_pulley) {
+            A[k] = proximal_end(e, i, cdpr_v3_add(at, e->b[k]), &fixed);
             L[k] -= fixed;
             finite = finite && isfinite(L[k]) && isfinite(A[k].x) && isfinite(A[k].y) && isfinite(A[k].z);
         }
@@ -353,8 +355,9 @@ void cdpr_estimator_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr
         return;
     }
     double L[CDPR_EST_MAX_LOWER], W[CDPR_EST_MAX_LOWER], wbar = 0.0, rise[CDPR_EST_MAX_CABLES];
-    cdpr_vec3 A[CDPR_EST_MAX_LOWER];
-    if (!segment_lengths(e, in, L, A, rise, out)) {
+    cdpr_vec3 Abuf[CDPR_EST_MAX_LOWER];
+    const cdpr_vec3 *A = e->n_lower_pulleys > 0 ? Abuf : e->a; /* the exit points move, the anchors do not */
+    if (!segment_lengths(e, in, L, Abuf, rise, out)) {
         memset(out, 0, sizeof *out);
         out->method = e->method;
         out->flags = CDPR_EST_FLAG_NONFINITE;
@@ -437,7 +440,7 @@ static double anchor_shift(const cdpr_estimator *e, int n, const int *cables, co
     for (int b = 0; b < n; ++b) {
         int j = cables[b];
         const cdpr_cable *c = &e->cable_all[j];
-        if (c->has_pulley) { /* the pulley's resultant of its two segments, as the plant loads the tower */
+        if (e->n_pulleys > 0 && c->has_pulley) { /* the pulley's resultant of its two segments, as the plant loads it */
             cdpr_pulley_run run =
                 cdpr_pulley_geometry(c, c->proximal, cdpr_v3_add(position, cdpr_m3_mul_v(R, e->b_all[j])));
             cdpr_vec3 pull = cdpr_pulley_pull(&run);
@@ -543,8 +546,9 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
         double turn, fixed;
         L[i] = cable_lstar(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R, at, &turn);
         cdpr_vec3 rb = cdpr_m3_mul_v(R, e->b_all[i]);
-        end[i] = proximal_end(e, i, cdpr_v3_add(at, rb), &fixed);
-        if (e->cable_all[i].has_pulley) {
+        end[i] = e->a_all[i];
+        if (e->n_pulleys > 0 && e->cable_all[i].has_pulley) {
+            end[i] = proximal_end(e, i, cdpr_v3_add(at, rb), &fixed);
             L[i] -= fixed;
             finite = isfinite(L[i]) && isfinite(end[i].x) && isfinite(end[i].y) && isfinite(end[i].z);
         }
