@@ -138,6 +138,14 @@ void cli_json_distribution(struct cdpr_json *j, const struct cdpr_distribution *
 /* The same as a table on stdout. */
 void cli_print_distribution(const struct cdpr_distribution *d, int n, const double *T, const struct cdpr_td_result *r,
                             const char *method);
+/* The rest lengths (m) that hold the tensions T at pose with rigid towers, and for a sagging cable its chord, its
+ * hanging arc length, its sag below the chord and the pulls (H, V) at the platform (cdpr_sag_cable_pull): the
+ * "hanging" object of statics and ik --json, a table on stdout. Only for a model with a sagging cable. */
+void cli_json_hanging(struct cdpr_json *j, const cdpr_model *m, cdpr_pose pose, const double *T,
+                      const struct cdpr_td_result *r);
+void cli_print_hanging(const cdpr_model *m, cdpr_pose pose, const double *T, const struct cdpr_td_result *r);
+/* The warning (in buf) when sagging cables' iterations did not settle; 0 when there is none. */
+int cli_sag_warning(const struct cdpr_td_result *r, char *buf, size_t size);
 
 /* Subcommands. */
 int cmd_run(int argc, char **argv);

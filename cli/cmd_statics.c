@@ -8,6 +8,8 @@
 
 #include "cdpr/distribution.h"
 #include "cdpr/interference.h"
+#include "cdpr/kinematics.h"
+#include "cdpr/statics.h"
 #include "cli.h"
 #include "report/json.h"
 
@@ -176,6 +178,107 @@ void cli_print_distribution(const cdpr_distribution *d, int n, const double *T, 
            cdpr_distribution_moment_scale(d), r->rank, r->residual);
 }
 
+/* Cable i at pose carrying T: rest length, chord, arc, sag (m), pulls H and V at the platform (N). */
+static void hanging_cable(const cdpr_model *m, cdpr_pose pose, const double *T, const double *l0, const cdpr_vec3 *l,
+                          int i, double v[6])
+{
+    double span = sqrt(l[i].x * l[i].x + l[i].y * l[i].y), C = cdpr_v3_norm(l[i]);
+    v[0] = l0[i];
+    v[1] = C;
+    if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
+        cdpr_catenary_solution x;
+        cdpr_sag_cable_pull(m, pose, i, T[i], &x, NULL, NULL);
+        v[2] = isfinite(l0[i]) ? l0[i] + x.stretch : (double)NAN;
+        v[3] = isfinite(l0[i]) ? cdpr_catenary_sag(m->cables[i].weight, l0[i], &x, span, l[i].z) : (double)NAN;
+        v[4] = isfinite(l0[i]) ? x.H : (double)NAN;
+        v[5] = isfinite(l0[i]) ? x.V : (double)NAN;
+    } else { /* straight: along the chord */
+        v[2] = C;
+        v[3] = 0.0;
+        v[4] = T[i] * span / C;
+        v[5] = T[i] * l[i].z / C;
+    }
+}
+
+static int hanging_setup(const cdpr_model *m, cdpr_pose pose, const double *T, double **l0, cdpr_vec3 **l)
+{
+    int n = m->n_cables;
+    *l0 = malloc(sizeof(double) * (size_t)n);
+    *l = malloc(sizeof(cdpr_vec3) * (size_t)n);
+    if (!*l0 || !*l) {
+        free(*l0);
+        free(*l);
+        return -1;
+    }
+    cdpr_rest_lengths_for_tensions(m, pose, T, *l0);
+    cdpr_cable_vectors(m, pose, *l, NULL);
+    return 0;
+}
+
+void cli_json_hanging(cdpr_json *j, const cdpr_model *m, cdpr_pose pose, const double *T, const cdpr_td_result *r)
+{
+    double *l0;
+    cdpr_vec3 *l;
+    if (hanging_setup(m, pose, T, &l0, &l) != 0) return;
+    cdpr_json_key(j, "hanging");
+    cdpr_json_begin_object(j);
+    cdpr_json_key_int(j, "sag_iterations", r->sag_iterations);
+    cdpr_json_key_bool(j, "sag_settled", r->sag_settled);
+    cdpr_json_key_number(j, "residual", r->residual);
+    cdpr_json_key(j, "cables");
+    cdpr_json_begin_array(j);
+    for (int i = 0; i < m->n_cables; ++i) {
+        double v[6];
+        hanging_cable(m, pose, T, l0, l, i, v);
+        cdpr_json_begin_object(j);
+        cdpr_json_key_int(j, "index", i + 1);
+        cdpr_json_key_bool(j, "sags", m->cables[i].def.sag == CDPR_SAG_IRVINE);
+        cdpr_json_key_number(j, "tension", T[i]);
+        cdpr_json_key_number(j, "rest_length", v[0]);
+        cdpr_json_key_number(j, "chord", v[1]);
+        cdpr_json_key_number(j, "arc", v[2]);
+        cdpr_json_key_number(j, "sag", v[3]);
+        cdpr_json_key_number(j, "H", v[4]);
+        cdpr_json_key_number(j, "V", v[5]);
+        cdpr_json_end_object(j);
+    }
+    cdpr_json_end_array(j);
+    cdpr_json_end_object(j);
+    free(l0);
+    free(l);
+}
+
+void cli_print_hanging(const cdpr_model *m, cdpr_pose pose, const double *T, const cdpr_td_result *r)
+{
+    double *l0;
+    cdpr_vec3 *l;
+    if (hanging_setup(m, pose, T, &l0, &l) != 0) return;
+    printf("sagging cables pull along their catenaries' end tangents: %d solve%s on the linearised pulls, %s; "
+           "net wrench through the catenaries %.3g N\n",
+           r->sag_iterations, r->sag_iterations == 1 ? "" : "s", r->sag_settled ? "settled" : "NOT settled", r->residual);
+    printf("rest lengths that hold these tensions here (rigid towers); arc = hanging length, sag = largest drop below "
+           "the chord\n");
+    printf("%-6s %5s %14s %12s %12s %10s %12s %12s\n", "cable", "sags", "rest len [m]", "chord [m]", "arc [m]", "sag [m]",
+           "H [N]", "V [N]");
+    for (int i = 0; i < m->n_cables; ++i) {
+        double v[6];
+        hanging_cable(m, pose, T, l0, l, i, v);
+        printf("%-6d %5s %14.6f %12.6f %12.6f %10.6f %12.3f %12.3f\n", i + 1,
+               m->cables[i].def.sag == CDPR_SAG_IRVINE ? "yes" : "no", v[0], v[1], v[2], v[3], v[4], v[5]);
+    }
+    free(l0);
+    free(l);
+}
+
+int cli_sag_warning(const cdpr_td_result *r, char *buf, size_t size)
+{
+    if (r->sag_settled) return 0;
+    snprintf(buf, size, "the sagging cables' tensions did not settle after %d solves on the linearised pulls (net "
+                        "wrench through the catenaries %.3g N): they are the last linearisation's",
+             r->sag_iterations, r->residual);
+    return 1;
+}
+
 /* ---- the command ---- */
 
 static void usage(FILE *f)
@@ -264,6 +367,8 @@ static int statics_pose(const statics_opts *o, const cdpr_scenario *sc, const cl
     cdpr_td_result r;
     cdpr_distribution_solve(d, pose, wt, 1, T, &r);
     const char *method = o->method_s ? o->method_s : "improved-closed-form";
+    char warn[300];
+    int nw = cli_sag_warning(&r, warn, sizeof warn);
     if (o->json) {
         cdpr_json j;
         cdpr_json_init(&j, stdout, 2);
@@ -273,6 +378,11 @@ static int statics_pose(const statics_opts *o, const cdpr_scenario *sc, const cl
         cdpr_json_key_number_array(&j, "weight_wrench", 6, wg);
         cdpr_json_key_number_array(&j, "external_wrench", 6, ext);
         cli_json_distribution(&j, d, n, T, &r);
+        if (m->n_sag > 0) cli_json_hanging(&j, m, pose, T, &r);
+        cdpr_json_key(&j, "warnings");
+        cdpr_json_begin_array(&j);
+        if (nw) cdpr_json_string(&j, warn);
+        cdpr_json_end_array(&j);
         cdpr_json_end_object(&j);
         rc = cli_json_finish(&j, "statics");
     } else {
@@ -281,7 +391,9 @@ static int statics_pose(const statics_opts *o, const cdpr_scenario *sc, const cl
         printf("wrench held: weight (%.1f, %.1f, %.1f) N + external (%.1f, %.1f, %.1f) N, (%.1f, %.1f, %.1f) N*m\n", wg[0], wg[1],
                wg[2], ext[0], ext[1], ext[2], ext[3], ext[4], ext[5]);
         cli_print_distribution(d, n, T, &r, method);
+        if (m->n_sag > 0) cli_print_hanging(m, pose, T, &r);
     }
+    if (nw) fprintf(stderr, "cdpr statics: warning: %s\n", warn);
     if (r.status == CDPR_TD_UNDECIDED && rc == CLI_OK) rc = CLI_FAILED;
     cdpr_distribution_destroy(d);
     free(ref);

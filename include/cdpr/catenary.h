@@ -130,6 +130,11 @@ CDPR_API int cdpr_catenary_chord_for_tension(const cdpr_cable_law *law, double w
 CDPR_API void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, double s, double *px,
                                   double *pz);
 
+/** The sag (m) of the rope in state x over its chord (span, rise): the largest vertical distance of the rope below
+ *  the chord, at the point whose tangent is parallel to the chord (rest-length coordinate s = (H rise / span - V) / w,
+ *  within [0, l0]; w L^2 / 8 H at mid-span for a shallow level rope). 0 for a vertical chord or a weightless rope. */
+CDPR_API double cdpr_catenary_sag(double w, double l0, const cdpr_catenary_solution *x, double span, double rise);
+
 #ifdef __cplusplus
 }
 #endif

@@ -113,7 +113,13 @@ typedef struct cdpr_td_result {
                                  the equilibrium (infeasible: at a bound in the certificate); -1 if none */
     int limiting_bound;     /**< -1: its lower bound (it would have to push or go slack), +1: its upper bound */
     double capacity_margin; /**< N, see the header comment (NAN when not computed) */
-    int iterations;         /**< iterations of the method (QP: Newton steps) */
+    int iterations;         /**< iterations of the method (QP: Newton steps; with sag, of its last solve) */
+    int sag_iterations;     /**< solves on the linearised pulls of sagging cables (cdpr_distribution_solve; 0
+                                 when no cable sags) */
+    int sag_settled;        /**< 1 when no cable sags, or when the tensions hold the wrench through the
+                                 catenaries' own pulls (to 1e-12 of it plus the platform's weight) and the last
+                                 step was below 1e-9 of the tensions; 0: the tensions are the last
+                                 linearisation's, not settled (residual then tells how far off they are) */
 } cdpr_td_result;
 
 /** The platform's weight as a wrench on it at pose: (m g, (R c) x m g). */
@@ -121,7 +127,13 @@ CDPR_API void cdpr_gravity_wrench(const cdpr_model *model, cdpr_pose pose, doubl
 
 /** Solves the distribution at pose for the total wrench w (weight included by the caller), writes the
  *  tensions (n entries; for INFEASIBLE the QP's closest attempt, clamped to the bounds) and the result.
- *  want_margin = 1 also computes the capacity margin. Allocates nothing. */
+ *  want_margin = 1 also computes the capacity margin. Allocates nothing.
+ *  Sagging cables (sag irvine, rigid towers) pull along their catenaries' end tangents, which turn with the
+ *  tension (cdpr_pull_matrix): from the straight cables' distribution, the method is solved again on the pulls
+ *  linearised at the last tensions, W(T') T' ~ (W - G) T + G T' (the structure matrix G, the wrench
+ *  w + (W - G) T), until the wrench is held through the catenaries themselves; every method, its bounds and the
+ *  feasibility, the rank, the limiting cable and the capacity margin are then those of the linearised pulls at
+ *  the solution, residual that of the catenaries' pulls (sag_settled says whether it settled). */
 CDPR_API void cdpr_distribution_solve(cdpr_distribution *d, cdpr_pose pose, const double w[6], int want_margin,
                                       double *tension, cdpr_td_result *res);
 

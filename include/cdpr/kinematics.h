@@ -14,6 +14,7 @@
 #ifndef CDPR_KINEMATICS_H
 #define CDPR_KINEMATICS_H
 
+#include "cdpr/catenary.h"
 #include "cdpr/export.h"
 #include "cdpr/math.h"
 #include "cdpr/model.h"
@@ -71,6 +72,22 @@ CDPR_API void cdpr_cable_vectors(const cdpr_model *model, cdpr_pose pose, cdpr_v
 /** J^T (eq. 2) at a pose, stored column by column: JT[6*i + k], k = 0..2 force, 3..5 moment about the
  *  platform origin (world axes). JT has 6*n_cables entries. For a pulley u_i is along the free segment. */
 CDPR_API void cdpr_structure_matrix(const cdpr_model *model, cdpr_pose pose, double *JT);
+
+/** Sagging cable i (sag irvine) at pose carrying the tension T (N) at the platform end, with rigid towers: its rest
+ *  length (cdpr_catenary_rest_length over the chord from the distal to the proximal anchor; NAN when no rest length
+ *  gives T), and (each may be NULL) the catenary solution there, the unit direction of its pull on the platform
+ *  (the end tangent (H e_h + V e_z) / T, e_h the chord's horizontal direction) and dpull = d(T tangent) / dT along
+ *  the rest length (N/N; zero when there is no rest length). The one copy of a sagging cable's pull at a tension:
+ *  the distributions, the rest lengths and the command line call it. */
+CDPR_API double cdpr_sag_cable_pull(const cdpr_model *model, cdpr_pose pose, int i, double T, cdpr_catenary_solution *sol,
+                                    cdpr_vec3 *tangent, cdpr_vec3 *dpull);
+
+/** The structure matrix of cables carrying the tensions T (N) at pose with rigid towers: W as cdpr_structure_matrix
+ *  writes it, with a sagging cable's column its pull's direction (cdpr_sag_cable_pull's tangent, which turns with
+ *  T), and (G may be NULL) G, the same columns of d(pull_i) / dT_i: the linearised pulls W(T') T' ~ (W - G) T + G T'.
+ *  A straight cable's two columns are its cdpr_structure_matrix column. Returns 0, or -1 when a sagging cable has
+ *  no rest length for its T (W and G are then partly written). */
+CDPR_API int cdpr_pull_matrix(const cdpr_model *model, cdpr_pose pose, const double *T, double *W, double *G);
 
 #ifdef __cplusplus
 }

@@ -761,6 +761,7 @@ void cdpr_distribution_solve_matrix(cdpr_distribution *d, const double *W, const
     memset(res, 0, sizeof *res);
     res->capacity_margin = (double)NAN;
     res->limiting_cable = -1;
+    res->sag_settled = 1;
     /* a wrench or a geometry that is not finite cannot be held: say so rather than iterate on NaN */
     int finite = 1;
     for (int k = 0; k < 6; ++k) finite &= isfinite(w[k]);
@@ -847,9 +848,126 @@ void cdpr_distribution_solve_matrix(cdpr_distribution *d, const double *W, const
     if (!res->exists && have_cert) blocking_cable(d, W, q.cert, res);
 }
 
+/* The start of the sagging cables' iterations: the straight distribution's tensions within the bounds, a cable
+ * whose rope cannot pull that little (no rest length gives it: the rope's weight asks for more) raised until one
+ * does, by doubling from at least 1e-9 of the wrench's scale. 0, or -1 when that fails. */
+static int sag_start(const cdpr_distribution *d, cdpr_pose pose, double scale, double *T)
+{
+    const cdpr_model *m = d->model;
+    for (int i = 0; i < d->n; ++i) {
+        double t = isfinite(T[i]) ? fmin(fmax(T[i], d->lo[i]), d->hi[i]) : d->mid[i];
+        if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
+            if (!(t > 1e-9 * scale)) t = 1e-9 * scale;
+            int k = 0;
+            while (!isfinite(cdpr_sag_cable_pull(m, pose, i, t, NULL, NULL, NULL)) && k++ < 80) t *= 2.0;
+            if (k > 80) return -1;
+        }
+        T[i] = t;
+    }
+    return 0;
+}
+
+/* |W T + w| (N, N*m), the largest component. */
+static double net_gap(int n, const double *W, const double *T, const double w[6])
+{
+    double r[6], nb[6];
+    for (int k = 0; k < 6; ++k) nb[k] = -w[k];
+    wrench_gap(n, W, T, nb, r);
+    return norm_inf6(r);
+}
+
+/* The distribution with sagging cables (cdpr_distribution_solve's comment). A fixed-point iteration T -> T', T'
+ * the method's tensions on the pulls linearised at T: where it settles, T' = T and the wrench is held through the
+ * catenaries. Its steps are damped (halved, to 1/64, each time the net wrench grows: a rope near its least
+ * tension, where the tension hardly changes with the rest length, makes the undamped map overshoot), and halved
+ * further while they leave a rope without a rest length for its tension (or at a tension <= 0). Settled when
+ * the net wrench is below 1e-12 of the scale and T' - T below 1e-9 of the tensions; the result (feasibility,
+ * rank, margins) is then that of one more solve at T with the margin wanted. Allocates nothing. */
+static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], int want_margin, double *f,
+                      cdpr_td_result *res)
+{
+    const cdpr_model *m = d->model;
+    int n = d->n;
+    double G[6 * NMAX], b[6], Tn[NMAX], Tt[NMAX], *W = d->W;
+    double scale = m->mass * cdpr_v3_norm(m->gravity) + norm_inf6(w);
+    if (!(scale > 0.0)) scale = 1.0;
+    cdpr_structure_matrix(m, pose, W); /* start: the straight cables' distribution */
+    cdpr_distribution_solve_matrix(d, W, w, want_margin, f, res);
+    int settled = 0, it = 0, hanging = 0;
+    double gap = (double)INFINITY, alpha = 1.0, prev = (double)INFINITY;
+    if (sag_start(d, pose, scale, f) == 0 && cdpr_pull_matrix(m, pose, f, W, G) == 0) {
+        hanging = 1;
+        for (;;) {
+            for (int k = 0; k < 6; ++k) { /* the wrench plus the part of the linearised pulls that does not scale with T */
+                b[k] = w[k];
+                for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * f[i];
+            }
+            gap = net_gap(n, W, f, w);
+            double dist = 0.0, top = 0.0;
+            cdpr_distribution_solve_matrix(d, G, b, 0, Tn, res);
+            for (int i = 0; i < n; ++i) {
+                dist = fmax(dist, fabs(Tn[i] - f[i]));
+                top = fmax(top, fabs(f[i]));
+            }
+            if (res->status == CDPR_TD_INFEASIBLE || res->status == CDPR_TD_UNDECIDED) {
+                /* none on the linearised pulls: the QP's attempt, and its gap through the catenaries if they have it */
+                memcpy(f, Tn, sizeof(double) * (size_t)n);
+                hanging = cdpr_pull_matrix(m, pose, f, W, G) == 0;
+                gap = hanging ? net_gap(n, W, f, w) : (double)INFINITY;
+                break;
+            }
+            if (gap <= 1e-12 * scale && dist <= 1e-9 * top) {
+                settled = 1;
+                break;
+            }
+            if (it == 200) break;
+            ++it;
+            if (gap > prev) alpha = fmax(0.5 * alpha, 1.0 / 64.0);
+            prev = gap;
+            double frac = alpha;
+            int half = 0;
+            for (; half < 30; ++half, frac *= 0.5) {
+                int positive = 1;
+                for (int i = 0; i < n; ++i) {
+                    Tt[i] = f[i] + frac * (Tn[i] - f[i]);
+                    positive = positive && Tt[i] > 0.0;
+                }
+                if (positive && cdpr_pull_matrix(m, pose, Tt, W, G) == 0) break;
+            }
+            if (half == 30) { /* no step keeps every rope hanging: back to the last tensions */
+                hanging = cdpr_pull_matrix(m, pose, f, W, G) == 0;
+                break;
+            }
+            memcpy(f, Tt, sizeof(double) * (size_t)n);
+        }
+    }
+    if (hanging && res->status != CDPR_TD_INFEASIBLE && res->status != CDPR_TD_UNDECIDED) {
+        /* the result at the last tensions: the method on their linearised pulls, with the margin wanted */
+        for (int k = 0; k < 6; ++k) {
+            b[k] = w[k];
+            for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * f[i];
+        }
+        cdpr_distribution_solve_matrix(d, G, b, want_margin, Tn, res);
+        gap = net_gap(n, W, f, w);
+    }
+    int exists = res->exists, lc = res->limiting_cable, lb = res->limiting_bound;
+    res->residual = gap;
+    finish_margins(d, f, res);
+    if (!exists) { /* the cable the certificate names */
+        res->limiting_cable = lc;
+        res->limiting_bound = lb;
+    }
+    res->sag_iterations = it;
+    res->sag_settled = settled;
+}
+
 void cdpr_distribution_solve(cdpr_distribution *d, cdpr_pose pose, const double w[6], int want_margin, double *f,
                              cdpr_td_result *res)
 {
+    if (d->model->n_sag > 0) {
+        solve_sag(d, pose, w, want_margin, f, res);
+        return;
+    }
     cdpr_structure_matrix(d->model, pose, d->W);
     cdpr_distribution_solve_matrix(d, d->W, w, want_margin, f, res);
 }

@@ -400,3 +400,15 @@ int cdpr_catenary_chord_for_tension(const cdpr_cable_law *law, double w, double 
     }
     return -1;
 }
+
+double cdpr_catenary_sag(double w, double l0, const cdpr_catenary_solution *x, double span, double rise)
+{
+    if (!(span > 0.0) || !(w > 0.0) || !(x->H > 0.0)) return 0.0;
+    double slope = rise / span;
+    /* dz/dx = (V + w s) / H along the rope (the stretch follows the tension's direction): parallel to the chord at s */
+    double s = (x->H * slope - x->V) / w;
+    s = fmin(fmax(s, 0.0), l0);
+    double px, pz;
+    cdpr_catenary_point(w, l0, x, s, &px, &pz);
+    return fmax(slope * px - pz, 0.0);
+}

@@ -77,3 +77,46 @@ void cdpr_structure_matrix(const cdpr_model *model, cdpr_pose pose, double *JT)
         col[3] = m.x; col[4] = m.y; col[5] = m.z;
     }
 }
+
+double cdpr_sag_cable_pull(const cdpr_model *m, cdpr_pose pose, int i, double T, cdpr_catenary_solution *sol,
+                           cdpr_vec3 *tangent, cdpr_vec3 *dpull)
+{
+    const cdpr_cable *c = &m->cables[i];
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_vec3 chord = cdpr_v3_sub(cdpr_v3_sub(c->proximal, cdpr_m3_mul_v(R, c->def.distal)), pose.p);
+    double span = sqrt(chord.x * chord.x + chord.y * chord.y);
+    cdpr_catenary_solution x;
+    double d[2];
+    double l0 = cdpr_catenary_rest_length(&c->law, c->weight, span, chord.z, T, &x, d);
+    if (sol) *sol = x;
+    double ex = span > 0.0 ? chord.x / span : 0.0, ey = span > 0.0 ? chord.y / span : 0.0;
+    double TA = sqrt(x.H * x.H + x.V * x.V);
+    if (tangent) *tangent = TA > 0.0 ? cdpr_v3(x.H * ex / TA, x.H * ey / TA, x.V / TA) : cdpr_v3(0.0, 0.0, 1.0);
+    if (dpull) {
+        /* along the rest length: d(H, V) / d l0 over d T / d l0 */
+        double dT = TA > 0.0 && isfinite(l0) ? (x.H * d[0] + x.V * d[1]) / TA : 0.0;
+        *dpull = dT != 0.0 ? cdpr_v3(d[0] * ex / dT, d[0] * ey / dT, d[1] / dT) : cdpr_v3(0.0, 0.0, 0.0);
+    }
+    return l0;
+}
+
+int cdpr_pull_matrix(const cdpr_model *m, cdpr_pose pose, const double *T, double *W, double *G)
+{
+    cdpr_structure_matrix(m, pose, W);
+    if (G)
+        for (int k = 0; k < 6 * m->n_cables; ++k) G[k] = W[k];
+    if (m->n_sag == 0) return 0;
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    for (int i = 0; i < m->n_cables; ++i) {
+        if (m->cables[i].def.sag != CDPR_SAG_IRVINE) continue;
+        cdpr_vec3 t, g, rb = cdpr_m3_mul_v(R, m->cables[i].def.distal);
+        if (!isfinite(cdpr_sag_cable_pull(m, pose, i, T[i], NULL, &t, &g))) return -1;
+        cdpr_vec3 mt = cdpr_v3_cross(rb, t), mg = cdpr_v3_cross(rb, g);
+        double ct[6] = {t.x, t.y, t.z, mt.x, mt.y, mt.z}, cg[6] = {g.x, g.y, g.z, mg.x, mg.y, mg.z};
+        for (int k = 0; k < 6; ++k) {
+            W[6 * i + k] = ct[k];
+            if (G) G[6 * i + k] = cg[k];
+        }
+    }
+    return 0;
+}

@@ -190,46 +190,24 @@ double cdpr_condensed_yaw_stiffness(const double K[36])
     return k;
 }
 
-/* The closest tensions to T_ref by an active-set pass on the floors (a cable that would fall below its floor is
- * fixed there and the others solved again; no ceilings): for more cables than the distribution module handles
- * (CDPR_TD_MAX_CABLES), and to show why no distribution exists. */
-static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
+/* The closest tensions to T_ref that produce the wrench -w with the structure matrix W (6 x n, moments about the
+ * platform origin), by an active-set pass on the floors lo (a cable that would fall below its floor is fixed there
+ * and the others solved again, at most n rounds; no ceilings). 0, -1 when the cables cannot produce it at all,
+ * -2 when a cable ends at or below zero. is_free and corr: n entries of scratch. */
+static int active_set_floors(const cdpr_model *m, const double *W, const double w[6], const double *T_ref,
+                             const double *lo, int *is_free, double *corr, double *T)
 {
-    int n = m->n_cables;
-    double *W = malloc(sizeof(double) * 8 * (size_t)n);
-    int *is_free = malloc(sizeof(int) * (size_t)n);
-    if (!W || !is_free) {
-        free(W);
-        free(is_free);
-        return -1;
-    }
-    double *corr = W + 6 * n, *lo = W + 7 * n;
-    /* columns about the centre of mass: u_i and (R (b_i - com)) x u_i */
-    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
-    cdpr_vec3 c = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->platform.com));
+    int n = m->n_cables, rc = -2;
     for (int i = 0; i < n; ++i) {
-        cdpr_vec3 arm = cdpr_m3_mul_v(R, m->cables[i].distal_c);
-        cdpr_vec3 l = cdpr_v3_sub(m->cables[i].proximal, cdpr_v3_add(c, arm));
-        cdpr_vec3 u = m->cables[i].has_pulley ? cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal,
-                                                                     cdpr_v3_add(c, arm)).unit
-                                              : cdpr_v3_scale(l, 1.0 / cdpr_v3_norm(l));
-        cdpr_vec3 mo = cdpr_v3_cross(arm, u);
-        double col[6] = {u.x, u.y, u.z, mo.x, mo.y, mo.z};
-        for (int k = 0; k < 6; ++k) W[6 * i + k] = col[k];
         is_free[i] = 1;
-        lo[i] = fmax(m->cables[i].def.f_min, 1.0);
         T[i] = T_ref[i];
     }
-    /* Closest tensions to T_ref that hold the weight; a cable that would fall below its floor lo_i is
-     * fixed there and the others are solved again (an active-set pass, at most n rounds). */
-    double wreq[6] = {-m->mass * m->gravity.x, -m->mass * m->gravity.y, -m->mass * m->gravity.z, 0, 0, 0};
-    int rc = -2;
     for (int round = 0; round <= n; ++round) {
         double d[6];
         for (int k = 0; k < 6; ++k) {
-            double s = 0.0;
-            for (int i = 0; i < n; ++i) s += W[6 * i + k] * T[i];
-            d[k] = wreq[k] - s;
+            double s = -w[k];
+            for (int i = 0; i < n; ++i) s -= W[6 * i + k] * T[i];
+            d[k] = s;
         }
         if (min_norm_correction(n, W, is_free, d, corr) != 0) {
             rc = round == 0 ? -1 : -2;
@@ -251,66 +229,7 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
         /* restart the free cables from their references, the fixed ones at their floors */
         for (int i = 0; i < n; ++i) T[i] = is_free[i] ? T_ref[i] : lo[i];
     }
-    if (rc == 0)
-        for (int i = 0; i < n; ++i)
-            if (!(T[i] > 0.0) || (m->cables[i].def.f_max > 0 && T[i] > m->cables[i].def.f_max)) rc = -2;
-    free(W);
-    free(is_free);
     return rc;
-}
-
-int cdpr_cables_sag(const cdpr_model *m)
-{
-    for (int i = 0; i < m->n_cables; ++i)
-        if (m->cables[i].def.sag == CDPR_SAG_IRVINE) return 1;
-    return 0;
-}
-
-/* Sagging cable i with chord (proximal minus distal anchor, m) carrying T at the platform: its rest length
- * (NAN when none gives T), the catenary solution there (may be NULL), the unit direction of its pull on the
- * platform, the end tangent (H e_h + V e_z) / T with e_h the chord's horizontal direction (plant_sag.c's
- * tangent), and (may be NULL) d(pull) / dT along the cable's rest length, the column of the linearised
- * distribution (N/N). */
-static double sag_cable_at(const cdpr_model *m, cdpr_vec3 chord, int i, double T, cdpr_catenary_solution *sol,
-                           cdpr_vec3 *tangent, cdpr_vec3 *dpull)
-{
-    double span = sqrt(chord.x * chord.x + chord.y * chord.y);
-    cdpr_catenary_solution x;
-    double d[2];
-    double l0 = cdpr_catenary_rest_length(&m->cables[i].law, m->cables[i].weight, span, chord.z, T, &x, d);
-    if (sol) *sol = x;
-    double ex = span > 0.0 ? chord.x / span : 0.0, ey = span > 0.0 ? chord.y / span : 0.0;
-    double TA = sqrt(x.H * x.H + x.V * x.V);
-    if (tangent)
-        *tangent = TA > 0.0 ? cdpr_v3(x.H * ex / TA, x.H * ey / TA, x.V / TA) : cdpr_v3(0.0, 0.0, 1.0);
-    if (dpull) {
-        double dT = TA > 0.0 ? (x.H * d[0] + x.V * d[1]) / TA : 0.0; /* d T / d l0 */
-        *dpull = dT != 0.0 && isfinite(l0) ? cdpr_v3(d[0] * ex / dT, d[0] * ey / dT, d[1] / dT) : cdpr_v3(0.0, 0.0, 0.0);
-    }
-    return l0;
-}
-
-/* The pulls of the cables carrying T at pose into W's columns (the wrench of each on the platform: pull and
- * moment about the platform origin) and, for Newton, their derivatives in T into G (NULL: not wanted); 0, or -1
- * when a sagging cable has no rest length for its T. chord: the cables' chords at pose. */
-static int pulls_at(const cdpr_model *m, cdpr_pose pose, const cdpr_vec3 *chord, const double *T, double *W, double *G)
-{
-    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
-    for (int i = 0; i < m->n_cables; ++i) {
-        cdpr_vec3 t, g, rb = cdpr_m3_mul_v(R, m->cables[i].def.distal);
-        if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
-            if (!isfinite(sag_cable_at(m, chord[i], i, T[i], NULL, &t, &g))) return -1;
-        } else {
-            t = g = cdpr_v3_scale(chord[i], 1.0 / cdpr_v3_norm(chord[i]));
-        }
-        cdpr_vec3 mt = cdpr_v3_cross(rb, t), mg = cdpr_v3_cross(rb, g);
-        double ct[6] = {t.x, t.y, t.z, mt.x, mt.y, mt.z}, cg[6] = {g.x, g.y, g.z, mg.x, mg.y, mg.z};
-        for (int k = 0; k < 6; ++k) {
-            W[6 * i + k] = ct[k];
-            if (G) G[6 * i + k] = cg[k];
-        }
-    }
-    return 0;
 }
 
 /* The largest part (N, N*m) of the net wrench w + W T. */
@@ -325,55 +244,85 @@ static double wrench_gap(int n, const double *W, const double *T, const double w
     return gap;
 }
 
-/* The closest tensions to T_ref with sagging cables. Their pull on the platform is along their end tangents,
- * which turn with the tension (a slack-ish rope's vertical pull stays near half its weight whatever its
- * tension), so the distribution is solved by Newton: at tensions T_k each cable's pull is linearised,
- * p_i(T) = p_i(T_k) + g_i (T - T_k) with g_i = d p_i / dT along its rest length, and the distribution (the same
- * QP, bounds and T_ref) is solved for the wrench of that model; a step that leaves a cable without a rest length
- * for its tension is halved. Stops when the weight is held to 1e-12 of it. 0, or -2 when none exist. Allocates
- * nothing. */
-static int closest_sag(cdpr_distribution *d, const cdpr_model *m, cdpr_pose pose, const double w[6], double *T)
+/* The closest tensions to T_ref by an active-set pass on the floors max(f_min, 1 N): for more cables than the
+ * distribution module handles (CDPR_TD_MAX_CABLES), and to show why no distribution exists. Sagging cables: the
+ * pass repeated on their pulls linearised at the last tensions (cdpr_pull_matrix; the matrix G, the wrench
+ * w + (W - G) T), as cdpr_distribution_solve does, until the weight is held through the catenaries to 1e-12 of it
+ * and the last step was below 1e-9 of the tensions; a step that leaves a rope without a rest length is halved. */
+static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;
-    double W[6 * CDPR_TD_MAX_CABLES], G[6 * CDPR_TD_MAX_CABLES], Tn[CDPR_TD_MAX_CABLES], Tt[CDPR_TD_MAX_CABLES];
-    cdpr_vec3 chord[CDPR_TD_MAX_CABLES];
-    cdpr_cable_vectors(m, pose, chord, NULL);
-    double weight = m->mass * cdpr_v3_norm(m->gravity);
-    if (!(weight > 0.0)) weight = 1.0;
-    cdpr_td_result res;
-    cdpr_structure_matrix(m, pose, W); /* start: the straight cables' distribution */
-    cdpr_distribution_solve_matrix(d, W, w, 0, T, &res);
-    if (res.status != CDPR_TD_OK || pulls_at(m, pose, chord, T, W, G) != 0) return -2;
-    for (int it = 0; it < 40; ++it) {
-        if (wrench_gap(n, W, T, w) <= 1e-12 * weight) return 0;
-        double b[6]; /* the weight plus the part of the linearised pulls that does not scale with T */
-        for (int k = 0; k < 6; ++k) {
-            b[k] = w[k];
-            for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * T[i];
-        }
-        cdpr_distribution_solve_matrix(d, G, b, 0, Tn, &res);
-        if (res.status != CDPR_TD_OK) return -2;
-        double frac = 1.0;
-        for (int half = 0;; ++half, frac *= 0.5) {
-            if (half == 30) return -2;
-            for (int i = 0; i < n; ++i) Tt[i] = T[i] + frac * (Tn[i] - T[i]);
-            if (pulls_at(m, pose, chord, Tt, W, G) == 0) break;
-        }
-        for (int i = 0; i < n; ++i) T[i] = Tt[i];
+    double *W = malloc(sizeof(double) * 16 * (size_t)n);
+    int *is_free = malloc(sizeof(int) * (size_t)n);
+    if (!W || !is_free) {
+        free(W);
+        free(is_free);
+        return -1;
     }
-    return -2;
+    double *G = W + 6 * n, *corr = W + 12 * n, *lo = W + 13 * n, *Tn = W + 14 * n, *Tt = W + 15 * n;
+    double w[6];
+    cdpr_gravity_wrench(m, pose, w);
+    for (int i = 0; i < n; ++i) lo[i] = fmax(m->cables[i].def.f_min, 1.0);
+    cdpr_structure_matrix(m, pose, W);
+    int rc = active_set_floors(m, W, w, T_ref, lo, is_free, corr, T);
+    if (m->n_sag > 0 && rc == 0) {
+        double weight = m->mass * cdpr_v3_norm(m->gravity);
+        if (!(weight > 0.0)) weight = 1.0;
+        rc = cdpr_pull_matrix(m, pose, T, W, G) == 0 ? -2 : -3;
+        for (int it = 0; it < 40 && rc == -2; ++it) {
+            double b[6];
+            for (int k = 0; k < 6; ++k) {
+                b[k] = w[k];
+                for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * T[i];
+            }
+            int r = active_set_floors(m, G, b, T_ref, lo, is_free, corr, Tn); /* the same pass, linearised pulls */
+            if (r != 0) {
+                rc = r;
+                break;
+            }
+            double frac = 1.0, step = 0.0, top = 0.0;
+            int half = 0;
+            for (; half < 30; ++half, frac *= 0.5) {
+                int positive = 1;
+                for (int i = 0; i < n; ++i) {
+                    Tt[i] = T[i] + frac * (Tn[i] - T[i]);
+                    positive = positive && Tt[i] > 0.0;
+                }
+                if (positive && cdpr_pull_matrix(m, pose, Tt, W, G) == 0) break;
+            }
+            if (half == 30) break;
+            for (int i = 0; i < n; ++i) {
+                step = fmax(step, fabs(Tt[i] - T[i]));
+                T[i] = Tt[i];
+                top = fmax(top, fabs(T[i]));
+            }
+            if (wrench_gap(n, W, T, w) <= 1e-12 * weight && step <= 1e-9 * top) rc = 0;
+        }
+        if (rc == -3) rc = -2;
+    }
+    if (rc == 0)
+        for (int i = 0; i < n; ++i)
+            if (!(T[i] > 0.0) || (m->cables[i].def.f_max > 0 && T[i] > m->cables[i].def.f_max)) rc = -2;
+    free(W);
+    free(is_free);
+    return rc;
 }
 
-/* The closest tensions to T_ref within [lo, hi] (the CLOSEST method of cdpr/distribution.h) by the prepared
- * object d: 0, or -2 when none exist. Allocates nothing. */
+int cdpr_cables_sag(const cdpr_model *m)
+{
+    return m->n_sag > 0;
+}
+
+/* The closest tensions to T_ref within [lo, hi] (the CLOSEST method of cdpr/distribution.h, which solves sagging
+ * cables on their catenaries' pulls) by the prepared object d: 0, or -2 when none exist or the sagging cables'
+ * iterations do not settle. Allocates nothing. */
 static int closest_by(cdpr_distribution *d, const cdpr_model *m, cdpr_pose pose, double *T)
 {
     double w[6];
     cdpr_gravity_wrench(m, pose, w);
-    if (cdpr_cables_sag(m)) return closest_sag(d, m, pose, w, T);
     cdpr_td_result res;
     cdpr_distribution_solve(d, pose, w, 0, T, &res);
-    return res.status == CDPR_TD_OK ? 0 : -2;
+    return res.status == CDPR_TD_OK && res.sag_settled ? 0 : -2;
 }
 
 static cdpr_distribution *closest_create(const cdpr_model *m, const double *T_ref, const double *lo, const double *hi)
@@ -471,7 +420,7 @@ void cdpr_rest_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, const d
         /* the chord of cable i alone */
         cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(m->cables[i].proximal, cdpr_m3_mul_v(R, m->cables[i].def.distal)), pose.p);
         if (m->cables[i].def.sag == CDPR_SAG_IRVINE)
-            l0[i] = sag_cable_at(m, li, i, T[i], NULL, NULL, NULL);
+            l0[i] = cdpr_sag_cable_pull(m, pose, i, T[i], NULL, NULL, NULL);
         else
             l0[i] = cdpr_cable_rest_length_for_force(&m->cables[i].law, run_length(m, i, pose, R, li), T[i]);
     }
@@ -485,7 +434,7 @@ void cdpr_hanging_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, cons
         cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(m->cables[i].proximal, cdpr_m3_mul_v(R, m->cables[i].def.distal)), pose.p);
         if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
             cdpr_catenary_solution x;
-            len[i] = sag_cable_at(m, li, i, T[i], &x, NULL, NULL) + x.stretch;
+            len[i] = cdpr_sag_cable_pull(m, pose, i, T[i], &x, NULL, NULL) + x.stretch;
         } else {
             len[i] = run_length(m, i, pose, R, li);
         }
