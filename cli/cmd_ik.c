@@ -22,7 +22,11 @@ static void usage(FILE *f)
           "and a tension distribution within [force_min, force_max] that holds the platform's weight (the\n"
           "method of cdpr statics, default improved-closed-form) with its margins and capacity margin. A failed\n"
           "check is a warning on stderr and in the JSON (\"warnings\"); the exit status stays 0. JSON is SI with\n"
-          "angles in radians; a value that is not finite is written null with a warning.\n",
+          "angles in radians; a value that is not finite is written null with a warning.\n"
+          "Sagging cables (sag: irvine): the distribution pulls along each catenary's end tangent for its tension\n"
+          "(cdpr statics --help), and a table (JSON \"hanging\") gives per cable the rest length that holds that\n"
+          "tension at the pose with rigid towers, the chord, the hanging arc length, the sag (largest vertical drop\n"
+          "below the chord) and the pulls H, V at the platform. l, |l| and J^T above stay the straight chords'.\n",
           f);
 }
 
@@ -147,7 +151,7 @@ int cmd_ik(int argc, char **argv)
     cdpr_gravity_wrench(m, pose, w);
     cdpr_td_result tr;
     cdpr_distribution_solve(dist, pose, w, 1, T, &tr);
-    char warn[4][200];
+    char warn[5][300];
     int nw = 0;
     if (!in_plan) snprintf(warn[nw++], sizeof warn[0], "the pose is outside the footprint of the anchors (their convex hull in plan)");
     if (above) snprintf(warn[nw++], sizeof warn[0], "the pose is above the highest anchor (z %.3f m > %.3f m)", pose.p.z, top);
@@ -159,6 +163,7 @@ int cmd_ik(int argc, char **argv)
         else
             snprintf(warn[nw++], sizeof warn[0], "the cables cannot hold the platform here");
     }
+    nw += cli_sag_warning(&tr, warn[nw], sizeof warn[0]);
     const char *mname = cdpr_td_method_name(method);
     if (json) {
         cdpr_json j;
@@ -189,6 +194,7 @@ int cmd_ik(int argc, char **argv)
         cli_json_distribution(&j, dist, n, T, &tr);
         cdpr_json_end_object(&j);
         cdpr_json_end_object(&j);
+        if (m->n_sag > 0) cli_json_hanging(&j, m, pose, T, &tr);
         cdpr_json_key(&j, "warnings");
         cdpr_json_begin_array(&j);
         for (int k = 0; k < nw; ++k) cdpr_json_string(&j, warn[k]);
@@ -210,6 +216,10 @@ int cmd_ik(int argc, char **argv)
         }
         printf("\n");
         cli_print_distribution(dist, n, T, &tr, mname);
+        if (m->n_sag > 0) {
+            printf("\n");
+            cli_print_hanging(m, pose, T, &tr);
+        }
     }
     for (int k = 0; k < nw; ++k) fprintf(stderr, "cdpr ik: warning: %s\n", warn[k]);
     cdpr_distribution_destroy(dist);

@@ -298,7 +298,13 @@ static void usage(FILE *f)
           "--pose angles are in degrees (--radians: radians); JSON output is SI with angles in radians.\n"
           "--trajectory samples the scenario's trajectory every --dt s (default 0.1), adds the inertia m a of\n"
           "the target motion, and writes DIR/statics.csv (tensions, margins, interference) and DIR/statics.json\n"
-          "(the worst margin, the first pose without a distribution, the closest cables, with times).\n",
+          "(the worst margin, the first pose without a distribution, the closest cables, with times).\n"
+          "Sagging cables (sag: irvine) pull along their catenaries' end tangents, which turn with the tension: the\n"
+          "method is solved again on the pulls linearised at the last tensions until the wrench is held through the\n"
+          "catenaries themselves (to 1e-12 of the weight); bounds, feasibility, margins and the capacity margin are\n"
+          "those of the linearised pulls there. --pose then also gives per cable the rest length that holds its\n"
+          "tension (rigid towers), the chord, the hanging arc length, the sag below the chord and the pulls H, V\n"
+          "(JSON \"hanging\"); a pose where the iterations do not settle is a warning (stderr, JSON \"warnings\").\n",
           f);
 }
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "cdpr/catenary.h"
+#include "cdpr/distribution.h"
 #include "cdpr/estimator.h"
 #include "cdpr/fk.h"
 #include "cdpr/plant.h"
@@ -341,6 +342,245 @@ static void test_sag_aware_estimator(void **state)
     }
 }
 
+
+/* ---- the tension distribution with sag, every method ---- */
+
+/* x = A^-1 b for a small dense system (Gaussian elimination with partial pivoting), the test's own. */
+static void solve_dense(int n, double *A, double *b)
+{
+    for (int c = 0; c < n; ++c) {
+        int p = c;
+        for (int r = c + 1; r < n; ++r)
+            if (fabs(A[r * n + c]) > fabs(A[p * n + c])) p = r;
+        for (int k = 0; k < n; ++k) {
+            double t = A[c * n + k];
+            A[c * n + k] = A[p * n + k];
+            A[p * n + k] = t;
+        }
+        double t = b[c];
+        b[c] = b[p];
+        b[p] = t;
+        for (int r = c + 1; r < n; ++r) {
+            double f = A[r * n + c] / A[c * n + c];
+            for (int k = c; k < n; ++k) A[r * n + k] -= f * A[c * n + k];
+            b[r] -= f * b[c];
+        }
+    }
+    for (int r = n - 1; r >= 0; --r) {
+        for (int k = r + 1; k < n; ++k) b[r] -= A[r * n + k] * b[k];
+        b[r] /= A[r * n + r];
+    }
+}
+
+/* The part of v (n entries) outside the row space of the 6 x n matrix G (columns of 6): |v - G^T y| with
+ * G G^T y = G v, over |v|. */
+static double off_row_space(int n, const double *G, const double *v)
+{
+    double A[36] = {0}, y[6] = {0}, vn = 0.0, rn = 0.0;
+    for (int a = 0; a < 6; ++a) {
+        for (int b = 0; b < 6; ++b)
+            for (int i = 0; i < n; ++i) A[6 * a + b] += G[6 * i + a] * G[6 * i + b];
+        for (int i = 0; i < n; ++i) y[a] += G[6 * i + a] * v[i];
+    }
+    solve_dense(6, A, y);
+    for (int i = 0; i < n; ++i) {
+        double r = v[i];
+        for (int a = 0; a < 6; ++a) r -= G[6 * i + a] * y[a];
+        rn += r * r;
+        vn += v[i] * v[i];
+    }
+    return sqrt(rn / vn);
+}
+
+/* Every method with sagging cables (rigid towers, bounds [100, 20000] N) at poses off the centre (rank 6): the
+ * tensions hold the weight through the catenaries to 1e-9 of it, checked by the plant's own forward catenaries
+ * from the rest lengths for those tensions; G of cdpr_pull_matrix is the central difference of W(T) T; the
+ * optimality of the methods that minimise a distance (min-norm |T|, closest |T - T_ref|, closed-form |T - T_mid|):
+ * on the cables off their bounds, T - T_target lies in the row space of their linearised pulls G (the Lagrange condition of the
+ * problem on the catenaries), while the straight cables' distribution does not; weightless ropes
+ * (density 1e-9) give the straight robot's tensions and rest lengths to 1e-7. */
+static void test_every_method_with_sag(void **state)
+{
+    (void)state;
+    test_robot r, z, s;
+    square_sag(&r, 975.0);
+    square_sag(&z, 1e-9);
+    test_square_robot(&s, 1);
+    cdpr_model *m = test_build(&r), *mz = test_build(&z), *ms = test_build(&s);
+    double lo[8], hi[8], mid[8];
+    for (int i = 0; i < 8; ++i) {
+        lo[i] = 100.0;
+        hi[i] = 20000.0;
+        mid[i] = 10050.0;
+    }
+    const cdpr_pose poses[] = {{{1.5, -0.8, 5.0}, {0.01, 0.02, 0}}, {{2.0, 1.0, 5.5}, {-0.02, -0.05, 0}}};
+    const cdpr_td_method methods[] = {CDPR_TD_CLOSED_FORM, CDPR_TD_IMPROVED_CLOSED_FORM, CDPR_TD_MIN_NORM,
+                                      CDPR_TD_CLOSEST, CDPR_TD_BARYCENTRE};
+    double weight = m->mass * 9.81;
+    for (int q = 0; q < 5; ++q) {
+        cdpr_distribution_def dd = cdpr_default_distribution_def();
+        dd.method = methods[q];
+        dd.f_min = lo;
+        dd.f_max = hi;
+        dd.reference = T_REF;
+        cdpr_distribution *d, *dz, *ds;
+        char err[200];
+        int checked = 0;
+        assert_int_equal(cdpr_distribution_create(m, &dd, &d, err, sizeof err), CDPR_OK);
+        assert_int_equal(cdpr_distribution_create(mz, &dd, &dz, err, sizeof err), CDPR_OK);
+        assert_int_equal(cdpr_distribution_create(ms, &dd, &ds, err, sizeof err), CDPR_OK);
+        for (int k = 0; k < 2; ++k) {
+            cdpr_pose pose = poses[k];
+            double w[6], T[8], Tz[8], Ts[8], l0[8], lz[8], ls[8], Tp[8];
+            cdpr_gravity_wrench(m, pose, w);
+            cdpr_td_result res, rz, rs;
+            cdpr_distribution_solve(d, pose, w, 1, T, &res);
+            cdpr_distribution_solve(dz, pose, w, 1, Tz, &rz);
+            cdpr_distribution_solve(ds, pose, w, 1, Ts, &rs);
+            print_message("%-20s pose %d: status %d, %d solves, residual / weight %.3g, rank %d, capacity %.6g N "
+                          "(straight %.6g)\n", cdpr_td_method_name(methods[q]), k, (int)res.status, res.sag_iterations,
+                          res.residual / weight, res.rank, res.capacity_margin, rs.capacity_margin);
+            assert_int_equal(res.status, CDPR_TD_OK);
+            assert_int_equal(res.sag_settled, 1);
+            assert_true(res.sag_iterations >= 2);
+            assert_true(res.residual < 1e-9 * weight);
+            assert_int_equal(rs.sag_iterations, 0);
+            /* the plant's forces from the rest lengths for these tensions */
+            cdpr_rest_lengths_for_tensions(m, pose, T, l0);
+            double net = net_over_weight(m, l0, pose, Tp);
+            assert_true(net < 1e-9);
+            for (int i = 0; i < 8; ++i) assert_rel(Tp[i], T[i], 1e-9);
+            /* G against central differences of W(T) T, one cable at a time */
+            double W[48], G[48], Wp[48], Wm[48];
+            assert_int_equal(cdpr_pull_matrix(m, pose, T, W, G), 0);
+            for (int i = 0; i < 8; ++i) {
+                double Tpp[8], Tmm[8], h = 1e-4 * T[i];
+                memcpy(Tpp, T, sizeof Tpp);
+                memcpy(Tmm, T, sizeof Tmm);
+                Tpp[i] += h;
+                Tmm[i] -= h;
+                assert_int_equal(cdpr_pull_matrix(m, pose, Tpp, Wp, NULL), 0);
+                assert_int_equal(cdpr_pull_matrix(m, pose, Tmm, Wm, NULL), 0);
+                for (int c = 0; c < 6; ++c)
+                    assert_near((Wp[6 * i + c] * Tpp[i] - Wm[6 * i + c] * Tmm[i]) / (2 * h), G[6 * i + c], 1e-6);
+            }
+            /* the Lagrange condition of the distance-minimising methods (no bound active at these poses) */
+            const double *target = methods[q] == CDPR_TD_MIN_NORM ? NULL : methods[q] == CDPR_TD_CLOSEST ? T_REF : mid;
+            if (methods[q] != CDPR_TD_IMPROVED_CLOSED_FORM && methods[q] != CDPR_TD_BARYCENTRE) {
+                double v[8], vs[8], GF[48];
+                int nf = 0;
+                for (int i = 0; i < 8; ++i) { /* the cables off their bounds */
+                    if (!(T[i] > lo[i] + 1e-6 && T[i] < hi[i] - 1e-6)) continue;
+                    v[nf] = T[i] - (target ? target[i] : 0.0);
+                    vs[nf] = Ts[i] - (target ? target[i] : 0.0);
+                    memcpy(GF + 6 * nf, G + 6 * i, sizeof(double) * 6);
+                    ++nf;
+                }
+                if (nf >= 7) { /* with six free cables any T is a Lagrange point */
+                    double off = off_row_space(nf, GF, v), off_straight = off_row_space(nf, GF, vs);
+                    print_message("    T - target off the rows of G (%d free cables): %.3g (the straight "
+                                  "distribution's %.3g)\n", nf, off, off_straight);
+                    assert_true(off < 1e-9);
+                    assert_true(off_straight > 1e-5); /* measured 7e-5 .. */
+                    ++checked;
+                }
+            }
+            /* weightless ropes: the straight robot */
+            assert_int_equal(rz.status, CDPR_TD_OK);
+            assert_int_equal(rz.sag_settled, 1);
+            cdpr_rest_lengths_for_tensions(mz, pose, Tz, lz);
+            cdpr_rest_lengths_for_tensions(ms, pose, Ts, ls);
+            for (int i = 0; i < 8; ++i) {
+                assert_rel(Tz[i], Ts[i], 1e-7);
+                assert_rel(lz[i], ls[i], 1e-7);
+            }
+            assert_rel(rz.capacity_margin, rs.capacity_margin, 1e-7);
+        }
+        if (methods[q] != CDPR_TD_IMPROVED_CLOSED_FORM && methods[q] != CDPR_TD_BARYCENTRE) assert_true(checked >= 1);
+        cdpr_distribution_destroy(d);
+        cdpr_distribution_destroy(dz);
+        cdpr_distribution_destroy(ds);
+    }
+    cdpr_model_destroy(m);
+    cdpr_model_destroy(mz);
+    cdpr_model_destroy(ms);
+}
+
+/* The 72-cable robot of test_many_sagging_cables: nine copies of each rope of the square robot (rigid towers) from
+ * its proximal anchor (a fixed point) to its distal anchor moved by up to 4 cm (copies may not coincide), each
+ * with a ninth of the section and the reference tension of the rope (T_REF); sag irvine at density (0: sag
+ * none). */
+enum { COPIES = 9, MANY = 8 * COPIES };
+static cdpr_model *many_robot(double density, double *ref)
+{
+    test_robot r;
+    square_sag(&r, density > 0.0 ? density : 975.0);
+    cdpr_model *m = test_build(&r);
+    static cdpr_cable_def cables[MANY];
+    cdpr_robot_def def = r.def;
+    for (int c = 0; c < COPIES; ++c)
+        for (int i = 0; i < 8; ++i) {
+            cdpr_cable_def *k = &cables[8 * c + i];
+            *k = r.cables[i];
+            k->tower = -1;
+            k->point = m->cables[i].proximal;
+            k->distal.x += 0.01 * (c % 3 - 1) * 2.0;
+            k->distal.y += 0.01 * (c / 3 - 1) * 2.0;
+            k->area = r.cables[i].area / COPIES;
+            if (!(density > 0.0)) k->sag = CDPR_SAG_NONE;
+            ref[8 * c + i] = T_REF[i];
+        }
+    cdpr_model_destroy(m);
+    def.cables = cables;
+    def.n_cables = MANY;
+    def.n_towers = 0;
+    def.towers = NULL;
+    cdpr_model *mm = NULL;
+    char err[256] = "";
+    if (cdpr_model_create(&def, &mm, err, sizeof err) != CDPR_OK) print_error("%s\n", err);
+    assert_non_null(mm);
+    return mm;
+}
+
+/* More cables than the distribution module takes (the active-set pass of cdpr_tension_distribution), with sag: the
+ * weight is held to 1e-9 of it by the plant's forward catenaries from the rest lengths for the tensions; no floor
+ * is active and T - T_ref lies in the row space of the linearised pulls (the Lagrange condition of the closest
+ * tensions on the catenaries); weightless ropes give the straight robot's tensions and rest lengths to 1e-7. */
+static void test_many_sagging_cables(void **state)
+{
+    (void)state;
+    static double ref[MANY], W[6 * MANY], G[6 * MANY];
+    cdpr_model *m = many_robot(975.0, ref), *mz = many_robot(1e-9, ref), *ms = many_robot(0.0, ref);
+    const cdpr_pose poses[] = {{{1.5, -0.8, 5.0}, {0.01, 0.02, 0}}, {{2.0, 1.0, 5.5}, {-0.02, -0.05, 0}}};
+    for (int k = 0; k < 2; ++k) {
+        double T[MANY], l0[MANY], Tz[MANY], lz[MANY], Ts[MANY], ls[MANY], v[MANY];
+        assert_int_equal(cdpr_tension_distribution(m, poses[k], ref, T), 0);
+        cdpr_rest_lengths_for_tensions(m, poses[k], T, l0);
+        double net = net_over_weight(m, l0, poses[k], NULL);
+        assert_int_equal(cdpr_pull_matrix(m, poses[k], T, W, G), 0);
+        for (int j = 0; j < MANY; ++j) {
+            assert_true(T[j] > 1.0);
+            v[j] = T[j] - ref[j];
+        }
+        double off = off_row_space(MANY, G, v);
+        print_message("pose %d, %d cables: net wrench / weight %.3g, T - T_ref off the rows of G %.3g\n", k, MANY, net,
+                      off);
+        assert_true(net < 1e-9);
+        assert_true(off < 1e-9);
+        assert_int_equal(cdpr_tension_distribution(mz, poses[k], ref, Tz), 0);
+        assert_int_equal(cdpr_tension_distribution(ms, poses[k], ref, Ts), 0);
+        cdpr_rest_lengths_for_tensions(mz, poses[k], Tz, lz);
+        cdpr_rest_lengths_for_tensions(ms, poses[k], Ts, ls);
+        for (int j = 0; j < MANY; ++j) {
+            assert_rel(Tz[j], Ts[j], 1e-7);
+            assert_rel(lz[j], ls[j], 1e-7);
+        }
+    }
+    cdpr_model_destroy(m);
+    cdpr_model_destroy(mz);
+    cdpr_model_destroy(ms);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -350,6 +590,8 @@ int main(void)
         cmocka_unit_test(test_rigid_rest_lengths_with_sag),
         cmocka_unit_test(test_stiffness_with_sag),
         cmocka_unit_test(test_chord_for_a_tension),
+        cmocka_unit_test(test_every_method_with_sag),
+        cmocka_unit_test(test_many_sagging_cables),
         cmocka_unit_test(test_sag_aware_estimator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -117,8 +117,8 @@ typedef struct cdpr_td_result {
     int sag_iterations;     /**< solves on the linearised pulls of sagging cables (cdpr_distribution_solve; 0
                                  when no cable sags) */
     int sag_settled;        /**< 1 when no cable sags, or when the tensions hold the wrench through the
-                                 catenaries' own pulls (to 1e-12 of it plus the platform's weight) and the last
-                                 step was below 1e-9 of the tensions; 0: the tensions are the last
+                                 catenaries' own pulls (to 1e-12 of it plus the platform's weight) and the next
+                                 step would be below 1e-10 of the tensions; 0: the tensions are the last
                                  linearisation's, not settled (residual then tells how far off they are) */
 } cdpr_td_result;
 

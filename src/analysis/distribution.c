@@ -881,7 +881,7 @@ static double net_gap(int n, const double *W, const double *T, const double w[6]
  * catenaries. Its steps are damped (halved, to 1/64, each time the net wrench grows: a rope near its least
  * tension, where the tension hardly changes with the rest length, makes the undamped map overshoot), and halved
  * further while they leave a rope without a rest length for its tension (or at a tension <= 0). Settled when
- * the net wrench is below 1e-12 of the scale and T' - T below 1e-9 of the tensions; the result (feasibility,
+ * the net wrench is below 1e-12 of the scale and T' - T below 1e-10 of the tensions; the result (feasibility,
  * rank, margins) is then that of one more solve at T with the margin wanted. Allocates nothing. */
 static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], int want_margin, double *f,
                       cdpr_td_result *res)
@@ -905,23 +905,24 @@ static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], i
             gap = net_gap(n, W, f, w);
             double dist = 0.0, top = 0.0;
             cdpr_distribution_solve_matrix(d, G, b, 0, Tn, res);
+            ++it;
             for (int i = 0; i < n; ++i) {
                 dist = fmax(dist, fabs(Tn[i] - f[i]));
                 top = fmax(top, fabs(f[i]));
             }
             if (res->status == CDPR_TD_INFEASIBLE || res->status == CDPR_TD_UNDECIDED) {
                 /* none on the linearised pulls: the QP's attempt, and its gap through the catenaries if they have it */
+                if (want_margin) cdpr_distribution_solve_matrix(d, G, b, 1, Tn, res);
                 memcpy(f, Tn, sizeof(double) * (size_t)n);
                 hanging = cdpr_pull_matrix(m, pose, f, W, G) == 0;
                 gap = hanging ? net_gap(n, W, f, w) : (double)INFINITY;
                 break;
             }
-            if (gap <= 1e-12 * scale && dist <= 1e-9 * top) {
+            if (gap <= 1e-12 * scale && dist <= 1e-10 * top) {
                 settled = 1;
                 break;
             }
             if (it == 200) break;
-            ++it;
             if (gap > prev) alpha = fmax(0.5 * alpha, 1.0 / 64.0);
             prev = gap;
             double frac = alpha;
@@ -949,6 +950,7 @@ static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], i
         }
         cdpr_distribution_solve_matrix(d, G, b, want_margin, Tn, res);
         gap = net_gap(n, W, f, w);
+        ++it;
     }
     int exists = res->exists, lc = res->limiting_cable, lb = res->limiting_bound;
     res->residual = gap;

@@ -222,7 +222,17 @@ static int active_set_floors(const cdpr_model *m, const double *W, const double 
                 fixed_now = 1;
             }
         }
-        if (!fixed_now) {
+        if (!fixed_now) { /* refined twice on what is still missing (the solve's shift leaves ~1e-10 of it) */
+            for (int pass = 0; pass < 2; ++pass) {
+                for (int k = 0; k < 6; ++k) {
+                    double s = -w[k];
+                    for (int i = 0; i < n; ++i) s -= W[6 * i + k] * T[i];
+                    d[k] = s;
+                }
+                if (min_norm_correction(n, W, is_free, d, corr) != 0) break;
+                for (int i = 0; i < n; ++i)
+                    if (is_free[i]) T[i] += corr[i];
+            }
             rc = 0;
             break;
         }
@@ -247,8 +257,9 @@ static double wrench_gap(int n, const double *W, const double *T, const double w
 /* The closest tensions to T_ref by an active-set pass on the floors max(f_min, 1 N): for more cables than the
  * distribution module handles (CDPR_TD_MAX_CABLES), and to show why no distribution exists. Sagging cables: the
  * pass repeated on their pulls linearised at the last tensions (cdpr_pull_matrix; the matrix G, the wrench
- * w + (W - G) T), as cdpr_distribution_solve does, until the weight is held through the catenaries to 1e-12 of it
- * and the last step was below 1e-9 of the tensions; a step that leaves a rope without a rest length is halved. */
+ * w + (W - G) T), as cdpr_distribution_solve does (its steps damped alike), until the weight is held through the
+ * catenaries to 1e-12 of it and the last undamped step was below 1e-9 of the tensions; a step that leaves a rope
+ * without a rest length is halved. */
 static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const double *T_ref, double *T)
 {
     int n = m->n_cables;
@@ -269,7 +280,8 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
         double weight = m->mass * cdpr_v3_norm(m->gravity);
         if (!(weight > 0.0)) weight = 1.0;
         rc = cdpr_pull_matrix(m, pose, T, W, G) == 0 ? -2 : -3;
-        for (int it = 0; it < 40 && rc == -2; ++it) {
+        double alpha = 1.0, prev = (double)INFINITY; /* damped as cdpr_distribution_solve's iterations are */
+        for (int it = 0; it < 200 && rc == -2; ++it) {
             double b[6];
             for (int k = 0; k < 6; ++k) {
                 b[k] = w[k];
@@ -280,7 +292,7 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
                 rc = r;
                 break;
             }
-            double frac = 1.0, step = 0.0, top = 0.0;
+            double frac = alpha, step = 0.0, top = 0.0;
             int half = 0;
             for (; half < 30; ++half, frac *= 0.5) {
                 int positive = 1;
@@ -296,7 +308,10 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
                 T[i] = Tt[i];
                 top = fmax(top, fabs(T[i]));
             }
-            if (wrench_gap(n, W, T, w) <= 1e-12 * weight && step <= 1e-9 * top) rc = 0;
+            double gap = wrench_gap(n, W, T, w);
+            if (gap <= 1e-12 * weight && step <= 1e-9 * alpha * top) rc = 0;
+            if (gap > prev) alpha = fmax(0.5 * alpha, 1.0 / 64.0);
+            prev = gap;
         }
         if (rc == -3) rc = -2;
     }
