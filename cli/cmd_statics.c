@@ -419,6 +419,7 @@ typedef struct traj_ctx {
     /* the summary */
     double worst_margin, t_worst_margin, worst_capacity, t_worst_capacity, first_infeasible;
     int worst_cable, worst_bound, infeasible_samples, blocking_cable, blocking_bound;
+    long unsettled; /* samples where the sagging cables' iterations did not settle */
     cdpr_interference_track track;
 } traj_ctx;
 
@@ -436,6 +437,7 @@ static int write_traj_csv(FILE *f, const void *arg)
     c->first_infeasible = (double)NAN;
     c->worst_cable = c->blocking_cable = -1;
     c->infeasible_samples = 0;
+    c->unsettled = 0;
     cdpr_interference_track_init(&c->track);
     long steps = (long)floor(c->duration / c->dt + 1e-9);
     for (long k = 0; k <= steps + 1; ++k) {
@@ -453,6 +455,7 @@ static int write_traj_csv(FILE *f, const void *arg)
         for (int q = 0; q < 6; ++q) w[q] += c->ext[q];
         cdpr_td_result r;
         cdpr_distribution_solve(c->d, p, w, 1, T, &r);
+        c->unsettled += !r.sag_settled;
         cdpr_interference_result ir;
         cdpr_interference_eval(c->itf, p, NULL, &ir);
         cdpr_interference_track_add(&c->track, t, p, &ir);
@@ -514,6 +517,7 @@ static int write_traj_json(FILE *f, const void *arg)
     cdpr_json_key_number(&j, "dt", c->dt);
     cdpr_json_key_number(&j, "duration", c->duration);
     cdpr_json_key_int(&j, "infeasible_samples", c->infeasible_samples);
+    cdpr_json_key_int(&j, "unsettled_sag_samples", c->unsettled);
     cdpr_json_key(&j, "first_infeasible_t");
     if (c->infeasible_samples > 0) cdpr_json_number(&j, c->first_infeasible);
     else cdpr_json_null(&j);
@@ -606,6 +610,9 @@ static int statics_trajectory(const statics_opts *o, const cdpr_scenario *sc, co
                    c.track.cable_platform, c.track.t_cable_platform);
         if (c.track.contact_samples > 0)
             printf("CONTACT at %ld poses, the first at t = %.3f s\n", c.track.contact_samples, c.track.first_contact_t);
+        if (c.unsettled > 0)
+            fprintf(stderr, "cdpr statics: warning: at %ld poses the sagging cables' tensions did not settle (they are "
+                            "the last linearisation's)\n", c.unsettled);
     }
     cdpr_interference_destroy(c.itf);
     cdpr_distribution_destroy(c.d);

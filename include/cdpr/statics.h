@@ -39,7 +39,8 @@ CDPR_API double cdpr_condensed_yaw_stiffness(const double K[36]);
 /** Tension distribution at pose for rigid towers: the tensions closest to T_ref (least squares) within
  *  [max(f_min, 1 N), f_max] whose wrench holds the platform's weight (the CLOSEST method of
  *  cdpr/distribution.h); T has n_cables entries. Sagging cables pull along their catenaries' end tangents for
- *  the tensions found (solved again until the weight is held to 1e-12 of it; up to CDPR_TD_MAX_CABLES cables). Returns 0, -2 when no such tensions exist (the cables
+ *  the tensions found (cdpr_distribution_solve; above CDPR_TD_MAX_CABLES cables the active-set pass on the floors,
+ *  repeated alike on the linearised pulls). Returns 0, -2 when no such tensions exist (the cables
  *  cannot hold the platform there; T then shows why: the closest tensions without the ceilings, with a
  *  cable above its f_max, or failing that with cables held at their floors), -1 when out of memory. */
 CDPR_API int cdpr_tension_distribution(const cdpr_model *model, cdpr_pose pose, const double *T_ref, double *T);
