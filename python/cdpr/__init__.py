@@ -679,7 +679,8 @@ def tension_distribution(scenario, pose, method="improved-closed-form", wrench=N
     """Tensions (N) within the cables' bounds holding the platform's weight plus wrench (N, N*m about the
     platform origin, world) at pose with rigid towers (include/cdpr/distribution.h): dict with tensions,
     status, exists, rank, residual, min_margin, limiting_cable (1-based, 0 none), limiting_bound,
-    capacity_margin, f_min, f_max."""
+    capacity_margin, f_min, f_max; sagging cables pull along their catenaries' end tangents (sag_iterations
+    solves on the linearised pulls, sag_settled)."""
     sc = load(scenario)
     d = _distribution(sc, method, f_min, f_max, reference)
     p = _pose(pose)
@@ -699,6 +700,7 @@ def tension_distribution(scenario, pose, method="improved-closed-form", wrench=N
     return {"tensions": T, "status": _TD_STATUS[r.status], "exists": bool(r.exists), "rank": r.rank,
             "residual": r.residual, "min_margin": r.min_margin, "limiting_cable": r.limiting_cable + 1,
             "limiting_bound": r.limiting_bound, "capacity_margin": r.capacity_margin, "iterations": r.iterations,
+            "sag_iterations": r.sag_iterations, "sag_settled": bool(r.sag_settled),
             "f_min": np.array([b[0] for b in bounds]), "f_max": np.array([b[1] for b in bounds]),
             "method": method}
 

@@ -29,7 +29,7 @@ typedef struct cdpr_fk_elastic_result {
 } cdpr_fk_elastic_result;
 typedef struct cdpr_td_result {
     int status; int exists; int rank; double residual; double min_margin; int limiting_cable; int limiting_bound;
-    double capacity_margin; int iterations;
+    double capacity_margin; int iterations; int sag_iterations; int sag_settled;
 } cdpr_td_result;
 typedef struct cdpr_distribution_def {
     int method; const double *f_min; const double *f_max; const double *reference; double moment_scale;
