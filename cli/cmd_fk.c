@@ -19,7 +19,9 @@ static void usage(FILE *f)
           "Rigid: the pose whose geometric cable lengths |a_i - R b_i - r| are the given ones (m, one per cable\n"
           "in file order; n >= 6), by least squares from the bounding-box estimate (or --guess), with the\n"
           "residual, the rank and smallest singular value of J^T there (local uniqueness) and any other pose\n"
-          "with the same lengths found from the octants of the box.\n"
+          "with the same lengths found from the octants of the box: of the two, the one nearer --guess (or the\n"
+          "estimate) is given first, and when that start is about as near both (a mirror pair of a symmetric\n"
+          "layout: yaw -a and +a from a start at yaw 0) the output says the lengths do not tell them apart.\n"
           "Elasto-static: the pose at which the platform rests under gravity (plus --wrench: N, N*m about the\n"
           "platform origin, world) for the given REST lengths, with elastic cables and bending towers, and the\n"
           "tensions there. --guess angles are in degrees (--radians: radians); JSON is SI with radians.\n",
@@ -69,7 +71,10 @@ static int fk_rigid(const cdpr_model *m, const double *L, const cdpr_pose *guess
         cdpr_json_key_number(&j, "sigma_max", r.sigma_max);
         cdpr_json_key_bool(&j, "locally_unique", r.locally_unique);
         cdpr_json_key_int(&j, "other_solutions", r.other_solutions);
-        if (r.other_solutions > 0) cli_json_pose(&j, "other_pose", r.other);
+        if (r.other_solutions > 0) {
+            cli_json_pose(&j, "other_pose", r.other);
+            cdpr_json_key_bool(&j, "ambiguous", r.ambiguous);
+        }
         cdpr_json_end_object(&j);
         rc = cli_json_finish(&j, "fk");
     } else {
@@ -79,7 +84,14 @@ static int fk_rigid(const cdpr_model *m, const double *L, const cdpr_pose *guess
         print_pose("estimate (bounding box)", r.estimate);
         printf("J^T at the pose: rank %d, singular values %.4g ... %.4g: %s\n", r.rank, r.sigma_min, r.sigma_max,
                r.locally_unique ? "locally unique" : "NOT locally unique (the lengths fix the pose only to second order)");
-        if (r.other_solutions > 0) print_pose("another pose with the same lengths", r.other);
+        if (r.other_solutions > 0) {
+            print_pose("another pose with the same lengths", r.other);
+            if (r.ambiguous)
+                printf("the lengths do not tell these two apart and the %s is about as near both: --guess near the "
+                       "intended pose picks it\n", guess ? "guess" : "estimate");
+            else
+                printf("(the pose above is the one nearer the %s)\n", guess ? "guess" : "estimate");
+        }
     }
     if (!r.converged) {
         fprintf(stderr, "cdpr fk: the lengths are not consistent with any pose (residual %.3g m); the least-squares pose "

@@ -42,10 +42,15 @@ typedef struct cdpr_fk_result {
     int other_solutions;     /**< distinct consistent poses found from the octant starts besides this one */
     cdpr_pose other;         /**< the nearest such other pose (valid when other_solutions > 0) */
     cdpr_vec3 box_lo, box_hi; /**< m, the bounding box of the platform origin */
+    int ambiguous;           /**< 1 when another pose was found and the start (guess or estimate) is about as near
+                                  it as the pose: their distances (m + rad) from the start differ by less than a
+                                  tenth of the distance between them; the lengths do not pick one (a mirror pair
+                                  of a symmetric layout), a guess near the intended pose does */
 } cdpr_fk_result;
 
 /** The pose whose geometric cable lengths are lengths[0..n-1] (m). guess may be NULL (bounding box).
- *  search_others = 1 also runs the octant starts (nine solves instead of one). Returns CDPR_OK when
+ *  search_others = 1 also runs the octant starts (nine solves instead of one); of two poses with the lengths
+ *  the one nearer the start (guess, or the estimate) is pose, the other other. Returns CDPR_OK when
  *  converged, CDPR_ERR_STATICS when the lengths are inconsistent (the least-squares pose is still
  *  written, with its residual), CDPR_ERR_INPUT when n < 6 or a length is not positive and finite. */
 CDPR_API cdpr_status cdpr_fk_rigid(const cdpr_model *model, const double *lengths, const cdpr_pose *guess,

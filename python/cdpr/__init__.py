@@ -725,7 +725,8 @@ def ik(scenario, pose, method="improved-closed-form"):
 def fk(scenario, lengths, guess=None, search_others=False):
     """Rigid forward kinematics (include/cdpr/fk.h): the pose whose geometric cable lengths are lengths (m).
     dict with pose, converged, residual_rms, residual_max, iterations, rank, sigma_min, sigma_max,
-    locally_unique, other_solutions, other (a pose), box_lo, box_hi, estimate."""
+    locally_unique, other_solutions, other (a pose; pose is the one nearer the guess or estimate), ambiguous (the
+    start about as near both), box_lo, box_hi, estimate."""
     sc = load(scenario)
     L = _per_cable(sc, lengths, "lengths")
     r = ffi.new("cdpr_fk_result *")
@@ -737,7 +738,7 @@ def fk(scenario, lengths, guess=None, search_others=False):
             "residual_rms": r.residual_rms, "residual_max": r.residual_max, "iterations": r.iterations,
             "rank": r.rank, "sigma_min": r.sigma_min, "sigma_max": r.sigma_max,
             "locally_unique": bool(r.locally_unique), "other_solutions": r.other_solutions,
-            "other": _pose_array(r.other) if r.other_solutions > 0 else None,
+            "other": _pose_array(r.other) if r.other_solutions > 0 else None, "ambiguous": bool(r.ambiguous),
             "box_lo": np.array([r.box_lo.x, r.box_lo.y, r.box_lo.z]),
             "box_hi": np.array([r.box_hi.x, r.box_hi.y, r.box_hi.z])}
 

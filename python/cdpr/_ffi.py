@@ -22,7 +22,7 @@ typedef struct cdpr_pose { cdpr_vec3 p; double rpy[3]; } cdpr_pose;
 typedef struct cdpr_fk_result {
     cdpr_pose pose; cdpr_pose estimate; double residual_rms; double residual_max; int iterations; int converged;
     int rank; double sigma_min; double sigma_max; int locally_unique; int other_solutions; cdpr_pose other;
-    cdpr_vec3 box_lo, box_hi;
+    cdpr_vec3 box_lo, box_hi; int ambiguous;
 } cdpr_fk_result;
 typedef struct cdpr_fk_elastic_result {
     cdpr_pose pose; cdpr_pose estimate; double relative_residual; int stable; double min_stiffness_eigenvalue;

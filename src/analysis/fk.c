@@ -128,7 +128,9 @@ static void solve_lm(const cdpr_model *m, const double *L, cdpr_pose start, lm_o
  * vertical line) the lengths depend on the weak coordinate only to second order, so Levenberg-Marquardt can
  * stop in the mirror-image local minimum (e.g. yaw -0.03 for +0.03, residual 1e-6 m). Restart from
  * there along the weakest direction of W, both ways, at growing distances; keep the best. */
-static void weak_direction_restarts(const cdpr_model *m, const double *L, lm_out *best)
+static double pose_distance(cdpr_pose a, cdpr_pose b);
+
+static void weak_direction_restarts(const cdpr_model *m, const double *L, cdpr_pose start, lm_out *best)
 {
     double W[6 * NMAX], H[36] = {0}, w[6], V[36];
     cdpr_structure_matrix(m, best->pose, W);
@@ -142,7 +144,9 @@ static void weak_direction_restarts(const cdpr_model *m, const double *L, lm_out
     cdpr_mat3 D = R;
     double rot = acos(fmax(-1.0, fmin(1.0, 0.5 * (D.m[0] + D.m[4] + D.m[8] - 1.0))));
     const double dist[] = {2.0, 1.0, 0.5, 4.0};
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < 4; ++k) {
+        /* both ways at each distance: when both reach a pose with the lengths (a mirror pair), the one nearer
+         * the start */
         for (int sgn = -1; sgn <= 1; sgn += 2) {
             double s = sgn * dist[k] * fmax(rot, 0.02);
             double dx[6];
@@ -150,9 +154,13 @@ static void weak_direction_restarts(const cdpr_model *m, const double *L, lm_out
             cdpr_pose st = pose_of(cdpr_v3_add(base.p, cdpr_v3(dx[0], dx[1], dx[2])), rotate(R, dx + 3));
             lm_out t;
             solve_lm(m, L, st, &t);
-            if (t.ss < best->ss) *best = t;
-            if (best->ss <= 1e-24) return;
+            if (t.ss <= 1e-24 && best->ss <= 1e-24) {
+                if (pose_distance(t.pose, start) < pose_distance(best->pose, start)) *best = t;
+            } else if (t.ss < best->ss)
+                *best = t;
         }
+        if (best->ss <= 1e-24) return;
+    }
 }
 
 /* singular values of W (6 x n) from the eigenvalues of W W^T */
@@ -207,10 +215,11 @@ cdpr_status cdpr_fk_rigid(const cdpr_model *m, const double *L, const cdpr_pose 
     lm_out best;
     solve_lm(m, L, start, &best);
     double tol = 1e-9;
-    if (best.ss > tol * tol) weak_direction_restarts(m, L, &best);
+    if (best.ss > tol * tol) weak_direction_restarts(m, L, start, &best);
     if (search_others && box_ok) {
         /* the centres of the box's eight octants: other assembly modes near the estimate */
         double best_other = HUGE_VAL;
+        lm_out other_lm = best;
         for (int o = 0; o < 8; ++o) {
             cdpr_pose s = start;
             s.p.x = lo.x + (hi.x - lo.x) * ((o & 1) ? 0.75 : 0.25);
@@ -233,8 +242,19 @@ cdpr_status cdpr_fk_rigid(const cdpr_model *m, const double *L, const cdpr_pose 
                     if (dist < best_other) {
                         best_other = dist;
                         res->other = t.pose;
+                        other_lm = t;
                     }
                 }
+            }
+        }
+        if (res->other_solutions > 0 && best.ss <= tol * tol) {
+            /* the pose nearer the start first (the guess, or the estimate); ambiguous when the start is about as
+             * near both: their distances from it differ by less than a tenth of the distance between them */
+            double d_best = pose_distance(best.pose, start), d_other = pose_distance(other_lm.pose, start);
+            res->ambiguous = fabs(d_best - d_other) < 0.1 * pose_distance(best.pose, other_lm.pose);
+            if (d_other < d_best) {
+                res->other = best.pose;
+                best = other_lm;
             }
         }
     }
