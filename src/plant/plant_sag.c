@@ -12,12 +12,15 @@
 
 #include <math.h>
 
+#include "core/catenary_kernel.h"
 #include "core/linalg.h"
 #include "core/tower.h"
 
 enum { K = CDPR_MAX_CABLES_PER_TOWER };
 
 typedef struct sag_cable {
+    const cdpr_cable_law *law;     /* the cable's law */
+    cdpr_catenary_memory *mem;     /* its warm start (w->sag_memory) */
     double w, l0, span0, rise0, C; /* N/m, m: weight, rest length, undeformed chord */
     double gx, gy;                 /* unit horizontal pull on the tower, -(chord_xy) / span0 (0 if vertical) */
     double rates[3];               /* d(span, rise, l0)/dt */
@@ -27,10 +30,12 @@ typedef struct sag_cable {
     cdpr_catenary_lin lin;
 } sag_cable;
 
-static void sag_setup(const cdpr_model *m, const cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c)
+static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c)
 {
     cdpr_vec3 u = w->unit[i];
     double L = w->length[i], lx = u.x * L, ly = u.y * L;
+    c->law = &m->cables[i].law;
+    c->mem = &w->sag_memory[i];
     c->w = m->cables[i].weight;
     c->l0 = in->rest_length[i];
     c->C = L;
@@ -66,14 +71,7 @@ static void sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
     }
     w->tension[i] = T;
     w->tangent[i] = cdpr_v3(-H * c->gx / T, -H * c->gy / T, V / T);
-    cdpr_catenary_memory *mem = &w->sag_memory[i];
-    mem->x = c->x;
-    for (int a = 0; a < 3; ++a) {
-        mem->p[a] = c->p[a];
-        mem->dxdf[a] = c->lin.dxdf[a];
-        for (int b = 0; b < 3; ++b) mem->S[a][b] = c->lin.S[a][b];
-    }
-    mem->valid = 1;
+    catk_remember(c->mem, &c->x, c->p, &c->lin);
 }
 
 void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
@@ -93,23 +91,29 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
     sag_publish(w, i, &c, it >= 0);
 }
 
-/* Linearises every cable of the tower at its state, with the elongations of the states' tensions; returns
- * the sum of the squared residuals (m^2, the law's row in metres), or -1 when one is not finite. */
-static inline __attribute__((always_inline)) double sag_tower_linearize(const cdpr_model *m, const cdpr_tower *tw,
-                                                                       int k, double Gp[K][K], sag_cable *c)
+/* Linearises every cable of the tower at its state, with the elongations of the states' tensions; returns 0,
+ * or -1 when a matrix is singular or a residual not finite. */
+static inline __attribute__((always_inline)) int sag_tower_linearize(int k, double Gp[K][K], sag_cable *c)
 {
-    double sum = 0.0;
     for (int a = 0; a < k; ++a) {
         sag_cable *ca = &c[a];
         double e = 0.0;
         for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
         ca->e = e;
         sag_params(ca);
-        const cdpr_cable_law *law = &m->cables[tw->cables[a]].law;
-        cdpr_catenary_linearize(law, ca->w, ca->l0, ca->p[0], ca->p[1], &ca->x, &ca->lin);
-        double r2 = ca->lin.r[2] * ca->l0 / law->ES;
-        if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + r2)) return -1.0;
-        sum += ca->lin.r[0] * ca->lin.r[0] + ca->lin.r[1] * ca->lin.r[1] + r2 * r2;
+        catk_linearize(ca->law, ca->w, ca->l0, ca->p[0], ca->p[1], &ca->x, &ca->lin);
+        if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + ca->lin.r[2])) return -1;
+    }
+    return 0;
+}
+
+/* The sum of the squared residuals of the last linearisations (m^2, the law's row in metres). */
+static inline __attribute__((always_inline)) double sag_tower_merit(int k, const sag_cable *c)
+{
+    double sum = 0.0;
+    for (int a = 0; a < k; ++a) {
+        double r2 = c[a].lin.r[2] * c[a].l0 / c[a].law->ES;
+        sum += c[a].lin.r[0] * c[a].lin.r[0] + c[a].lin.r[1] * c[a].lin.r[1] + r2 * r2;
     }
     return sum;
 }
@@ -120,9 +124,9 @@ static inline __attribute__((always_inline)) double sag_tower_linearize(const cd
 static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_model *m, const cdpr_tower *tw, int k,
                                                                     double Gp[K][K], sag_cable *c)
 {
-    double merit = sag_tower_linearize(m, tw, k, Gp, c);
+    int ok = sag_tower_linearize(k, Gp, c);
     for (int it = 1; it <= 60; ++it) {
-        if (merit < 0.0) return -1;
+        if (ok < 0) return -1;
         double q[K][3], A[K][K], dH[K], step[K][3];
         for (int a = 0; a < k; ++a) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
             for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * c[a].lin.S[r][0] + c[a].rise0 * c[a].lin.S[r][1]) / c[a].C;
@@ -132,55 +136,68 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
             dH[a] = c[a].lin.step[0];
         }
         if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
-        int converged = 1, big = 0;
+        int converged = 1;
+        double scale[K];
         for (int a = 0; a < k; ++a) {
             double de = 0.0;
             for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
             for (int r = 0; r < 3; ++r) step[a][r] = c[a].lin.step[r] - q[a][r] * de;
-            const cdpr_cable_law *law = &m->cables[tw->cables[a]].law;
-            double scale = c[a].lin.tension_a + c[a].lin.tension_b;
-            converged = cdpr_catenary_step_converged(law, c[a].l0, &c[a].x, step[a], scale) && converged;
-            big = big || fabs(step[a][0]) + fabs(step[a][1]) > 1e-3 * scale ||
-                  fabs(step[a][2]) > 1e-3 * (fabs(c[a].x.stretch) + scale * c[a].l0 / law->ES);
+            scale[a] = c[a].lin.tension_a + c[a].lin.tension_b;
+            converged = catk_step_converged(c[a].law, c[a].l0, &c[a].x, step[a], scale[a]) &&
+                        converged;
         }
+        if (converged) { /* the full step; the elongations of the final tensions; no further linearisation */
+            for (int a = 0; a < k; ++a) catk_apply(c[a].law, c[a].l0, &c[a].x, step[a], scale[a]);
+            for (int a = 0; a < k; ++a) {
+                double e = 0.0;
+                for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
+                c[a].e = e;
+            }
+            return it;
+        }
+        int big = 0;
+        for (int a = 0; a < k; ++a) {
+            const cdpr_cable_law *law = c[a].law;
+            big = big || fabs(step[a][0]) + fabs(step[a][1]) > 1e-3 * scale[a] ||
+                  fabs(step[a][2]) > 1e-3 * (fabs(c[a].x.stretch) + scale[a] * c[a].l0 / law->ES);
+        }
+        double merit = sag_tower_merit(k, c), frac = 1.0;
         cdpr_catenary_solution x0[K];
         for (int a = 0; a < k; ++a) x0[a] = c[a].x;
-        double frac = 1.0, trial = -1.0;
         for (int half = 0; half < (big ? 30 : 1); ++half, frac *= 0.5) {
             for (int a = 0; a < k; ++a) {
                 double st[3] = {frac * step[a][0], frac * step[a][1], frac * step[a][2]};
                 c[a].x = x0[a];
-                cdpr_catenary_apply(&m->cables[tw->cables[a]].law, c[a].l0, &c[a].x, st,
-                                    c[a].lin.tension_a + c[a].lin.tension_b);
+                catk_apply(c[a].law, c[a].l0, &c[a].x, st, scale[a]);
             }
-            if (converged) { /* the elongations of the final tensions; no further linearisation */
-                for (int a = 0; a < k; ++a) {
-                    double e = 0.0;
-                    for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
-                    c[a].e = e;
-                }
-                return it;
-            }
-            trial = sag_tower_linearize(m, tw, k, Gp, c);
-            if (trial >= 0.0 && trial < merit) break;
+            ok = sag_tower_linearize(k, Gp, c);
+            if (ok == 0 && sag_tower_merit(k, c) < merit) break;
         }
-        merit = trial;
     }
     return -1;
 }
 
-/* The start made first-order consistent with the tower: the predictions above hold each elongation at the
- * remembered tensions, but the elongations follow the horizontal tensions (e = G' H), so the predicted changes
- * dH are solved again with that coupling through the remembered sensitivities, (I + diag(q_H) G') dH = dH_free
- * with q = d x / d e = S (span0, rise0) / C, and each state moved by -q de (the Newton step's own condensation,
- * applied to the prediction). Skipped when a memory is empty or the system is singular. */
-static inline __attribute__((always_inline)) void sag_tower_predict_coupling(const cdpr_plant_work *w,
-                                                                            const cdpr_tower *tw, int k,
-                                                                            double Gp[K][K], sag_cable *c)
+/* The start: each cable's memory moved to its new chord to first order (catk_predict), at the elongation of
+ * the remembered tensions; then made first-order consistent with the tower: the elongations follow the
+ * horizontal tensions (e = G' H), so the predicted changes dH are solved again with that coupling through the
+ * remembered sensitivities, (I + diag(q_H) G') dH = dH_free with q = d x / d e = S (span0, rise0) / C, and
+ * each state moved by -q de (the Newton step's own condensation, applied to the prediction). The coupling is
+ * skipped when a memory is empty or the system is singular. */
+static inline __attribute__((always_inline)) void sag_tower_predict(int k, double Gp[K][K], sag_cable *c)
 {
+    for (int a = 0; a < k; ++a) {
+        double e = 0.0;
+        for (int b = 0; b < k; ++b) {
+            const cdpr_catenary_memory *mb = c[b].mem;
+            e += Gp[a][b] * (mb->valid ? mb->x.H : 0.0);
+        }
+        c[a].e = e;
+        sag_params(&c[a]);
+        c[a].x = catk_predict_chord(c[a].law, c[a].w, c[a].p, fabs(c[a].C - e), c[a].rates, c[a].mem); /* |p| = C |1 - e / C| */
+    }
     double q[K][3], A[K][K], dH[K];
     for (int a = 0; a < k; ++a) {
-        const cdpr_catenary_memory *mem = &w->sag_memory[tw->cables[a]];
+        const cdpr_catenary_memory *mem = c[a].mem;
         if (!mem->valid) return;
         double iC = 1.0 / c[a].C;
         for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * mem->S[r][0] + c[a].rise0 * mem->S[r][1]) * iC;
@@ -192,7 +209,7 @@ static inline __attribute__((always_inline)) void sag_tower_predict_coupling(con
     double de[K];
     for (int a = 0; a < k; ++a) { /* the elongation of the coupled prediction less the one the free one was made at */
         de[a] = -c[a].e;
-        for (int b = 0; b < k; ++b) de[a] += Gp[a][b] * (w->sag_memory[tw->cables[b]].x.H + dH[b]);
+        for (int b = 0; b < k; ++b) de[a] += Gp[a][b] * (c[b].mem->x.H + dH[b]);
         if (!(c[a].x.H - q[a][0] * de[a] > 0.0)) return;
     }
     for (int a = 0; a < k; ++a) { /* (the Newton's linearisation sets the elongations from these H) */
@@ -222,26 +239,14 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
         cdpr_tower_coupling_direction(m->tower_coupling, -u.x, -u.y, &qx, &qy);
         for (int b = 0; b < k; ++b) Gp[a][b] = Cinf[a * K + b] * (c[b].gx * qx + c[b].gy * qy);
     }
-    /* start: each cable's memory moved to its new chord, the elongation from the remembered tensions */
-    for (int a = 0; a < k; ++a) {
-        double e = 0.0;
-        for (int b = 0; b < k; ++b) {
-            const cdpr_catenary_memory *mb = &w->sag_memory[tw->cables[b]];
-            e += Gp[a][b] * (mb->valid ? mb->x.H : 0.0);
-        }
-        c[a].e = e;
-        sag_params(&c[a]);
-        c[a].x = cdpr_catenary_predict(&m->cables[tw->cables[a]].law, c[a].w, c[a].p, c[a].rates,
-                                       &w->sag_memory[tw->cables[a]]);
-    }
-    sag_tower_predict_coupling(w, tw, k, Gp, c);
+    sag_tower_predict(k, Gp, c);
     int it = sag_tower_newton(m, tw, k, Gp, c);
     if (it < 0) { /* once more from cold guesses on the undeformed chords */
         for (int a = 0; a < k; ++a) {
             c[a].e = 0.0;
             sag_params(&c[a]);
             double rate = c[a].x.stretch_rate;
-            c[a].x = cdpr_catenary_guess(&m->cables[tw->cables[a]].law, c[a].w, c[a].l0, c[a].p[0], c[a].p[1]);
+            c[a].x = cdpr_catenary_guess(c[a].law, c[a].w, c[a].l0, c[a].p[0], c[a].p[1]);
             c[a].x.stretch_rate = rate;
         }
         it = sag_tower_newton(m, tw, k, Gp, c);
