@@ -89,6 +89,17 @@ CDPR_API double cdpr_sag_cable_pull(const cdpr_model *model, cdpr_pose pose, int
  *  no rest length for its T (W and G are then partly written). */
 CDPR_API int cdpr_pull_matrix(const cdpr_model *model, cdpr_pose pose, const double *T, double *W, double *G);
 
+/** The right-hand side of the linearised pulls at T: b = w + (W - G) T (6 entries), so that G T' = b holds the
+ *  wrench w (the platform's load, N and N*m) when W(T') T' + w = 0 to first order (cdpr_pull_matrix's W, G). */
+CDPR_API void cdpr_pull_linearised_wrench(int n, const double *W, const double *G, const double *T, const double w[6],
+                                          double b[6]);
+
+/** One damped step of the sagging cables' fixed point from T toward Tn: Tt = T + frac (Tn - T), frac halved from
+ *  alpha (at most 30 times) until every tension is > 0 and cdpr_pull_matrix succeeds at Tt (W and G then hold
+ *  its matrices). Returns the number of halvings, 30 when none kept every rope hanging (W, G, Tt then stale). */
+CDPR_API int cdpr_pull_damped_step(const cdpr_model *model, cdpr_pose pose, const double *T, const double *Tn,
+                                   double alpha, double *Tt, double *W, double *G);
+
 #ifdef __cplusplus
 }
 #endif

@@ -898,10 +898,7 @@ static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], i
     if (sag_start(d, pose, scale, f) == 0 && cdpr_pull_matrix(m, pose, f, W, G) == 0) {
         hanging = 1;
         for (;;) {
-            for (int k = 0; k < 6; ++k) { /* the wrench plus the part of the linearised pulls that does not scale with T */
-                b[k] = w[k];
-                for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * f[i];
-            }
+            cdpr_pull_linearised_wrench(n, W, G, f, w, b);
             gap = net_gap(n, W, f, w);
             double dist = 0.0, top = 0.0;
             cdpr_distribution_solve_matrix(d, G, b, 0, Tn, res);
@@ -925,17 +922,7 @@ static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], i
             if (it == 200) break;
             if (gap > prev) alpha = fmax(0.5 * alpha, 1.0 / 64.0);
             prev = gap;
-            double frac = alpha;
-            int half = 0;
-            for (; half < 30; ++half, frac *= 0.5) {
-                int positive = 1;
-                for (int i = 0; i < n; ++i) {
-                    Tt[i] = f[i] + frac * (Tn[i] - f[i]);
-                    positive = positive && Tt[i] > 0.0;
-                }
-                if (positive && cdpr_pull_matrix(m, pose, Tt, W, G) == 0) break;
-            }
-            if (half == 30) { /* no step keeps every rope hanging: back to the last tensions */
+            if (cdpr_pull_damped_step(m, pose, f, Tn, alpha, Tt, W, G) == 30) { /* no step keeps every rope hanging: back to the last tensions */
                 hanging = cdpr_pull_matrix(m, pose, f, W, G) == 0;
                 break;
             }
@@ -944,10 +931,7 @@ static void solve_sag(cdpr_distribution *d, cdpr_pose pose, const double w[6], i
     }
     if (hanging && res->status != CDPR_TD_INFEASIBLE && res->status != CDPR_TD_UNDECIDED) {
         /* the result at the last tensions: the method on their linearised pulls, with the margin wanted */
-        for (int k = 0; k < 6; ++k) {
-            b[k] = w[k];
-            for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * f[i];
-        }
+        cdpr_pull_linearised_wrench(n, W, G, f, w, b);
         cdpr_distribution_solve_matrix(d, G, b, want_margin, Tn, res);
         gap = net_gap(n, W, f, w);
         ++it;

@@ -120,3 +120,26 @@ int cdpr_pull_matrix(const cdpr_model *m, cdpr_pose pose, const double *T, doubl
     }
     return 0;
 }
+
+void cdpr_pull_linearised_wrench(int n, const double *W, const double *G, const double *T, const double w[6], double b[6])
+{
+    for (int k = 0; k < 6; ++k) {
+        b[k] = w[k];
+        for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * T[i];
+    }
+}
+
+int cdpr_pull_damped_step(const cdpr_model *m, cdpr_pose pose, const double *T, const double *Tn, double alpha, double *Tt,
+                          double *W, double *G)
+{
+    int n = m->n_cables, half = 0;
+    for (double frac = alpha; half < 30; ++half, frac *= 0.5) {
+        int positive = 1;
+        for (int i = 0; i < n; ++i) {
+            Tt[i] = T[i] + frac * (Tn[i] - T[i]);
+            positive = positive && Tt[i] > 0.0;
+        }
+        if (positive && cdpr_pull_matrix(m, pose, Tt, W, G) == 0) break;
+    }
+    return half;
+}

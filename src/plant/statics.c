@@ -283,26 +283,14 @@ static int tension_distribution_many(const cdpr_model *m, cdpr_pose pose, const 
         double alpha = 1.0, prev = (double)INFINITY; /* damped as cdpr_distribution_solve's iterations are */
         for (int it = 0; it < 200 && rc == -2; ++it) {
             double b[6];
-            for (int k = 0; k < 6; ++k) {
-                b[k] = w[k];
-                for (int i = 0; i < n; ++i) b[k] += (W[6 * i + k] - G[6 * i + k]) * T[i];
-            }
+            cdpr_pull_linearised_wrench(n, W, G, T, w, b);
             int r = active_set_floors(m, G, b, T_ref, lo, is_free, corr, Tn); /* the same pass, linearised pulls */
             if (r != 0) {
                 rc = r;
                 break;
             }
-            double frac = alpha, step = 0.0, top = 0.0;
-            int half = 0;
-            for (; half < 30; ++half, frac *= 0.5) {
-                int positive = 1;
-                for (int i = 0; i < n; ++i) {
-                    Tt[i] = T[i] + frac * (Tn[i] - T[i]);
-                    positive = positive && Tt[i] > 0.0;
-                }
-                if (positive && cdpr_pull_matrix(m, pose, Tt, W, G) == 0) break;
-            }
-            if (half == 30) break;
+            double step = 0.0, top = 0.0;
+            if (cdpr_pull_damped_step(m, pose, T, Tn, alpha, Tt, W, G) == 30) break;
             for (int i = 0; i < n; ++i) {
                 step = fmax(step, fabs(Tt[i] - T[i]));
                 T[i] = Tt[i];
