@@ -464,6 +464,47 @@ static void test_no_allocation_in_steps(void **state)
 #endif
 }
 
+/* A library caller's invalid controller is reported at the scenario's key, not at the controller's own name
+ * (control.controller.sync is no key). */
+typedef struct seen_paths {
+    char path[4][96];
+    int n;
+} seen_paths;
+
+static void record_path(void *u, const char *path, const char *msg)
+{
+    (void)msg;
+    seen_paths *p = u;
+    if (p->n < 4) snprintf(p->path[p->n++], sizeof p->path[0], "%s", path);
+}
+
+static void test_controller_error_paths(void **state)
+{
+    (void)state;
+    world w;
+    world_load(&w, NULL, 0);
+    cdpr_sim_modules mods = cdpr_scenario_modules(&w.sc);
+    cdpr_controller_def cd = *mods.controller;
+    cd.sync.out_min = 1.0; /* above out_max: no PID */
+    cd.sync.out_max = 0.0;
+    mods.controller = &cd;
+    cdpr_sim *s = NULL;
+    seen_paths seen = {0};
+    assert_int_not_equal(cdpr_sim_create_with(w.model, w.traj, &w.sc.simulation, &w.sc.output, &mods, &s, record_path, &seen),
+                         CDPR_OK);
+    assert_null(s);
+    assert_int_equal(seen.n, 1);
+    assert_string_equal(seen.path[0], "control.vertical_pid");
+    cd = *cdpr_scenario_modules(&w.sc).controller;
+    cd.separate.d_filter_tau = -1.0;
+    seen.n = 0;
+    assert_int_not_equal(cdpr_sim_create_with(w.model, w.traj, &w.sc.simulation, &w.sc.output, &mods, &s, record_path, &seen),
+                         CDPR_OK);
+    assert_int_equal(seen.n, 1);
+    assert_string_equal(seen.path[0], "control.attitude_pid");
+    world_free(&w);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -474,6 +515,7 @@ int main(void)
         cmocka_unit_test(test_warnings_collected),
         cmocka_unit_test(test_nominal_model),
         cmocka_unit_test(test_no_allocation_in_steps),
+        cmocka_unit_test(test_controller_error_paths),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -91,12 +91,11 @@ static cdpr_status sample_phase(cdpr_sim *s)
         if (changed) cdpr_sim_forget_stage(s);
     }
     if (s->closes_loop) {
-        /* the corrections before the sample, to see whether any changed */
-        double *before = s->correction_before;
-        memcpy(before, s->sig.correction, sizeof(double) * (size_t)n);
+        /* advance() adopted any caller's corrections before the first sample and every sample leaves
+         * correction_in_force equal to the corrections, so it holds those before this sample */
         cdpr_sim_sample_now(s);
         for (int i = 0; i < n; ++i) {
-            changed |= before[i] != s->sig.correction[i];
+            changed |= s->correction_in_force[i] != s->sig.correction[i];
             if (fabs(s->sig.correction[i]) > s->run.correction_max) s->run.correction_max = fabs(s->sig.correction[i]);
         }
     }

@@ -300,11 +300,10 @@ static cdpr_status allocate(cdpr_sim *s)
     s->l0_rate_rhs = calloc(n, sizeof(double));
     s->l0_data = calloc(n, sizeof(double));
     s->l0_rate_data = calloc(n, sizeof(double));
-    s->correction_before = calloc(n, sizeof(double));
     s->correction_in_force = calloc(n, sizeof(double));
     s->work = cdpr_plant_work_create(s->model);
     s->data = cdpr_plant_work_create(s->model);
-    if (!s->sig.correction || !s->held_l0 || !s->l0_rhs || !s->l0_rate_rhs || !s->l0_data || !s->l0_rate_data || !s->correction_before || !s->correction_in_force ||
+    if (!s->sig.correction || !s->held_l0 || !s->l0_rhs || !s->l0_rate_rhs || !s->l0_data || !s->l0_rate_data || !s->correction_in_force ||
         !s->work || !s->data)
         return CDPR_ERR_NOMEM;
     s->sig.n_cables = s->model->n_cables;
@@ -412,7 +411,6 @@ void cdpr_sim_destroy(cdpr_sim *s)
     free(s->l0_rate_rhs);
     free(s->l0_data);
     free(s->l0_rate_data);
-    free(s->correction_before);
     free(s->correction_in_force);
     free(s->names);
     free(s->names_buf);

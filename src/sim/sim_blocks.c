@@ -30,6 +30,24 @@ int cdpr_sim_module_error(cdpr_issue_fn fn, void *user, const char *section, con
     return 1;
 }
 
+/* The controller's messages name its own fields (controller.sync, ...): report them at the scenario's keys. */
+static int controller_error(cdpr_issue_fn fn, void *user, const char *err)
+{
+    static const struct { const char *field, *key; } keys[] = {
+        {"controller.sync: ", "control.vertical_pid"},   {"controller.separate: ", "control.attitude_pid"},
+        {"controller.dt: ", "simulation.sample_rate"},   {"controller.upper: ", "robot.cables"},
+        {"controller.n_cables: ", "robot.cables"},
+    };
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; ++k) {
+        size_t n = strlen(keys[k].field);
+        if (strncmp(err, keys[k].field, n) == 0) {
+            if (fn) fn(user, keys[k].key, err + n);
+            return 1;
+        }
+    }
+    return cdpr_sim_module_error(fn, user, "control", err);
+}
+
 static int upper_cables(const cdpr_model *m, int *upper)
 {
     int n = 0;
@@ -494,7 +512,7 @@ static int loop_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_blo
     cd.n_cables = 0;
     cd.dt = dt;
     cd.sync.dt = cd.separate.dt = dt;
-    int bad = cdpr_controller_init(&cb->ctrl, &cd, err, sizeof err) != CDPR_OK ? cdpr_sim_module_error(fn, user, "control", err) : 0;
+    int bad = cdpr_controller_init(&cb->ctrl, &cd, err, sizeof err) != CDPR_OK ? controller_error(fn, user, err) : 0;
     cb->n_upper = fb->n_upper = cb->ctrl.n_upper;
     memcpy(cb->upper, cb->ctrl.upper, sizeof cb->upper);
     memcpy(fb->upper, cb->ctrl.upper, sizeof fb->upper);

@@ -96,7 +96,6 @@ struct cdpr_sim {
     /* scratch */
     double *l0_rhs, *l0_rate_rhs;   /* rest lengths of the right-hand side's evaluation */
     double *l0_data, *l0_rate_data; /* rest lengths in force at the current state */
-    double *correction_before;      /* the corrections before a sample */
     double *correction_in_force;    /* the corrections the integrator last started with (engine.c: a caller that
                                        changes them between calls restarts it) */
     cdpr_plant_work *work;          /* the right-hand side's evaluations */
