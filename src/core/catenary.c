@@ -132,13 +132,12 @@ int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double s
 
 void cdpr_catenary_point(double w, double l0, const cdpr_catenary_solution *x, double s, double *px, double *pz)
 {
-    segment whole, part;
-    rope_segment(w, l0, x->H, x->V, &whole);
-    rope_segment(w, s, x->H, x->V, &part);
+    segment g; /* lane 0 the whole rope, lane 1 its first s */
+    rope_segment(catk_both(w), catk_pair(l0, s), catk_both(x->H), catk_both(x->V), &g);
     /* the stretch is shared in proportion to the tension: dl / (l0 Tm) per N and m of rope */
-    double lam = x->stretch / (l0 * whole.mean);
-    *px = part.xc + lam * x->H * s;
-    *pz = part.zc + lam * (x->V * s + 0.5 * w * s * s);
+    double lam = x->stretch / (l0 * g.mean[0]);
+    *px = g.xc[1] + lam * x->H * s;
+    *pz = g.zc[1] + lam * (x->V * s + 0.5 * w * s * s);
 }
 
 double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double span, double rise, double T,
@@ -179,10 +178,10 @@ double cdpr_catenary_rest_length(const cdpr_cable_law *law, double w, double spa
 void cdpr_catenary_chord(const cdpr_cable_law *law, double w, double l0, double H, double V, double *span, double *rise)
 {
     segment g;
-    rope_segment(w, l0, H, V, &g);
-    double lam = cdpr_cable_stretch_for_force(law, l0, g.mean) / g.mean; /* the stretch per N of mean tension */
-    *span = lam * H + g.xc;
-    *rise = lam * (V + 0.5 * w * l0) + g.zc;
+    rope_segment(catk_both(w), catk_both(l0), catk_both(H), catk_both(V), &g);
+    double Tm = g.mean[0], lam = cdpr_cable_stretch_for_force(law, l0, Tm) / Tm; /* the stretch per N of mean tension */
+    *span = lam * H + g.xc[0];
+    *rise = lam * (V + 0.5 * w * l0) + g.zc[0];
 }
 
 /* The rise angle of the chord (rad) of the rope pulled at A with T along phi. */

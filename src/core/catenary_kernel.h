@@ -7,11 +7,36 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "cdpr/catenary.h"
 
 #define CATK_INLINE static inline __attribute__((always_inline))
+
+/* Two cables at a time: the formulas below run on pairs of doubles, one cable per lane (GCC's vector
+ * extension, which clang shares: element-wise IEEE arithmetic, so each lane rounds exactly as the same
+ * scalar code would). The plant linearises a tower's two cables in one pass; the one-cable functions run
+ * the same code with the cable in both lanes and read lane 0. Branches become lane selections. */
+typedef double catk_v __attribute__((vector_size(16)));
+typedef long long catk_m __attribute__((vector_size(16))); /* a lane's condition: all ones or all zeros */
+
+CATK_INLINE catk_v catk_pair(double a, double b) { return (catk_v){a, b}; }
+CATK_INLINE catk_v catk_both(double a) { return (catk_v){a, a}; }
+CATK_INLINE catk_v catk_sel(catk_m m, catk_v a, catk_v b) { return (catk_v)(((catk_m)a & m) | ((catk_m)b & ~m)); }
+CATK_INLINE catk_v catk_abs(catk_v a) { return (catk_v)((catk_m)a & (catk_m){INT64_MAX, INT64_MAX}); }
+CATK_INLINE catk_v catk_sqrt(catk_v a)
+{
+#ifdef __SSE2__
+    return _mm_sqrt_pd(a);
+#else
+    return (catk_v){sqrt(a[0]), sqrt(a[1])};
+#endif
+}
+CATK_INLINE int catk_any(catk_m m) { return (m[0] | m[1]) != 0; }
 
 /* The rope from A over the rest length len, with pulls (H, V) at A: the end tensions, the horizontal and
  * vertical reach of the inextensible part, x_c = (H / w)(asinh(V_B / H) - asinh(V / H)) and
@@ -19,41 +44,41 @@
  *   T_B - T_A = w len (V + V_B) / (T_A + T_B), so z_c = len (V + V_B) / (T_A + T_B);
  *   asinh(V_B / H) - asinh(V / H) = log(phi_B / phi_A), phi = V + T (= H^2 / (T - V)), and
  *   phi_B - phi_A = w len (1 + (V + V_B) / (T_A + T_B)), so x_c = H len m / phi_A * log1p(q) / q with
- *   q = w len m / phi_A (mirrored through psi = T - V when V + V_B < 0). */
+ *   q = w len m / phi_A (mirrored through psi = T - V when V + V_B < 0: V -> -V_B, T_A -> T_B). */
 typedef struct segment {
-    double TA, TB;  /* N, tensions at the two ends */
-    double xc, zc;  /* m, reach of the inextensible rope */
-    double xc_H;    /* m/N, x_c / H */
-    double mean;    /* N, mean tension over the rest length */
-    double sigma;   /* m/N, (V_B / T_B - V / T_A) / w: d z_c / dV */
-    double xi;      /* m/N, d x_c / dV = d z_c / dH */
-    double iTB;     /* 1/N, 1 / T_B */
+    catk_v TA, TB;  /* N, tensions at the two ends */
+    catk_v xc, zc;  /* m, reach of the inextensible rope */
+    catk_v xc_H;    /* m/N, x_c / H */
+    catk_v mean;    /* N, mean tension over the rest length */
+    catk_v sigma;   /* m/N, (V_B / T_B - V / T_A) / w: d z_c / dV */
+    catk_v xi;      /* m/N, d x_c / dV = d z_c / dH */
+    catk_v iTB;     /* 1/N, 1 / T_B */
 } segment;
 
 /* log1p(q) / q for q >= 0: below 0.02 by its series (ten terms: the first left out is below 1e-17), which
- * is also the taut cable's range (q ~ w l0 / T) and costs no division. */
-static inline double log1p_over(double q)
+ * is also the taut cable's range (q ~ w l0 / T) and costs no division; above, log1p lane by lane. */
+CATK_INLINE catk_v log1p_over(catk_v q)
 {
-    if (q < 0.02)
-        return 1.0 + q * (-1.0 / 2 + q * (1.0 / 3 + q * (-1.0 / 4 + q * (1.0 / 5 + q * (-1.0 / 6 + q * (1.0 / 7 + q * (-1.0 / 8 + q * (1.0 / 9 + q * (-1.0 / 10)))))))));
-    return log1p(q) / q;
+    catk_v s = 1.0 + q * (-1.0 / 2 + q * (1.0 / 3 + q * (-1.0 / 4 + q * (1.0 / 5 + q * (-1.0 / 6 + q * (1.0 / 7 + q * (-1.0 / 8 + q * (1.0 / 9 + q * (-1.0 / 10)))))))));
+    catk_m big = ~(q < 0.02); /* (NaN too) */
+    if (catk_any(big))
+        for (int i = 0; i < 2; ++i)
+            if (big[i]) s[i] = log1p(q[i]) / q[i];
+    return s;
 }
 
-CATK_INLINE void rope_segment(double w, double len, double H, double V, segment *g)
+CATK_INLINE void rope_segment(catk_v w, catk_v len, catk_v H, catk_v V, segment *g)
 {
-    double VB = V + w * len, H2 = H * H;
-    double TA = sqrt(H2 + V * V), TB = sqrt(H2 + VB * VB);
-    double Ssum = V + VB, ratio = Ssum / (TA + TB);
-    double m, inv_phi;
-    if (Ssum >= 0.0) {
-        m = 1.0 + ratio;
-        inv_phi = V >= 0.0 ? 1.0 / (V + TA) : (TA - V) / H2;
-    } else {
-        m = 1.0 - ratio;
-        inv_phi = VB <= 0.0 ? 1.0 / (TB - VB) : (TB + VB) / H2;
-    }
-    double a = len * m * inv_phi, lq = log1p_over(w * a);
-    double iTATB = 1.0 / (TA * TB), iTA = TB * iTATB;
+    catk_v VB = V + w * len, H2 = H * H;
+    catk_v TA = catk_sqrt(H2 + V * V), TB = catk_sqrt(H2 + VB * VB);
+    catk_v Ssum = V + VB, ratio = Ssum / (TA + TB);
+    catk_m up = Ssum >= 0.0;
+    catk_v Vs = catk_sel(up, V, -VB), Ts = catk_sel(up, TA, TB), m = 1.0 + catk_abs(ratio);
+    /* 1 / phi: 1 / (V + T) when V >= 0, else (T - V) / H^2 (mirrored) */
+    catk_m vpos = Vs >= 0.0;
+    catk_v inv_phi = catk_sel(vpos, catk_both(1.0), Ts - Vs) / catk_sel(vpos, Vs + Ts, H2);
+    catk_v a = len * m * inv_phi, lq = log1p_over(w * a);
+    catk_v iTATB = 1.0 / (TA * TB), iTA = TB * iTATB;
     g->TA = TA;
     g->TB = TB;
     g->iTB = TA * iTATB;
@@ -62,28 +87,30 @@ CATK_INLINE void rope_segment(double w, double len, double H, double V, segment 
     g->xc = H * g->xc_H;
     /* mean tension: (1 / (2 w len)) [V T + H^2 asinh(V / H)] from A to B, without cancellation */
     g->mean = 0.5 * (TB + V * ratio + H2 * m * inv_phi * lq);
-    if (w * len == 0.0)
-        g->sigma = len * H2 * iTA * iTA * iTA;
-    else if (V * VB > 0.0) /* same sign: V_B T_A - V T_B = H^2 w len (V + V_B) / (V_B T_A + V T_B) */
-        g->sigma = len * H2 * Ssum * iTATB / (VB * TA + V * TB);
-    else /* opposite signs: the two terms add */
-        g->sigma = (VB * g->iTB - V * iTA) / w;
+    /* weightless: len H^2 / T_A^3; V and V_B of the same sign: V_B T_A - V T_B = H^2 w len (V + V_B) /
+     * (V_B T_A + V T_B); of opposite signs the two terms add */
+    catk_m none = w * len == 0.0, same = V * VB > 0.0;
+    catk_v num = catk_sel(none, len * H2 * iTA * iTA * iTA, catk_sel(same, len * H2 * Ssum * iTATB, VB * g->iTB - V * iTA));
+    catk_v den = catk_sel(none, catk_both(1.0), catk_sel(same, VB * TA + V * TB, w));
+    g->sigma = num / den;
     g->xi = -H * len * ratio * iTATB;
 }
 
-/* The law of eq. 3 x eq. 4 at stretch dl and rate: its value and slope d f / d(dl). Where the cable is taut
- * (activation 1 and Voigt force above the positive part's knee, both to double precision) the law is the
+/* The law of eq. 3 x eq. 4 at stretch dl and rate: its value and slope d f / d(dl), with k = E S / l0 and
+ * c = eta S / l0 (cdpr_cable_voigt_coefficients). Where the cable is taut (cdpr_cable_taut) the law is the
  * linear Voigt rod, evaluated here without the exponentials; elsewhere the law of cdpr/cable.h itself. */
-CATK_INLINE double law_force(const cdpr_cable_law *law, double l0, double dl, double rate, double *slope)
+CATK_INLINE catk_v law_force(const cdpr_cable_law *const law[2], catk_v l0, catk_v k, catk_v c, catk_v dl, catk_v rate,
+                             catk_v *slope)
 {
-    double k, c;
-    cdpr_cable_voigt_coefficients(law, l0, &k, &c);
-    double fv = k * dl + c * rate;
-    if (cdpr_cable_fully_active(law, dl) && fv * law->act_b > -CDPR_ACTIVATION_SATURATED * k) {
-        *slope = k;
-        return fv;
-    }
-    return cdpr_cable_force_and_slope(law, l0, dl, rate, slope);
+    catk_v fv = k * dl + c * rate;
+    *slope = k;
+    for (int i = 0; i < 2; ++i)
+        if (!cdpr_cable_taut(law[i], k[i], dl[i], fv[i])) {
+            double fp;
+            fv[i] = cdpr_cable_force_and_slope(law[i], l0[i], dl[i], rate[i], &fp);
+            (*slope)[i] = fp;
+        }
+    return fv;
 }
 
 /* cdpr_catenary_stretch_rate for the chord (span, rise) of length C. */
@@ -106,51 +133,56 @@ CATK_INLINE double catk_stretch_rate(double span, double rise, const double rate
     return catk_stretch_rate_chord(span, rise, sqrt(span * span + rise * rise), rates, mem);
 }
 
-CATK_INLINE void catk_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
-                             const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
+/* cdpr_catenary_lin for two cables, one per lane. */
+typedef struct catk_lin2 {
+    catk_v r[3], step[3], S[3][3], dxdf[3];
+    catk_v TA, TB, Tm;
+    catk_m singular;
+} catk_lin2;
+
+/* The two cables' states and parameters, one per lane. */
+typedef struct catk_pair_state {
+    catk_v w, l0, span, rise;        /* N/m, m */
+    catk_v H, V, stretch, rate;      /* the states (cdpr_catenary_solution) */
+    catk_v ES, etaS;                 /* the laws' E S and eta S */
+} catk_pair_state;
+
+CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_pair_state *st, catk_lin2 *out)
 {
     segment g;
-    double H = x->H, V = x->V, dl = x->stretch;
+    catk_v w = st->w, l0 = st->l0, H = st->H, V = st->V, dl = st->stretch;
     rope_segment(w, l0, H, V, &g);
-    double Tm = g.mean, iTm = 1.0 / Tm, lam = dl * iTm, Vm = V + 0.5 * w * l0, il0 = 1.0 / l0;
+    catk_v Tm = g.mean, iTm = 1.0 / Tm, lam = dl * iTm, Vm = V + 0.5 * w * l0, il0 = 1.0 / l0;
     /* d Tm / d(H, V, l0) = (x_c, z_c, T_B - Tm) / l0 */
-    double dTH = g.xc * il0, dTV = g.zc * il0, dTl = (g.TB - Tm) * il0;
-    double fp, f = law_force(law, l0, dl, x->stretch_rate, &fp);
+    catk_v dTH = g.xc * il0, dTV = g.zc * il0, dTl = (g.TB - Tm) * il0;
+    catk_v fp, f = law_force(law, l0, st->ES * il0, st->etaS * il0, dl, st->rate, &fp);
     /* The Jacobian of (r_x, r_z, r_law) on (H, V, stretch); d lam / d(H, V, l0) = -lam dTm / Tm, so with
      * b = (H, Vm) / Tm the geometric rows carry -lam b dTm. The law's row stays in N here: the inverse of the
      * matrix with that row in metres (divided by k = ES / l0, the scale of cdpr_catenary_lin) has the same
      * first two columns and its third multiplied by k, which is what dxdf and the step take. */
-    double a02 = H * iTm, a12 = Vm * iTm, la02 = lam * a02, la12 = lam * a12;
-    double a00 = lam - la02 * dTH + g.xc_H - g.sigma, a01 = g.xi - la02 * dTV;
-    double a10 = g.xi - la12 * dTH, a11 = lam - la12 * dTV + g.sigma;
+    catk_v a02 = H * iTm, a12 = Vm * iTm, la02 = lam * a02, la12 = lam * a12;
+    catk_v a00 = lam - la02 * dTH + g.xc_H - g.sigma, a01 = g.xi - la02 * dTV;
+    catk_v a10 = g.xi - la12 * dTH, a11 = lam - la12 * dTV + g.sigma;
     /* third row: (-dTH, -dTV, fp) */
-    double r0 = lam * H + g.xc - span, r1 = lam * Vm + g.zc - rise, r2 = f - Tm;
-    out->tension_a = g.TA;
-    out->tension_b = g.TB;
-    out->mean_tension = Tm;
+    catk_v r0 = lam * H + g.xc - st->span, r1 = lam * Vm + g.zc - st->rise, r2 = f - Tm;
+    out->TA = g.TA;
+    out->TB = g.TB;
+    out->Tm = Tm;
     out->r[0] = r0;
     out->r[1] = r1;
     out->r[2] = r2;
-    out->stretch_rate = x->stretch_rate;
     /* the inverse by cofactors; singular when the determinant is below 1e-14 of the size of its terms */
-    double c00 = a11 * fp + a12 * dTV, c01 = -(a12 * dTH + a10 * fp), c02 = a11 * dTH - a10 * dTV;
-    double det = a00 * c00 + a01 * c01 + a02 * c02;
-    double size = fabs(a00 * c00) + fabs(a01 * c01) + fabs(a02 * c02);
-    out->singular = !(fabs(det) > 1e-14 * size);
-    if (out->singular) {
-        for (int i = 0; i < 3; ++i) {
-            out->step[i] = 0.0;
-            out->dxdf[i] = 0.0;
-            for (int j = 0; j < 3; ++j) out->S[i][j] = 0.0;
-        }
-        return;
-    }
-    double id = 1.0 / det;
-    double x00 = c00 * id, x10 = c01 * id, x20 = c02 * id;
-    double x01 = -(a02 * dTV + a01 * fp) * id, x11 = (a00 * fp + a02 * dTH) * id, x21 = (a00 * dTV - a01 * dTH) * id;
-    double x02 = (a01 * a12 - a02 * a11) * id, x12 = (a02 * a10 - a00 * a12) * id, x22 = (a00 * a11 - a01 * a10) * id;
+    catk_v c00 = a11 * fp + a12 * dTV, c01 = -(a12 * dTH + a10 * fp), c02 = a11 * dTH - a10 * dTV;
+    catk_v det = a00 * c00 + a01 * c01 + a02 * c02;
+    catk_v size = catk_abs(a00 * c00) + catk_abs(a01 * c01) + catk_abs(a02 * c02);
+    catk_m regular = catk_abs(det) > 1e-14 * size;
+    out->singular = ~regular;
+    catk_v id = 1.0 / det;
+    catk_v x00 = c00 * id, x10 = c01 * id, x20 = c02 * id;
+    catk_v x01 = -(a02 * dTV + a01 * fp) * id, x11 = (a00 * fp + a02 * dTH) * id, x21 = (a00 * dTV - a01 * dTH) * id;
+    catk_v x02 = (a01 * a12 - a02 * a11) * id, x12 = (a02 * a10 - a00 * a12) * id, x22 = (a00 * a11 - a01 * a10) * id;
     /* d r / d l0 (d f / d l0 taken as -f / l0, exact where taut): (P0, P1, -Pf); d r / d span = -e0, d r / d rise = -e1 */
-    double P0 = H * g.iTB - la02 * dTl, P1 = (V + w * l0) * g.iTB + lam * 0.5 * w - la12 * dTl, Pf = f * il0 + dTl;
+    catk_v P0 = H * g.iTB - la02 * dTl, P1 = (V + w * l0) * g.iTB + lam * 0.5 * w - la12 * dTl, Pf = f * il0 + dTl;
     out->S[0][0] = x00;
     out->S[0][1] = x01;
     out->S[0][2] = x02 * Pf - x00 * P0 - x01 * P1;
@@ -166,6 +198,56 @@ CATK_INLINE void catk_linearize(const cdpr_cable_law *law, double w, double l0, 
     out->step[0] = -(x00 * r0 + x01 * r1 + x02 * r2);
     out->step[1] = -(x10 * r0 + x11 * r1 + x12 * r2);
     out->step[2] = -(x20 * r0 + x21 * r1 + x22 * r2);
+    if (catk_any(out->singular)) { /* step, S and dxdf zero in a singular lane */
+        catk_v *v = &out->step[0];
+        for (int j = 0; j < 3; ++j) v[j] = (catk_v)((catk_m)v[j] & regular);
+        for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) out->S[j][i] = (catk_v)((catk_m)out->S[j][i] & regular);
+        for (int j = 0; j < 3; ++j) out->dxdf[j] = (catk_v)((catk_m)out->dxdf[j] & regular);
+    }
+}
+
+/* Lane i of a pair's linearisation as one cable's. */
+CATK_INLINE void catk_lin2_lane(const catk_lin2 *l, int i, double stretch_rate, cdpr_catenary_lin *out)
+{
+    for (int j = 0; j < 3; ++j) {
+        out->r[j] = l->r[j][i];
+        out->step[j] = l->step[j][i];
+        out->dxdf[j] = l->dxdf[j][i];
+        for (int k = 0; k < 3; ++k) out->S[j][k] = l->S[j][k][i];
+    }
+    out->stretch_rate = stretch_rate;
+    out->tension_a = l->TA[i];
+    out->tension_b = l->TB[i];
+    out->mean_tension = l->Tm[i];
+    out->singular = l->singular[i] != 0;
+}
+
+/* One cable in both lanes. */
+CATK_INLINE void catk_pair_one(const cdpr_cable_law *law, double w, double l0, double span, double rise,
+                               const cdpr_catenary_solution *x, catk_pair_state *st)
+{
+    st->w = catk_both(w);
+    st->l0 = catk_both(l0);
+    st->span = catk_both(span);
+    st->rise = catk_both(rise);
+    st->H = catk_both(x->H);
+    st->V = catk_both(x->V);
+    st->stretch = catk_both(x->stretch);
+    st->rate = catk_both(x->stretch_rate);
+    st->ES = catk_both(law->ES);
+    st->etaS = catk_both(law->etaS);
+}
+
+CATK_INLINE void catk_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
+                                const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
+{
+    const cdpr_cable_law *const laws[2] = {law, law};
+    catk_pair_state st;
+    catk_lin2 l;
+    catk_pair_one(law, w, l0, span, rise, x, &st);
+    catk_linearize2(laws, &st, &l);
+    catk_lin2_lane(&l, 0, x->stretch_rate, out);
 }
 
 /* cdpr_catenary_predict for the chord length C = |(p[0], p[1])|. */

@@ -96,14 +96,25 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
 static inline __attribute__((always_inline)) int sag_tower_linearize(int k, double Gp[K][K], sag_cable *c)
 {
     for (int a = 0; a < k; ++a) {
-        sag_cable *ca = &c[a];
         double e = 0.0;
         for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
-        ca->e = e;
-        sag_params(ca);
-        catk_linearize(ca->law, ca->w, ca->l0, ca->p[0], ca->p[1], &ca->x, &ca->lin);
-        if (ca->lin.singular || !isfinite(ca->lin.r[0] + ca->lin.r[1] + ca->lin.r[2])) return -1;
+        c[a].e = e;
+        sag_params(&c[a]);
     }
+    for (int a = 0; a < k; a += 2) { /* two cables at a time (the last alone in both lanes when k is odd) */
+        sag_cable *ca = &c[a], *cb = &c[a + 1 < k ? a + 1 : a];
+        const cdpr_cable_law *const laws[2] = {ca->law, cb->law};
+        catk_pair_state st = {catk_pair(ca->w, cb->w), catk_pair(ca->l0, cb->l0), catk_pair(ca->p[0], cb->p[0]),
+                              catk_pair(ca->p[1], cb->p[1]), catk_pair(ca->x.H, cb->x.H), catk_pair(ca->x.V, cb->x.V),
+                              catk_pair(ca->x.stretch, cb->x.stretch), catk_pair(ca->x.stretch_rate, cb->x.stretch_rate),
+                              catk_pair(ca->law->ES, cb->law->ES), catk_pair(ca->law->etaS, cb->law->etaS)};
+        catk_lin2 l;
+        catk_linearize2(laws, &st, &l);
+        catk_lin2_lane(&l, 0, ca->x.stretch_rate, &ca->lin);
+        if (cb != ca) catk_lin2_lane(&l, 1, cb->x.stretch_rate, &cb->lin);
+    }
+    for (int a = 0; a < k; ++a)
+        if (c[a].lin.singular || !isfinite(c[a].lin.r[0] + c[a].lin.r[1] + c[a].lin.r[2])) return -1;
     return 0;
 }
 
