@@ -320,4 +320,19 @@ CATK_INLINE void catk_remember(cdpr_catenary_memory *mem, const cdpr_catenary_so
     mem->valid = 1;
 }
 
+/* The same from lane i of a pair's linearisation. */
+CATK_INLINE void catk_remember_lane(cdpr_catenary_memory *mem, const cdpr_catenary_solution *x, const double p[3],
+                                    const catk_lin2 *l, int i)
+{
+    mem->x = *x;
+    mem->p[0] = p[0];
+    mem->p[1] = p[1];
+    mem->p[2] = p[2];
+    for (int j = 0; j < 3; ++j) {
+        for (int k = 0; k < 3; ++k) mem->S[j][k] = l->S[j][k][i];
+        mem->dxdf[j] = l->dxdf[j][i];
+    }
+    mem->valid = 1;
+}
+
 #endif

@@ -27,8 +27,14 @@ typedef struct sag_cable {
     double e;                      /* m, elongation of the chord by the tower's bending */
     double p[3];                   /* span, rise, l0 solved */
     cdpr_catenary_solution x;
-    cdpr_catenary_lin lin;
 } sag_cable;
+
+/* The last linearisations of a tower's cables, two to a pair (cable a in lane a & 1 of pair a >> 1). */
+typedef struct sag_lins {
+    catk_lin2 pair[(K + 1) / 2];
+} sag_lins;
+#define LIN(L, a) (&(L)->pair[(a) >> 1])
+#define LANE(a) ((a) & 1)
 
 static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c)
 {
@@ -58,8 +64,8 @@ static void sag_params(sag_cable *c)
     c->p[2] = c->l0;
 }
 
-/* The solution into the work: the platform-end tension and tangent; the memory for the next evaluation. */
-static void sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
+/* The solution into the work: the platform-end tension and tangent (the memory is the caller's). */
+static int sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
 {
     double H = c->x.H, V = c->x.V, T = sqrt(H * H + V * V);
     w->elongation[i] = c->e;
@@ -67,11 +73,11 @@ static void sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
     if (!ok || !(T > 0.0)) { /* slack beyond its length, or no solution: the cable pulls nothing */
         w->tension[i] = 0.0;
         w->sag_memory[i].valid = 0;
-        return;
+        return 0;
     }
     w->tension[i] = T;
     w->tangent[i] = cdpr_v3(-H * c->gx / T, -H * c->gy / T, V / T);
-    catk_remember(c->mem, &c->x, c->p, &c->lin);
+    return 1;
 }
 
 void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
@@ -79,8 +85,8 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
     sag_cable c;
     sag_setup(m, w, in, i, &c);
     sag_params(&c);
-    int it = cdpr_catenary_solve(&m->cables[i].law, c.w, c.l0, c.p[0], c.p[1], c.rates, &w->sag_memory[i], &c.x,
-                                 &c.lin);
+    /* (the solve keeps the memory) */
+    int it = cdpr_catenary_solve(&m->cables[i].law, c.w, c.l0, c.p[0], c.p[1], c.rates, &w->sag_memory[i], &c.x, NULL);
     w->anchor_disp[i] = cdpr_v3(0, 0, 0);
     if (it < 0) {
         w->sag_failures++;
@@ -93,7 +99,7 @@ void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_pl
 
 /* Linearises every cable of the tower at its state, with the elongations of the states' tensions; returns 0,
  * or -1 when a matrix is singular or a residual not finite. */
-static inline __attribute__((always_inline)) int sag_tower_linearize(int k, double Gp[K][K], sag_cable *c)
+static inline __attribute__((always_inline)) int sag_tower_linearize(int k, double Gp[K][K], sag_cable *c, sag_lins *L)
 {
     for (int a = 0; a < k; ++a) {
         double e = 0.0;
@@ -101,6 +107,7 @@ static inline __attribute__((always_inline)) int sag_tower_linearize(int k, doub
         c[a].e = e;
         sag_params(&c[a]);
     }
+    catk_m bad = {0, 0};
     for (int a = 0; a < k; a += 2) { /* two cables at a time (the last alone in both lanes when k is odd) */
         sag_cable *ca = &c[a], *cb = &c[a + 1 < k ? a + 1 : a];
         const cdpr_cable_law *const laws[2] = {ca->law, cb->law};
@@ -108,23 +115,22 @@ static inline __attribute__((always_inline)) int sag_tower_linearize(int k, doub
                               catk_pair(ca->p[1], cb->p[1]), catk_pair(ca->x.H, cb->x.H), catk_pair(ca->x.V, cb->x.V),
                               catk_pair(ca->x.stretch, cb->x.stretch), catk_pair(ca->x.stretch_rate, cb->x.stretch_rate),
                               catk_pair(ca->law->ES, cb->law->ES), catk_pair(ca->law->etaS, cb->law->etaS)};
-        catk_lin2 l;
-        catk_linearize2(laws, &st, &l);
-        catk_lin2_lane(&l, 0, ca->x.stretch_rate, &ca->lin);
-        if (cb != ca) catk_lin2_lane(&l, 1, cb->x.stretch_rate, &cb->lin);
+        catk_lin2 *l = LIN(L, a);
+        catk_linearize2(laws, &st, l);
+        catk_v r = l->r[0] + l->r[1] + l->r[2];
+        bad |= l->singular | ~(r - r == 0.0); /* singular, or a residual not finite */
     }
-    for (int a = 0; a < k; ++a)
-        if (c[a].lin.singular || !isfinite(c[a].lin.r[0] + c[a].lin.r[1] + c[a].lin.r[2])) return -1;
-    return 0;
+    return catk_any(bad) ? -1 : 0;
 }
 
 /* The sum of the squared residuals of the last linearisations (m^2, the law's row in metres). */
-static inline __attribute__((always_inline)) double sag_tower_merit(int k, const sag_cable *c)
+static inline __attribute__((always_inline)) double sag_tower_merit(int k, const sag_cable *c, const sag_lins *L)
 {
     double sum = 0.0;
     for (int a = 0; a < k; ++a) {
-        double r2 = c[a].lin.r[2] * c[a].l0 / c[a].law->ES;
-        sum += c[a].lin.r[0] * c[a].lin.r[0] + c[a].lin.r[1] * c[a].lin.r[1] + r2 * r2;
+        const catk_lin2 *l = LIN(L, a);
+        double r0 = l->r[0][LANE(a)], r1 = l->r[1][LANE(a)], r2 = l->r[2][LANE(a)] * c[a].l0 / c[a].law->ES;
+        sum += r0 * r0 + r1 * r1 + r2 * r2;
     }
     return sum;
 }
@@ -133,18 +139,19 @@ static inline __attribute__((always_inline)) double sag_tower_merit(int k, const
  * that is large is halved until it lowers the residual (the law's knee can make plain Newton cycle). Inlined
  * with a constant k for the common k = 2 (an upper and a lower cable), so that its loops unroll. */
 static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_model *m, const cdpr_tower *tw, int k,
-                                                                    double Gp[K][K], sag_cable *c)
+                                                                    double Gp[K][K], sag_cable *c, sag_lins *L)
 {
-    int ok = sag_tower_linearize(k, Gp, c);
+    int ok = sag_tower_linearize(k, Gp, c, L);
     for (int it = 1; it <= 60; ++it) {
         if (ok < 0) return -1;
         double q[K][3], A[K][K], dH[K], step[K][3];
         for (int a = 0; a < k; ++a) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
-            for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * c[a].lin.S[r][0] + c[a].rise0 * c[a].lin.S[r][1]) / c[a].C;
+            for (int r = 0; r < 3; ++r)
+                q[a][r] = (c[a].span0 * LIN(L, a)->S[r][0][LANE(a)] + c[a].rise0 * LIN(L, a)->S[r][1][LANE(a)]) / c[a].C;
         /* condensed onto the horizontal tensions: (I + diag(q_H) G') dH = step_H */
         for (int a = 0; a < k; ++a) {
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
-            dH[a] = c[a].lin.step[0];
+            dH[a] = LIN(L, a)->step[0][LANE(a)];
         }
         if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
         int converged = 1;
@@ -152,8 +159,8 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
         for (int a = 0; a < k; ++a) {
             double de = 0.0;
             for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
-            for (int r = 0; r < 3; ++r) step[a][r] = c[a].lin.step[r] - q[a][r] * de;
-            scale[a] = c[a].lin.tension_a + c[a].lin.tension_b;
+            for (int r = 0; r < 3; ++r) step[a][r] = LIN(L, a)->step[r][LANE(a)] - q[a][r] * de;
+            scale[a] = LIN(L, a)->TA[LANE(a)] + LIN(L, a)->TB[LANE(a)];
             converged = catk_step_converged(c[a].law, c[a].l0, &c[a].x, step[a], scale[a]) &&
                         converged;
         }
@@ -172,7 +179,7 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
             big = big || fabs(step[a][0]) + fabs(step[a][1]) > 1e-3 * scale[a] ||
                   fabs(step[a][2]) > 1e-3 * (fabs(c[a].x.stretch) + scale[a] * c[a].l0 / law->ES);
         }
-        double merit = sag_tower_merit(k, c), frac = 1.0;
+        double merit = sag_tower_merit(k, c, L), frac = 1.0;
         cdpr_catenary_solution x0[K];
         for (int a = 0; a < k; ++a) x0[a] = c[a].x;
         for (int half = 0; half < (big ? 30 : 1); ++half, frac *= 0.5) {
@@ -181,8 +188,8 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
                 c[a].x = x0[a];
                 catk_apply(c[a].law, c[a].l0, &c[a].x, st, scale[a]);
             }
-            ok = sag_tower_linearize(k, Gp, c);
-            if (ok == 0 && sag_tower_merit(k, c) < merit) break;
+            ok = sag_tower_linearize(k, Gp, c, L);
+            if (ok == 0 && sag_tower_merit(k, c, L) < merit) break;
         }
     }
     return -1;
@@ -230,9 +237,10 @@ static inline __attribute__((always_inline)) void sag_tower_predict(int k, doubl
     }
 }
 
-static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c)
+static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, double Gp[K][K], sag_cable *c,
+                            sag_lins *L)
 {
-    return k == 2 ? sag_tower_newton_k(m, tw, 2, Gp, c) : sag_tower_newton_k(m, tw, k, Gp, c);
+    return k == 2 ? sag_tower_newton_k(m, tw, 2, Gp, c, L) : sag_tower_newton_k(m, tw, k, Gp, c, L);
 }
 
 /* The bending tower t's k cables; inlined with a constant k for the common k = 2 (cdpr_plant_sag_tower). */
@@ -241,6 +249,7 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
 {
     const cdpr_tower *tw = &m->towers[t];
     sag_cable c[K];
+    sag_lins L;
     double Gp[K][K];
     const double *Cinf = tw->influence;
     for (int a = 0; a < k; ++a) sag_setup(m, w, in, tw->cables[a], &c[a]);
@@ -251,7 +260,7 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
         for (int b = 0; b < k; ++b) Gp[a][b] = Cinf[a * K + b] * (c[b].gx * qx + c[b].gy * qy);
     }
     sag_tower_predict(k, Gp, c);
-    int it = sag_tower_newton(m, tw, k, Gp, c);
+    int it = sag_tower_newton(m, tw, k, Gp, c, &L);
     if (it < 0) { /* once more from cold guesses on the undeformed chords */
         for (int a = 0; a < k; ++a) {
             c[a].e = 0.0;
@@ -260,7 +269,7 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
             c[a].x = cdpr_catenary_guess(c[a].law, c[a].w, c[a].l0, c[a].p[0], c[a].p[1]);
             c[a].x.stretch_rate = rate;
         }
-        it = sag_tower_newton(m, tw, k, Gp, c);
+        it = sag_tower_newton(m, tw, k, Gp, c, &L);
     }
     if (it < 0) {
         w->sag_failures++;
@@ -271,7 +280,7 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
     cdpr_vec3 tip = cdpr_v3(0, 0, 0);
     for (int a = 0; a < k; ++a) {
         int i = tw->cables[a];
-        sag_publish(w, i, &c[a], it >= 0);
+        if (sag_publish(w, i, &c[a], it >= 0)) catk_remember_lane(c[a].mem, &c[a].x, c[a].p, LIN(&L, a), LANE(a));
         double dx = 0.0, dy = 0.0;
         for (int b = 0; b < k; ++b) {
             double Hb = it >= 0 ? c[b].x.H : 0.0;
