@@ -1,14 +1,13 @@
 /* sweep_util.c — small helpers of `cdpr sweep`: strings, files, hashes, numbers, CPUs, messages. */
 #define _GNU_SOURCE /* sched_getaffinity */
-#include <errno.h>
 #include <math.h>
 #include <sched.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/read_file.h"
 #include "report/json.h"
 #include "sweep.h"
 
@@ -22,46 +21,8 @@ char *sweep_strdup(const char *s)
 
 char *sweep_read_file(const char *path, size_t limit, size_t *len, char *err, size_t err_size)
 {
-    struct stat st;
-    if (stat(path, &st) == 0 && S_ISDIR(st.st_mode)) {
-        snprintf(err, err_size, "cannot read the file: it is a directory");
-        return NULL;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        snprintf(err, err_size, "cannot read the file: %s", strerror(errno));
-        return NULL;
-    }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap + 1);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n, f);
-        if (n < cap) break;
-        if (n > limit) {
-            snprintf(err, err_size, "the file is too large (more than %zu bytes)", limit);
-            free(buf);
-            fclose(f);
-            return NULL;
-        }
-        char *bigger = realloc(buf, 2 * cap + 1);
-        if (!bigger) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = bigger;
-        cap *= 2;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!buf || bad) {
-        snprintf(err, err_size, "cannot read the file: %s", buf ? "read error" : "out of memory");
-        free(buf);
-        return NULL;
-    }
-    buf[n] = '\0';
-    *len = n;
-    return buf;
+    cdpr_status why;
+    return io_read_file(path, limit, len, &why, err, err_size);
 }
 
 /* FNV-1a, 64 bits, continued from h (start with 14695981039346656037). */

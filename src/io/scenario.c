@@ -9,13 +9,12 @@
  *      reported path is mapped back to a line and column through the marks;
  *   6. everything collected is reported, sorted by position; a clean scenario is normalised.
  */
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "io/override.h"
+#include "io/read_file.h"
 #include "io/schema.h"
 
 extern const char cdpr_embedded_paper_yaml[];
@@ -273,48 +272,15 @@ cdpr_status cdpr_scenario_load_file(const char *path, const char *const *overrid
                                     cdpr_diag_fn diag, void *user)
 {
     memset(out, 0, sizeof *out);
-    struct stat info;
-    if (stat(path, &info) == 0 && S_ISDIR(info.st_mode)) {
-        if (diag) diag(user, path, 0, 0, "", "cannot read the file: it is a directory");
-        return CDPR_ERR_IO;
-    }
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        char msg[256];
-        snprintf(msg, sizeof msg, "cannot read the file: %s", strerror(errno));
-        if (diag) diag(user, path, 0, 0, "", msg);
-        return CDPR_ERR_IO;
-    }
     /* a scenario is a few kB; refuse anything past 16 MiB before parsing it (also endless inputs) */
-    const size_t limit = (size_t)16 << 20;
-    size_t cap = 1 << 16, len = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (len < cap) break;
-        if (len > limit) {
-            free(buf);
-            fclose(f);
-            if (diag) diag(user, path, 0, 0, "", "the file is too large: scenario files are at most 16 MiB");
-            return CDPR_ERR_INPUT;
-        }
-        char *bigger = realloc(buf, 2 * cap);
-        if (!bigger) {
-            free(buf);
-            buf = NULL;
-            break;
-        }
-        buf = bigger;
-        cap *= 2;
-    }
-    int read_error = ferror(f);
-    fclose(f);
-    if (!buf) return CDPR_ERR_NOMEM;
-    if (read_error) {
-        free(buf);
-        if (diag) diag(user, path, 0, 0, "", "cannot read the file: read error");
-        return CDPR_ERR_IO;
+    size_t len = 0;
+    cdpr_status why = CDPR_OK;
+    char msg[256];
+    char *buf = io_read_file(path, (size_t)16 << 20, &len, &why, msg, sizeof msg);
+    if (!buf) {
+        if (why == CDPR_ERR_INPUT) snprintf(msg, sizeof msg, "the file is too large: scenario files are at most 16 MiB");
+        if (diag && why != CDPR_ERR_NOMEM) diag(user, path, 0, 0, "", msg);
+        return why;
     }
     cdpr_status st = cdpr_scenario_load_string(path, buf, len, overrides, n_overrides, out, diag, user);
     free(buf);
