@@ -121,6 +121,15 @@ static int map_columns(view_data *d, const char *who)
         snprintf(name, sizeof name, "tower%d_deflection", j + 1);
         bad |= (d->c.defl[j] = need_col(d, name, who)) < 0;
     }
+    d->c.rest = calloc((size_t)m->n_cables, sizeof(int));
+    if (!d->c.rest) return -1;
+    for (int i = 0; i < m->n_cables; ++i) {
+        d->c.rest[i] = -1;
+        if (m->cables[i].weight > 0.0) { /* a sagging cable's shape needs its rest length */
+            snprintf(name, sizeof name, "cable%d_rest_length", i + 1);
+            bad |= (d->c.rest[i] = need_col(d, name, who)) < 0;
+        }
+    }
     if (bad) return -1;
     /* the series must be of this robot: no cable or tower beyond the model's */
     snprintf(name, sizeof name, "cable%d_tension", m->n_cables + 1);
@@ -236,8 +245,8 @@ int view_tower_sample_index(const view_tower_plan *tp, double h)
 
 /* The horizontal deflection of every tower at its sample heights for the pose and tensions of a row:
  * superposition of the cantilever's influence (cdpr_cantilever_influence, eq. 7) of each cable's pull,
- * the tension along the cable's horizontal direction towards the platform, as the plant loads the
- * tower. out has 2 * n_samples entries (dx, dy). Returns the largest |tip - recorded| (m). */
+ * the tension along the cable's horizontal direction towards the platform (a sagging cable's horizontal
+ * tension H from sag_shapes), as the plant loads the tower. out has 2 * n_samples entries (dx, dy). Returns the largest |tip - recorded| (m). */
 static double tower_shapes(view_data *d, const double *v, double *out)
 {
     const cdpr_model *m = d->model;
@@ -262,6 +271,14 @@ static double tower_shapes(view_data *d, const double *v, double *out)
                     cdpr_vec3 pull = cdpr_pulley_pull(&run);
                     dx += c * T * pull.x;
                     dy += c * T * pull.y;
+                    continue;
+                }
+                if (m->cables[i].weight > 0.0) { /* a catenary: its horizontal tension H, along the chord's plan */
+                    double span = hypot(d->lvec[i].x, d->lvec[i].y), H = d->sag_H[i];
+                    if (span > 0.0) {
+                        dx -= c * H * d->lvec[i].x / span;
+                        dy -= c * H * d->lvec[i].y / span;
+                    }
                     continue;
                 }
                 dx -= c * T * d->lvec[i].x / L;
@@ -296,6 +313,57 @@ static void exit_points(const view_data *d, const double *v, double *out)
         out[3 * i] = o.x;
         out[3 * i + 1] = o.y;
         out[3 * i + 2] = o.z;
+    }
+}
+
+/* A sagging rope hangs below its chord: its shape at the row, in VIEW_SAG_POINTS points at equal steps of rest
+ * length, each as (f, dz): the fraction f of the way along the chord from the platform's anchor (horizontally) and
+ * the height dz (m) of the rope above the chord there. The page puts them on the chord it draws, so the shape
+ * follows its anchors (deflected towers, exaggerated errors) while its sag is drawn to scale. The catenary is the
+ * plant's (cdpr_catenary_solve) at rest with the row's rest length, in the vertical plane from the platform's anchor
+ * to the proximal anchor (or the pulley's exit point), over the chord of that angle whose catenary carries the
+ * row's tension at the platform (cdpr_catenary_chord_for_tension); it is warm-started from the previous frame. A rope straight
+ * or vertical, or slack, or whose catenary does not solve is drawn along its chord (dz = 0); the last is counted. */
+static void sag_shapes(view_data *d, const double *v, const double *exit, double *out)
+{
+    const cdpr_model *m = d->model;
+    cdpr_pose pose = {cdpr_v3(v[d->c.pose[0]], v[d->c.pose[1]], v[d->c.pose[2]]),
+                      {v[d->c.pose[3]], v[d->c.pose[4]], v[d->c.pose[5]]}};
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    for (int i = 0; i < m->n_cables; ++i) {
+        const cdpr_cable *c = &m->cables[i];
+        double *o = out + 2 * VIEW_SAG_POINTS * i;
+        d->sag_H[i] = 0.0;
+        for (int k = 0; k < VIEW_SAG_POINTS; ++k) {
+            o[2 * k] = (k + 1.0) / (VIEW_SAG_POINTS + 1.0);
+            o[2 * k + 1] = 0.0;
+        }
+        if (!(c->weight > 0.0)) continue;
+        cdpr_vec3 A = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
+        cdpr_vec3 B = c->proximal;
+        if (exit) B = cdpr_v3_add(B, cdpr_v3(exit[3 * i], exit[3 * i + 1], exit[3 * i + 2]));
+        double span = hypot(B.x - A.x, B.y - A.y), rise = B.z - A.z, l0 = v[d->c.rest[i]], T = v[d->c.tension[i]];
+        if (!(span > 1e-9) || !(l0 > 0.0) || !(T > 0.0)) continue;
+        /* the chord that carries the row's tension at the chord's angle: the tower's bending shortens the chord
+         * by millimetres, which a taut sagging rope feels as a large change of tension */
+        double C, phi, theta = atan2(rise, span);
+        if (cdpr_catenary_chord_for_tension(&c->law, c->weight, l0, T, theta, &C, &phi) == 0) {
+            span = C * cos(theta);
+            rise = C * sin(theta);
+        }
+        cdpr_catenary_solution x;
+        if (cdpr_catenary_solve(&c->law, c->weight, l0, span, rise, NULL, &d->sag_memory[i], &x, NULL) < 0) {
+            d->sag_unsolved++;
+            continue;
+        }
+        if (!(x.H > 0.0)) continue;
+        d->sag_H[i] = x.H;
+        for (int k = 0; k < VIEW_SAG_POINTS; ++k) {
+            double px, pz;
+            cdpr_catenary_point(c->weight, l0, &x, l0 * (k + 1.0) / (VIEW_SAG_POINTS + 1.0), &px, &pz);
+            o[2 * k] = px / span;
+            o[2 * k + 1] = pz - px / span * rise;
+        }
     }
 }
 
@@ -356,6 +424,9 @@ void view_data_free(view_data *d)
     free(d->names);
     free(d->c.tension);
     free(d->c.defl);
+    free(d->c.rest);
+    free(d->sag_memory);
+    free(d->sag_H);
     free(d->towers);
     free(d->lvec);
     free(d->frames);
@@ -400,8 +471,8 @@ static int load_robot(view_data *d, const char *dir, const char *who)
     return 0;
 }
 
-/* Frame layout: t, ref[6], err[6], tension[n_cables], deflection[2 n_samples], wind[3], damper, and with pulleys
- * exit[3 n_cables]. */
+/* Frame layout: t, ref[6], err[6], tension[n_cables], deflection[2 n_samples], wind[3], damper, with pulleys
+ * exit[3 n_cables], with sagging cables sag[2 VIEW_SAG_POINTS n_cables]. */
 static void plan_frames(view_data *d, int max_frames)
 {
     /* every stride-th row and the last: at most max_frames */
@@ -416,7 +487,9 @@ static void plan_frames(view_data *d, int max_frames)
     d->off_wind = d->off_defl + 2 * d->n_samples;
     d->off_damper = d->off_wind + 3;
     d->off_exit = d->off_damper + 1;
-    d->width = d->off_exit + (d->model->n_pulleys > 0 ? 3 * d->model->n_cables : 0);
+    for (int i = 0; i < d->model->n_cables; ++i) d->has_sag |= d->model->cables[i].weight > 0.0;
+    d->off_sag = d->off_exit + (d->model->n_pulleys > 0 ? 3 * d->model->n_cables : 0);
+    d->width = d->off_sag + (d->has_sag ? 2 * VIEW_SAG_POINTS * d->model->n_cables : 0);
     d->n_buckets = d->rows < VIEW_PLOT_BUCKETS ? (int)d->rows : VIEW_PLOT_BUCKETS;
 }
 
@@ -429,11 +502,12 @@ static void record_frame(view_data *d, int fi, const double *v)
         fr[d->off_err + k] = v[d->c.err[k]];
     }
     for (int i = 0; i < d->model->n_cables; ++i) fr[d->off_tension + i] = v[d->c.tension[i]];
-    double diff = tower_shapes(d, v, fr + d->off_defl);
+    if (d->model->n_pulleys > 0) exit_points(d, v, fr + d->off_exit);
+    if (d->has_sag) sag_shapes(d, v, d->model->n_pulleys > 0 ? fr + d->off_exit : NULL, fr + d->off_sag);
+    double diff = tower_shapes(d, v, fr + d->off_defl); /* a sagging cable loads its tower with the H just solved */
     if (diff > d->defl_check) d->defl_check = diff;
     for (int k = 0; k < 3; ++k) fr[d->off_wind + k] = d->c.wind[k] >= 0 ? v[d->c.wind[k]] : 0.0;
     fr[d->off_damper] = d->c.damper >= 0 ? v[d->c.damper] : 0.0;
-    if (d->model->n_pulleys > 0) exit_points(d, v, fr + d->off_exit);
 }
 
 /* Running maxima and the plots' envelopes of one row. */
@@ -470,10 +544,12 @@ static int read_rows(view_data *d, FILE *f, const char *who)
     d->bucket_max = calloc((size_t)(VIEW_N_SERIES * d->n_buckets), sizeof(double));
     d->bucket_rows = calloc((size_t)d->n_buckets, sizeof(long));
     d->lvec = malloc(sizeof(cdpr_vec3) * (size_t)d->model->n_cables);
+    d->sag_memory = calloc((size_t)d->model->n_cables, sizeof *d->sag_memory);
+    d->sag_H = calloc((size_t)d->model->n_cables, sizeof(double));
     char *line = NULL;
     size_t cap = 0;
     int rc = 0, fi = 0;
-    if (!v || !d->frames || !d->bucket_min || !d->bucket_max || !d->bucket_rows || !d->lvec) {
+    if (!v || !d->frames || !d->bucket_min || !d->bucket_max || !d->bucket_rows || !d->lvec || !d->sag_memory || !d->sag_H) {
         fprintf(stderr, "%s: out of memory\n", who);
         rc = -2;
     }

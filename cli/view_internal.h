@@ -2,9 +2,13 @@
 #ifndef CDPR_CLI_VIEW_INTERNAL_H
 #define CDPR_CLI_VIEW_INTERNAL_H
 
+#include "cdpr/catenary.h"
 #include "cdpr/model.h"
 #include "cdpr/scenario.h"
 #include "view.h"
+
+/* Interior points of a sagging cable's drawn shape (8 segments). */
+enum { VIEW_SAG_POINTS = 7 };
 
 /* Series of the side panel: e_z, e_roll, e_pitch, e_yaw. */
 enum { VIEW_N_SERIES = 4 };
@@ -14,6 +18,7 @@ typedef struct view_cols {
     int t, pose[6], ref[6], err[6];
     int *tension; /* n_cables */
     int *defl;    /* n_towers */
+    int *rest;    /* n_cables: cable<i>_rest_length */
     int wind[3], damper;
 } view_cols;
 
@@ -49,6 +54,11 @@ typedef struct view_data {
     int n_frames, width;
     int off_ref, off_err, off_tension, off_defl, off_wind, off_damper;
     int off_exit; /* with pulleys: 3 n_cables offsets of each rope's exit point from its entry point (else none) */
+    int off_sag;  /* with sagging cables: per cable VIEW_SAG_POINTS pairs (f, dz) of its hanging shape (else none) */
+    int has_sag;  /* 1 when a cable sags (sag: irvine) */
+    cdpr_catenary_memory *sag_memory; /* n_cables: warm starts of the shapes' catenaries from frame to frame */
+    double *sag_H;                    /* n_cables: the shapes' horizontal tensions (N), which load the towers */
+    long sag_unsolved;                /* frames where a sagging cable's shape did not solve (drawn straight) */
     double *frames;
     view_tower_plan *towers;
     int n_samples;

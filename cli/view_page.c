@@ -95,6 +95,7 @@ static void write_robot(FILE *f, const view_data *d)
         json_vec(f, c->proximal);
         fputs(",\"distal\":", f);
         json_vec(f, c->def.distal);
+        fprintf(f, ",\"sags\":%s", c->weight > 0.0 ? "true" : "false");
         fputs(",\"f_min\":", f);
         json_num(f, c->def.f_min);
         fputs(",\"f_max\":", f);
@@ -178,9 +179,9 @@ static void write_data(FILE *f, const view_data *d)
     fputs("},\n", f);
     write_robot(f, d);
     int wind = d->wind_max > 0.0, damper = m->damper.enabled && d->c.damper >= 0;
-    fprintf(f, ",\n\"frames\":{\"n\":%d,\"units\":{\"t\":1,\"ref_pos\":1e-4,\"ref_rot\":1e-6,\"err_pos\":1e-6,"
-               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6,\"exit\":1e-6},\n\"t\":[",
-            d->n_frames);
+    fprintf(f, ",\n\"frames\":{\"n\":%d,\"sag_points\":%d,\"units\":{\"t\":1,\"ref_pos\":1e-4,\"ref_rot\":1e-6,\"err_pos\":1e-6,"
+               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6,\"exit\":1e-6,\"sag\":1e-5},\n\"t\":[",
+            d->n_frames, d->has_sag ? (int)VIEW_SAG_POINTS : 0);
     for (int fi = 0; fi < d->n_frames; ++fi)
         fprintf(f, "%s%.10g%s", fi ? "," : "", d->frames[(size_t)fi * (size_t)d->width], fi % 64 == 63 ? "\n" : "");
     fputc(']', f);
@@ -196,6 +197,8 @@ static void write_data(FILE *f, const view_data *d)
     else fputs(",\n\"damper\":null", f);
     if (m->n_pulleys > 0) frame_array(f, d, "exit", d->off_exit, 3 * m->n_cables, 1e-6);
     else fputs(",\n\"exit\":null", f);
+    if (d->has_sag) frame_array(f, d, "sag", d->off_sag, 2 * VIEW_SAG_POINTS * m->n_cables, 1e-5);
+    else fputs(",\n\"sag\":null", f);
     fputc('}', f);
     write_plots(f, d);
     fputs("}\n", f);
@@ -291,6 +294,9 @@ int view_write_replay(const char *run_dir, const view_options *opts, const char 
         fprintf(stderr, "%s: warning: %s: the towers' deflections rebuilt from the cable tensions differ from the "
                         "recorded tower*_deflection by up to %.3g m: resolved.yaml may not be the robot of this run\n",
                 who, d.series, d.defl_check);
+    if (d.sag_unsolved > 0)
+        fprintf(stderr, "%s: warning: %s: in %ld frames a sagging cable's catenary did not solve: drawn along its "
+                        "chord there\n", who, d.series, d.sag_unsolved);
     if (cli_write_file_atomic(run_dir, "replay.html", write_page_cb, &d) != 0) {
         fprintf(stderr, "%s: %s/replay.html: cannot write: %s\n", who, run_dir, strerror(errno));
         view_data_free(&d);

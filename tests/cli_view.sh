@@ -2,8 +2,8 @@
 # cli_view.sh CDPR SRC — `cdpr view`: the replay page of the paper's full 265 s run is one
 # self-contained file under 5 MB of at most 3000 frames whose data match the time series (frames,
 # plot envelopes, tower tips rebuilt from the tensions); the same run gives the same bytes; options
-# act; bad directories, broken time series and bad options are reported with exit status 2; `cdpr run`
-# into the directory again removes the old page. (tests/cli_view_browser.sh opens it in a browser.)
+# act; sagging ropes are stored along their catenaries (tests/view_sag_ref.py); bad directories, broken time
+# series and bad options are reported with exit status 2; `cdpr run` into the directory again removes the old page. (tests/cli_view_browser.sh opens it in a browser.)
 set -u
 CDPR=$1
 SRC=$2
@@ -163,6 +163,22 @@ grep -q '"platform":{"solid":"cylinder","center":\[0,0,0\],"radius":0.4,"size":\
 "$CDPR" view "$T/hexa" --quiet || fail "cdpr view of hexa12 failed"
 grep -q '"platform":{"solid":"box","center":\[0,0,0\],"radius":0,"size":\[1.2,1,0.4\]' "$T/hexa/replay.html" ||
     fail "hexa12's platform is not the 1.2 x 1.0 x 0.4 m box: $(grep -o '"platform":{[^}]*' "$T/hexa/replay.html")"
+
+# sagging ropes (examples/large-sag.yaml: 24 mm Dyneema, 975 kg/m^3, E 130 GPa, activation 5, 2e5 1/m): the
+# shapes the page stores agree with tests/view_sag_ref.py's catenaries from the rows' tensions, rest lengths and
+# poses; the towers rebuilt from the ropes' horizontal tensions are the recorded ones (so no warning)
+"$CDPR" run --quiet "$SRC/examples/large-sag.yaml" --set simulation.duration=20 -o "$T/sag" >/dev/null 2>&1 ||
+    fail "large-sag run failed"
+"$CDPR" view "$T/sag" >"$T/sag.txt" 2>"$T/sag.err" || fail "cdpr view of the large-sag run failed: $(cat "$T/sag.err")"
+[ -s "$T/sag.err" ] && fail "cdpr view of sagging ropes printed on stderr: $(head -c 300 "$T/sag.err")"
+tips=$(sed -n 's/.*tips within \([0-9.e+-]*\) m.*/\1/p' "$T/sag.txt")
+python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 1e-9 else 1)" "${tips:-nan}" ||
+    fail "sagging ropes: the rebuilt tower tips differ from the recorded ones by ${tips:-?} m (1 nm allowed)"
+PY=python3
+[ -x /usr/bin/python3 ] && PY=/usr/bin/python3
+"$PY" "$SRC/tests/view_sag_ref.py" "$T/sag/replay.html" "$T/sag/timeseries.csv" 130e9 0.024 975 5 2e5 ||
+    fail "the sagging ropes' shapes in the page differ from the reference catenaries (above)"
+grep -q '"sag":null' "$T/first.html" || fail "the paper's massless ropes carry sag shapes"
 
 # cdpr run --view: the run and its page in one go; a time series the page cannot read is refused first
 "$CDPR" run --quiet --view --set simulation.duration=2 -o "$T/rv" >"$T/rv.txt" 2>&1 || fail "cdpr run --view failed: $(cat "$T/rv.txt")"

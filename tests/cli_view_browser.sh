@@ -3,7 +3,8 @@
 # (Debian's chromium-headless-shell or chromium, software WebGL) opens replay.html from disk with no
 # network, at t = 0 and at mid-run; tests/browser/check_replay.py reads the screenshots: no JavaScript
 # error, the towers and cables drawn where an independent projection puts them, in the colours of
-# their tensions, the plots' cursor at the time and moving with it; a robot of 12 cables on 6 towers
+# their tensions (sagging ropes along their catenaries), the plots' cursor at the time and moving with it;
+# a robot of 12 cables on 6 towers
 # shows 12 cables. The browser is required: without it this test fails (scripts/bootstrap.sh installs it).
 set -u
 CDPR=$1
@@ -73,6 +74,14 @@ python3 "$SRC/tests/browser/check_replay.py" "$T/paper/replay.html" "${shots[@]}
 shots=()
 shoot "$T/pulleys" 15 tension pulleys_mid
 python3 "$SRC/tests/browser/check_replay.py" "$T/pulleys/replay.html" "${shots[@]}" || fail "the replay over pulleys (above)"
+
+# the large robot's ropes hang 1.3 m below their chords: each drawn along its catenary (frames' "sag")
+"$CDPR" run "$SRC/examples/large-sag.yaml" --quiet --set simulation.duration=20 -o "$T/sag" >/dev/null 2>&1 ||
+    die "cdpr run (large-sag) failed"
+"$CDPR" view "$T/sag" --quiet || die "cdpr view (large-sag) failed"
+shots=()
+shoot "$T/sag" 10 tension sag_mid
+python3 "$SRC/tests/browser/check_replay.py" "$T/sag/replay.html" "${shots[@]}" || fail "the replay of sagging ropes (above)"
 
 # slack cables: the paper's robot with its lower cables pretensioned to 50 N only goes slack on
 # two of them; they must be drawn dashed in the slack colour where they are

@@ -36,6 +36,7 @@
   var S = null;
   try { S = JSON.parse(document.getElementById('cdpr-summary').textContent); } catch (e) { S = null; }
   var F = D.frames, U = F.units, R = D.robot, NC = R.cables.length, NT = R.towers.length, NF = F.n;
+  var SAG_POINTS = F.sag_points || 0; /* interior points of a sagging rope's shape (F.sag) */
   var TSTART = D.run.t0, TEND = D.run.t1;
 
   /* ---- small helpers ---- */
@@ -372,8 +373,19 @@
       scene.add(thin);
       scene.add(dashed);
       scene.add(dashedThin);
+      /* a sagging rope is drawn in SAG_POINTS + 1 pieces: the first above, the others here */
+      var extra = [];
+      for (var k = 0; F.sag && c.sags && k < SAG_POINTS; ++k) {
+        var e = { solid: onLayer(new THREE.Mesh(unitCyl, mat), LAYER_MAIN), thin: onLayer(new THREE.Mesh(unitCyl, mat), LAYER_INSET),
+                  dashed: onLayer(new THREE.Mesh(unitCyl, dashed.material), LAYER_MAIN),
+                  dashedThin: onLayer(new THREE.Mesh(unitCyl, dashedThin.material), LAYER_INSET) };
+        e.dashed.visible = e.dashedThin.visible = false;
+        scene.add(e.solid); scene.add(e.thin); scene.add(e.dashed); scene.add(e.dashedThin);
+        extra.push(e);
+      }
       cablesG.push({ def: c, solid: solid, thin: thin, dashed: dashed, dashedThin: dashedThin, tex: tex, tex2: tex2, r: r,
-                     a: new THREE.Vector3(), b: new THREE.Vector3(),
+                     a: new THREE.Vector3(), b: new THREE.Vector3(), extra: extra,
+                     pts: extra.map(function () { return new THREE.Vector3(); }),
                      slack: false, tension: 0 });
     });
   }
@@ -470,7 +482,9 @@
       hover = { x: ev.clientX - r.left, y: ev.clientY - r.top };
       ray.setFromCamera(ndc, camera);
       var targets = [];
-      cablesG.forEach(function (c, i) { (c.slack ? c.dashed : c.solid).userData.pick = { cable: i }; targets.push(c.slack ? c.dashed : c.solid); });
+      cablesG.forEach(function (c, i) {
+        [c].concat(c.extra).forEach(function (g) { var m = c.slack ? g.dashed : g.solid; m.userData.pick = { cable: i }; targets.push(m); });
+      });
       towersG.forEach(function (g, j) { g.segs.forEach(function (m) { m.userData.pick = { tower: j }; targets.push(m); }); });
       var hit = ray.intersectObjects(targets, false)[0];
       hover.pick = hit ? hit.object.userData.pick : null;
@@ -561,14 +575,36 @@
       platform.group.localToWorld(c.b);
       c.tension = val(F.tension, NC, i, U.tension);
       c.slack = c.tension < SLACK;
-      var len = stretch(c.solid, c.a, c.b, c.r);
-      stretch(c.thin, c.a, c.b, 0.02 * platform.rp);
-      stretch(c.dashed, c.a, c.b, c.r * 1.15);
-      stretch(c.dashedThin, c.a, c.b, 0.025 * platform.rp);
+      var len;
+      if (c.extra.length) { /* its shape: points on the chord from b to a, raised by the rope's height over it */
+        var o = 2 * SAG_POINTS * i, W = 2 * SAG_POINTS * NC, prev = c.b, sum = 0;
+        for (k = 0; k <= SAG_POINTS; ++k) {
+          var q = c.a, g = k ? c.extra[k - 1] : c;
+          if (k < SAG_POINTS) {
+            q = c.pts[k].lerpVectors(c.b, c.a, val(F.sag, W, o + 2 * k, U.sag));
+            q.z += val(F.sag, W, o + 2 * k + 1, U.sag);
+          }
+          sum += stretch(g.solid, prev, q, c.r);
+          stretch(g.thin, prev, q, 0.02 * platform.rp);
+          stretch(g.dashed, prev, q, c.r * 1.15);
+          stretch(g.dashedThin, prev, q, 0.025 * platform.rp);
+          prev = q;
+        }
+        len = sum / (SAG_POINTS + 1); /* the pieces share their textures: dashes of a piece's length */
+      } else {
+        len = stretch(c.solid, c.a, c.b, c.r);
+        stretch(c.thin, c.a, c.b, 0.02 * platform.rp);
+        stretch(c.dashed, c.a, c.b, c.r * 1.15);
+        stretch(c.dashedThin, c.a, c.b, 0.025 * platform.rp);
+      }
       c.tex.repeat.set(1, Math.max(1, len / (0.012 * radius * 2)));
       c.tex2.repeat.set(1, Math.max(1, len / (0.12 * platform.rp)));
       c.solid.visible = c.thin.visible = !c.slack;
       c.dashed.visible = c.dashedThin.visible = c.slack;
+      c.extra.forEach(function (e) {
+        e.solid.visible = e.thin.visible = !c.slack;
+        e.dashed.visible = e.dashedThin.visible = c.slack;
+      });
       var col = state.color === 'cable' ? rgb(cableHex(i)) : tensionRGB(c.tension / TMAX);
       c.solid.material.color.setRGB(col[0] / 255, col[1] / 255, col[2] / 255);
     }

@@ -8,7 +8,7 @@
 
 For each shot: the page says it is ready without errors; every tower is drawn where an independent
 projection of its geometry (the camera the page reports, the robot and frames of the page's data)
-puts it; every cable is drawn there in the colour its tension (or its index) calls for; by cable,
+puts it; every cable is drawn there (a sagging rope along the shape of the frames' "sag") in the colour its tension (or its index) calls for; by cable,
 each of the robot's cables shows in its own colour; the plots' cursor stands at the shot's time.
 Across shots: the cursor moved with the time. PNGs are decoded here with zlib (no imaging library).
 Exit status 0 when every check passes, 1 otherwise.
@@ -219,6 +219,20 @@ def geometry(D, fr, K, E):
     return towers, cables
 
 
+def along(D, fr, i, a, b):
+    """Points where cable i is drawn between its tower end a and platform end b: on the chord, or for a rope
+    that sags, its middle points of the frames' "sag" (f of the way from b to a, dz above the chord)."""
+    F, R = D["frames"], D["robot"]
+    K = F.get("sag_points", 0)
+    if not (F.get("sag") and R["cables"][i].get("sags") and K):
+        return [[b[k] + f * (a[k] - b[k]) for k in range(3)] for f in (0.3, 0.4, 0.5, 0.6, 0.7)]
+    W, pts = 2 * K * len(R["cables"]), []
+    for j in range(1, K - 1):
+        f, dz = fr.val("sag", W, 2 * K * i + 2 * j), fr.val("sag", W, 2 * K * i + 2 * j + 1)
+        pts.append([b[0] + f * (a[0] - b[0]), b[1] + f * (a[1] - b[1]), b[2] + f * (a[2] - b[2]) + dz])
+    return pts
+
+
 def inside(x, y, rect, margin=4):
     return rect[0] + margin <= x < rect[0] + rect[2] - margin and rect[1] + margin <= y < rect[1] + rect[3] - margin
 
@@ -256,8 +270,8 @@ def check_shot(D, t, color, png, dom):
         T = fr.val("tension", len(cables), i)
         want = SLACK if T < D["scales"]["slack_below"] else (tension_rgb(T / tmax) if color == "tension" else palette[i])
         best = 0
-        for f in (0.3, 0.4, 0.5, 0.6, 0.7):
-            x, y = project(cam, [a[k] + f * (b[k] - a[k]) for k in range(3)])
+        for p in along(D, fr, i, a, b):
+            x, y = project(cam, p)
             if inside(x, y, free):
                 best = max(best, sum(1 for c in img.window(x, y, 3) if near(c, want, 24)))
         check(best >= 2, name + ": cable%d (%s, %.0f N) drawn in rgb%s: %d pixels at its projection" %
