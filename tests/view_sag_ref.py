@@ -3,7 +3,7 @@
 
 For every sagging rope of a replay page and frames of its time series, the rope's shape is recomputed here
 from the row alone: the platform's pose, the rope's rest length l0 and its tension T_A at the platform.
-The rope is the elastic catenary of docs/model.md ("Cables with weight"), written here from its equations
+The rope is the elastic catenary of docs/model.md ("Sagging cables"), written here from its equations
 with numpy and calls nothing of cdpr: with s the rest length from the platform end A, H = T_A cos(phi),
 V = T_A sin(phi), T(s) = sqrt(H^2 + (V + w s)^2), mean tension Tm = (1/l0) int T ds, the stretch D from the
 law at rest Tm = sigma(D) P(k D) (eq. 3 x eq. 4, k = ES / l0, P the softplus of scale k / b), and
