@@ -317,8 +317,9 @@ static void exit_points(const view_data *d, const double *v, double *out)
 }
 
 /* A sagging rope hangs below its chord: its shape at the row, in VIEW_SAG_POINTS points at equal steps of rest
- * length, each as (f, dz): the fraction f of the way along the chord from the platform's anchor (horizontally) and
- * the height dz (m) of the rope above the chord there. The page puts them on the chord it draws, so the shape
+ * length, each as (df, dz): the fraction f of the way along the chord from the platform's anchor (horizontally),
+ * stored as df = f - k / (VIEW_SAG_POINTS + 1) for the k-th point (small: fewer digits in the page), and the height
+ * dz (m) of the rope above the chord there. The page puts them on the chord it draws, so the shape
  * follows its anchors (deflected towers, exaggerated errors) while its sag is drawn to scale. The catenary is the
  * plant's (cdpr_catenary_solve) at rest with the row's rest length, in the vertical plane from the platform's anchor
  * to the proximal anchor (or the pulley's exit point), over the chord of that angle whose catenary carries the
@@ -335,7 +336,7 @@ static void sag_shapes(view_data *d, const double *v, const double *exit, double
         double *o = out + 2 * VIEW_SAG_POINTS * i;
         d->sag_H[i] = 0.0;
         for (int k = 0; k < VIEW_SAG_POINTS; ++k) {
-            o[2 * k] = (k + 1.0) / (VIEW_SAG_POINTS + 1.0);
+            o[2 * k] = 0.0;
             o[2 * k + 1] = 0.0;
         }
         if (!(c->weight > 0.0)) continue;
@@ -361,7 +362,7 @@ static void sag_shapes(view_data *d, const double *v, const double *exit, double
         for (int k = 0; k < VIEW_SAG_POINTS; ++k) {
             double px, pz;
             cdpr_catenary_point(c->weight, l0, &x, l0 * (k + 1.0) / (VIEW_SAG_POINTS + 1.0), &px, &pz);
-            o[2 * k] = px / span;
+            o[2 * k] = px / span - (k + 1.0) / (VIEW_SAG_POINTS + 1.0);
             o[2 * k + 1] = pz - px / span * rise;
         }
     }

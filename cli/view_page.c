@@ -180,7 +180,7 @@ static void write_data(FILE *f, const view_data *d)
     write_robot(f, d);
     int wind = d->wind_max > 0.0, damper = m->damper.enabled && d->c.damper >= 0;
     fprintf(f, ",\n\"frames\":{\"n\":%d,\"sag_points\":%d,\"units\":{\"t\":1,\"ref_pos\":1e-4,\"ref_rot\":1e-6,\"err_pos\":1e-6,"
-               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6,\"exit\":1e-6,\"sag\":1e-5},\n\"t\":[",
+               "\"err_rot\":1e-7,\"tension\":0.1,\"deflection\":1e-7,\"wind\":0.01,\"damper\":1e-6,\"exit\":1e-6,\"sag\":1e-4},\n\"t\":[",
             d->n_frames, d->has_sag ? (int)VIEW_SAG_POINTS : 0);
     for (int fi = 0; fi < d->n_frames; ++fi)
         fprintf(f, "%s%.10g%s", fi ? "," : "", d->frames[(size_t)fi * (size_t)d->width], fi % 64 == 63 ? "\n" : "");
@@ -197,7 +197,7 @@ static void write_data(FILE *f, const view_data *d)
     else fputs(",\n\"damper\":null", f);
     if (m->n_pulleys > 0) frame_array(f, d, "exit", d->off_exit, 3 * m->n_cables, 1e-6);
     else fputs(",\n\"exit\":null", f);
-    if (d->has_sag) frame_array(f, d, "sag", d->off_sag, 2 * VIEW_SAG_POINTS * m->n_cables, 1e-5);
+    if (d->has_sag) frame_array(f, d, "sag", d->off_sag, 2 * VIEW_SAG_POINTS * m->n_cables, 1e-4);
     else fputs(",\n\"sag\":null", f);
     fputc('}', f);
     write_plots(f, d);

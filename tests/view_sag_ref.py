@@ -10,8 +10,8 @@ law at rest Tm = sigma(D) P(k D) (eq. 3 x eq. 4, k = ES / l0, P the softplus of 
     x(s) = D H s / (l0 Tm) + (H / w) (asinh((V + w s) / H) - asinh(V / H))
     z(s) = D (V s + w s^2 / 2) / (l0 Tm) + (T(s) - T_A) / w.
 phi is found (bisection) so that the end B = (x(l0), z(l0)) lies at the angle of the chord from A to the
-rope's proximal anchor. The page stores, per rope, points at s = l0 k / 8 (k = 1..7) as f = x / x(l0) and
-dz = z - f z(l0); they must agree with these to the page's rounding (1e-5) plus 1e-6.
+rope's proximal anchor. The page stores, per rope, points at s = l0 k / 8 (k = 1..7) as f = x / x(l0) (less k / 8)
+and dz = z - f z(l0); they must agree with these to the page's rounding (units of 1e-4: 0.5e-4) plus 1e-6.
 Usage: view_sag_ref.py replay.html timeseries.csv E diameter density activation_a activation_b [g]
 Prints the largest differences; exit status 1 when one is too large.
 """
@@ -101,7 +101,7 @@ def main():
             T, l0 = row[col["cable%d_tension" % (i + 1)]], row[col["cable%d_rest_length" % (i + 1)]]
             f, dz = shape(T, l0, theta)
             o = fi * 2 * K * nc + 2 * K * i
-            pf = np.array(F["sag"][o:o + 2 * K:2]) * F["units"]["sag"]
+            pf = np.arange(1, K + 1) / (K + 1.0) + np.array(F["sag"][o:o + 2 * K:2]) * F["units"]["sag"]
             pd = np.array(F["sag"][o + 1:o + 2 * K:2]) * F["units"]["sag"]
             worst_f = max(worst_f, float(np.max(np.abs(pf - f))))
             worst_dz = max(worst_dz, float(np.max(np.abs(pd - dz))))
@@ -109,7 +109,7 @@ def main():
             checked += 1
     print("view_sag_ref: %d ropes checked; largest drop below the chord %.4f m; worst difference f %.2g, dz %.2g m"
           % (checked, largest, worst_f, worst_dz))
-    tol = 0.5e-5 + 1e-6
+    tol = 0.5 * F["units"]["sag"] + 1e-6
     sys.exit(0 if checked > 0 and worst_f <= tol and worst_dz <= tol else 1)
 
 

@@ -581,7 +581,7 @@
         for (k = 0; k <= SAG_POINTS; ++k) {
           var q = c.a, g = k ? c.extra[k - 1] : c;
           if (k < SAG_POINTS) {
-            q = c.pts[k].lerpVectors(c.b, c.a, val(F.sag, W, o + 2 * k, U.sag));
+            q = c.pts[k].lerpVectors(c.b, c.a, (k + 1) / (SAG_POINTS + 1) + val(F.sag, W, o + 2 * k, U.sag));
             q.z += val(F.sag, W, o + 2 * k + 1, U.sag);
           }
           sum += stretch(g.solid, prev, q, c.r);

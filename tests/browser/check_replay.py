@@ -221,14 +221,15 @@ def geometry(D, fr, K, E):
 
 def along(D, fr, i, a, b):
     """Points where cable i is drawn between its tower end a and platform end b: on the chord, or for a rope
-    that sags, its middle points of the frames' "sag" (f of the way from b to a, dz above the chord)."""
+    that sags, its middle points of the frames' "sag" (f = (j + 1) / (K + 1) + df of the way from b to a, dz above the chord)."""
     F, R = D["frames"], D["robot"]
     K = F.get("sag_points", 0)
     if not (F.get("sag") and R["cables"][i].get("sags") and K):
         return [[b[k] + f * (a[k] - b[k]) for k in range(3)] for f in (0.3, 0.4, 0.5, 0.6, 0.7)]
     W, pts = 2 * K * len(R["cables"]), []
     for j in range(1, K - 1):
-        f, dz = fr.val("sag", W, 2 * K * i + 2 * j), fr.val("sag", W, 2 * K * i + 2 * j + 1)
+        f = (j + 1.0) / (K + 1.0) + fr.val("sag", W, 2 * K * i + 2 * j)
+        dz = fr.val("sag", W, 2 * K * i + 2 * j + 1)
         pts.append([b[0] + f * (a[0] - b[0]), b[1] + f * (a[1] - b[1]), b[2] + f * (a[2] - b[2]) + dz])
     return pts
 
