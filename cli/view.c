@@ -265,9 +265,7 @@ static double tower_shapes(view_data *d, const double *v, double *out)
                 double L = cdpr_v3_norm(d->lvec[i]), T = v[d->c.tension[i]];
                 double c = cdpr_cantilever_influence(tw->EI, tp->z[s], m->cables[i].def.height);
                 if (m->cables[i].has_pulley) { /* the pulley's resultant of its free and winch segments */
-                    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
-                    cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, m->cables[i].def.distal));
-                    cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, P);
+                    cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, d->anchor[i]);
                     cdpr_vec3 pull = cdpr_pulley_pull(&run);
                     dx += c * T * pull.x;
                     dy += c * T * pull.y;
@@ -294,22 +292,25 @@ static double tower_shapes(view_data *d, const double *v, double *out)
     return worst;
 }
 
+/* The platform's anchors (world) at the row's recorded pose, into d->anchor. */
+static void platform_anchors(view_data *d, const double *v)
+{
+    cdpr_vec3 p = cdpr_v3(v[d->c.pose[0]], v[d->c.pose[1]], v[d->c.pose[2]]);
+    cdpr_mat3 R = cdpr_m3_from_rpy(v[d->c.pose[3]], v[d->c.pose[4]], v[d->c.pose[5]]);
+    for (int i = 0; i < d->model->n_cables; ++i) d->anchor[i] = cdpr_v3_add(p, cdpr_m3_mul_v(R, d->model->cables[i].def.distal));
+}
+
 /* Over a pulley the rope leaves from its exit point, which moves with the platform: its offset from the entry point
  * (the anchor the page draws, deflected with its tower) at the row's pose, by the plant's geometry
- * (cdpr_pulley_geometry); 0 for a point anchor. out has 3 n_cables entries. */
-static void exit_points(const view_data *d, const double *v, double *out)
+ * (cdpr_pulley_geometry) from the platform's anchors (d->anchor); 0 for a point anchor. out has 3 n_cables
+ * entries. */
+static void exit_points(const view_data *d, double *out)
 {
     const cdpr_model *m = d->model;
-    cdpr_pose pose = {cdpr_v3(v[d->c.pose[0]], v[d->c.pose[1]], v[d->c.pose[2]]),
-                      {v[d->c.pose[3]], v[d->c.pose[4]], v[d->c.pose[5]]}};
-    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     for (int i = 0; i < m->n_cables; ++i) {
         const cdpr_cable *c = &m->cables[i];
         cdpr_vec3 o = cdpr_v3(0, 0, 0);
-        if (c->has_pulley) {
-            cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
-            o = cdpr_v3_sub(cdpr_pulley_geometry(c, c->proximal, P).exit, c->proximal);
-        }
+        if (c->has_pulley) o = cdpr_v3_sub(cdpr_pulley_geometry(c, c->proximal, d->anchor[i]).exit, c->proximal);
         out[3 * i] = o.x;
         out[3 * i + 1] = o.y;
         out[3 * i + 2] = o.z;
@@ -328,9 +329,6 @@ static void exit_points(const view_data *d, const double *v, double *out)
 static void sag_shapes(view_data *d, const double *v, const double *exit, double *out)
 {
     const cdpr_model *m = d->model;
-    cdpr_pose pose = {cdpr_v3(v[d->c.pose[0]], v[d->c.pose[1]], v[d->c.pose[2]]),
-                      {v[d->c.pose[3]], v[d->c.pose[4]], v[d->c.pose[5]]}};
-    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     for (int i = 0; i < m->n_cables; ++i) {
         const cdpr_cable *c = &m->cables[i];
         double *o = out + 2 * VIEW_SAG_POINTS * i;
@@ -340,8 +338,7 @@ static void sag_shapes(view_data *d, const double *v, const double *exit, double
             o[2 * k + 1] = 0.0;
         }
         if (!(c->weight > 0.0)) continue;
-        cdpr_vec3 A = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
-        cdpr_vec3 B = c->proximal;
+        cdpr_vec3 A = d->anchor[i], B = c->proximal;
         if (exit) B = cdpr_v3_add(B, cdpr_v3(exit[3 * i], exit[3 * i + 1], exit[3 * i + 2]));
         double span = hypot(B.x - A.x, B.y - A.y), rise = B.z - A.z, l0 = v[d->c.rest[i]], T = v[d->c.tension[i]];
         if (!(span > 1e-9) || !(l0 > 0.0) || !(T > 0.0)) continue;
@@ -428,6 +425,7 @@ void view_data_free(view_data *d)
     free(d->c.rest);
     free(d->sag_memory);
     free(d->sag_H);
+    free(d->anchor);
     free(d->towers);
     free(d->lvec);
     free(d->frames);
@@ -503,7 +501,8 @@ static void record_frame(view_data *d, int fi, const double *v)
         fr[d->off_err + k] = v[d->c.err[k]];
     }
     for (int i = 0; i < d->model->n_cables; ++i) fr[d->off_tension + i] = v[d->c.tension[i]];
-    if (d->model->n_pulleys > 0) exit_points(d, v, fr + d->off_exit);
+    platform_anchors(d, v);
+    if (d->model->n_pulleys > 0) exit_points(d, fr + d->off_exit);
     if (d->has_sag) sag_shapes(d, v, d->model->n_pulleys > 0 ? fr + d->off_exit : NULL, fr + d->off_sag);
     double diff = tower_shapes(d, v, fr + d->off_defl); /* a sagging cable loads its tower with the H just solved */
     if (diff > d->defl_check) d->defl_check = diff;
@@ -547,10 +546,11 @@ static int read_rows(view_data *d, FILE *f, const char *who)
     d->lvec = malloc(sizeof(cdpr_vec3) * (size_t)d->model->n_cables);
     d->sag_memory = calloc((size_t)d->model->n_cables, sizeof *d->sag_memory);
     d->sag_H = calloc((size_t)d->model->n_cables, sizeof(double));
+    d->anchor = malloc(sizeof(cdpr_vec3) * (size_t)d->model->n_cables);
     char *line = NULL;
     size_t cap = 0;
     int rc = 0, fi = 0;
-    if (!v || !d->frames || !d->bucket_min || !d->bucket_max || !d->bucket_rows || !d->lvec || !d->sag_memory || !d->sag_H) {
+    if (!v || !d->frames || !d->bucket_min || !d->bucket_max || !d->bucket_rows || !d->lvec || !d->sag_memory || !d->sag_H || !d->anchor) {
         fprintf(stderr, "%s: out of memory\n", who);
         rc = -2;
     }

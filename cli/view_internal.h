@@ -71,7 +71,8 @@ typedef struct view_data {
     int has_damper_motion;
     double deflection_scale, error_scale;
     view_solid solid;
-    cdpr_vec3 *lvec; /* scratch: cable vectors */
+    cdpr_vec3 *lvec;   /* scratch: cable vectors */
+    cdpr_vec3 *anchor; /* scratch: the platform's anchors (world) at the frame's pose */
     char *summary_json, *error_text;
 } view_data;
 
