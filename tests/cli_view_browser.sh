@@ -59,48 +59,48 @@ shoot() {
     shots+=("$2:$3:$T/$4.png:$T/$4.html")
 }
 
+# replay DIR WHAT RUN-ARGS...: `cdpr run RUN-ARGS` into $T/DIR and its page (WHAT names it in messages)
+replay() {
+    local dir=$1 what=$2
+    shift 2
+    "$CDPR" run --quiet "$@" -o "$T/$dir" >/dev/null 2>"$T/$dir.err" || { tail -3 "$T/$dir.err"; die "cdpr run ($what) failed"; }
+    "$CDPR" view "$T/$dir" --quiet || die "cdpr view ($what) failed"
+    shots=()
+}
+# check_shots DIR WHAT: tests/browser/check_replay.py on the shots taken since replay
+check_shots() {
+    python3 "$SRC/tests/browser/check_replay.py" "$T/$1/replay.html" "${shots[@]}" || fail "the replay of $2 (above)"
+}
+
 # the paper's robot, 30 s: at t = 0 and mid-run
-"$CDPR" run --quiet --set simulation.duration=30 -o "$T/paper" >/dev/null || die "cdpr run failed"
-"$CDPR" view "$T/paper" --quiet || die "cdpr view failed"
-shots=()
+replay paper "the paper's robot" --set simulation.duration=30
 shoot "$T/paper" 0 tension paper_t0
 shoot "$T/paper" 15 tension paper_mid
-python3 "$SRC/tests/browser/check_replay.py" "$T/paper/replay.html" "${shots[@]}" || fail "the paper's replay (above)"
+check_shots paper "the paper's robot"
 
 # the paper's robot over swivel pulleys: each rope drawn from its pulley's exit point (frames' "exit")
-"$CDPR" run "$SRC/examples/pulleys.yaml" --quiet --set simulation.duration=30 -o "$T/pulleys" >/dev/null 2>&1 ||
-    die "cdpr run (pulleys) failed"
-"$CDPR" view "$T/pulleys" --quiet || die "cdpr view (pulleys) failed"
-shots=()
+replay pulleys "pulleys" "$SRC/examples/pulleys.yaml" --set simulation.duration=30
 shoot "$T/pulleys" 15 tension pulleys_mid
-python3 "$SRC/tests/browser/check_replay.py" "$T/pulleys/replay.html" "${shots[@]}" || fail "the replay over pulleys (above)"
+check_shots pulleys "the robot over pulleys"
 
 # the large robot's ropes hang 1.3 m below their chords: each drawn along its catenary (frames' "sag")
-"$CDPR" run "$SRC/examples/large-sag.yaml" --quiet --set simulation.duration=20 -o "$T/sag" >/dev/null 2>&1 ||
-    die "cdpr run (large-sag) failed"
-"$CDPR" view "$T/sag" --quiet || die "cdpr view (large-sag) failed"
-shots=()
+replay sag "large-sag" "$SRC/examples/large-sag.yaml" --set simulation.duration=20
 shoot "$T/sag" 10 tension sag_mid
-python3 "$SRC/tests/browser/check_replay.py" "$T/sag/replay.html" "${shots[@]}" || fail "the replay of sagging ropes (above)"
+check_shots sag "sagging ropes"
 
 # slack cables: the paper's robot with its lower cables pretensioned to 50 N only goes slack on
 # two of them; they must be drawn dashed in the slack colour where they are
-"$CDPR" run --quiet --set simulation.duration=30 --set simulation.pretension.lower=50 -o "$T/slack" >/dev/null ||
-    die "cdpr run (slack) failed"
-"$CDPR" view "$T/slack" --quiet || die "cdpr view (slack) failed"
-shots=()
+replay slack "slack" --set simulation.duration=30 --set simulation.pretension.lower=50
 shoot "$T/slack" 25 tension slack
-python3 "$SRC/tests/browser/check_replay.py" "$T/slack/replay.html" "${shots[@]}" || fail "the replay with slack cables (above)"
+check_shots slack "slack cables"
 n_slack=$(grep -o 'data-slack="[0-9]*"' "$T/slack.html" | grep -o '[0-9]*')
 [ "${n_slack:-0}" -ge 1 ] || fail "no slack cable in the slack run at t = 25 s (data-slack=${n_slack:-none})"
 
 # 12 cables on 6 towers: coloured by tension, then each cable in its own colour
-"$CDPR" run --quiet "$SRC/tests/browser/hexa12.yaml" --set simulation.duration=12 -o "$T/hexa" >/dev/null || die "cdpr run of hexa12 failed"
-"$CDPR" view "$T/hexa" --quiet || die "cdpr view of hexa12 failed"
-shots=()
+replay hexa "hexa12" "$SRC/tests/browser/hexa12.yaml" --set simulation.duration=12
 shoot "$T/hexa" 6 tension hexa_tension
 shoot "$T/hexa" 6 cable hexa_cable
-python3 "$SRC/tests/browser/check_replay.py" "$T/hexa/replay.html" "${shots[@]}" || fail "the 12-cable replay (above)"
+check_shots hexa "12 cables"
 
 # how long the page took to be ready (navigation start to the first frame drawn; figure, not a test)
 grep -o 'data-times="[^"]*"' "$T/paper_mid.html" | sed 's/&quot;/"/g; s/^/paper page, ms since navigation: /'
