@@ -398,6 +398,42 @@ static void test_taut_to_slack(void **state)
     cdpr_model_destroy(m);
 }
 
+/* The right-hand side with sag depends on the evaluation before it only weakly: the Voigt term's stretch
+ * rate comes from the sensitivity of the evaluation's own linearisation, so a state of the moving platform
+ * reached from a previous evaluation 1 mm away gives the tensions of the same state evaluated over and over
+ * (its fixed point) to 1e-6 relative. Measured 1.4e-7 (1e-7 from 1e-5 m away: what is left does not shrink
+ * with the distance, docs/model.md); with the previous evaluation's remembered sensitivity, as before,
+ * 8e-2 (9e-4 from 1e-5 m away). */
+static void test_plant_sag_rhs_is_a_function_of_the_state(void **state)
+{
+    (void)state;
+    test_robot r;
+    square_sag(&r, 975.0, 0);
+    cdpr_model *m = test_build(&r);
+    cdpr_pose p = {{0.3, -0.2, 4.0}, {0.0, 0.0, 0.0}};
+    double l0[8], l0d[8] = {0.01, -0.02, 0.0, 0.005, 0.0, 0.0, 0.01, -0.01};
+    rest_lengths_at(m, p, l0);
+    cdpr_plant_inputs in = {l0, l0d, {0, 0, 0}, {0, 0, 0}};
+    double y[CDPR_NY], y2[CDPR_NY], yd[CDPR_NY], T[8];
+    cdpr_plant_state_from_pose(m, p, cdpr_v3(0.3, -0.2, 0.1), cdpr_v3(0.0, 0.01, 0.02), y);
+    cdpr_plant_work *fixed = cdpr_plant_work_create(m), *moved = cdpr_plant_work_create(m);
+    for (int k = 0; k < 20; ++k) assert_int_equal(cdpr_plant_rhs(m, fixed, &in, y, yd), 0);
+    for (int i = 0; i < 8; ++i) T[i] = fixed->tension[i];
+    assert_int_equal(cdpr_plant_rhs(m, fixed, &in, y, yd), 0); /* the fixed point: the same again */
+    for (int i = 0; i < 8; ++i) assert_rel(fixed->tension[i], T[i], 1e-11);
+    for (int k = 0; k < 20; ++k) assert_int_equal(cdpr_plant_rhs(m, moved, &in, y, yd), 0);
+    memcpy(y2, y, sizeof y);
+    y2[0] += 1e-3;
+    y2[2] -= 1e-3;
+    assert_int_equal(cdpr_plant_rhs(m, moved, &in, y2, yd), 0);
+    assert_int_equal(cdpr_plant_rhs(m, moved, &in, y, yd), 0);
+    for (int i = 0; i < 8; ++i) assert_rel(moved->tension[i], T[i], 1e-6);
+    assert_int_equal(moved->sag_failures, 0);
+    cdpr_plant_work_destroy(fixed);
+    cdpr_plant_work_destroy(moved);
+    cdpr_model_destroy(m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -411,6 +447,7 @@ int main(void)
         cmocka_unit_test(test_plant_towers_carry_the_horizontal_tension),
         cmocka_unit_test(test_static_equilibrium_with_sag),
         cmocka_unit_test(test_taut_to_slack),
+        cmocka_unit_test(test_plant_sag_rhs_is_a_function_of_the_state),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

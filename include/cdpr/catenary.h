@@ -42,7 +42,7 @@ typedef struct cdpr_catenary_lin {
     double step[3];      /**< the Newton step -J^-1 r on (H, V, stretch) */
     double S[3][3];      /**< sensitivity d(H, V, stretch) / d(span, rise, l0) of the solution, -J^-1 dr/dp */
     double dxdf[3];      /**< d(H, V, stretch) / d(law force): the response to a change of the law's value (N) */
-    double stretch_rate; /**< m/s, the stretch rate used (the state's) */
+    double stretch_rate; /**< m/s, the stretch rate used: the state's, or with rates S[2] . rates (cdpr_catenary_solve) */
     double tension_a;    /**< N, tension at the distal end, sqrt(H^2 + V^2) */
     double tension_b;    /**< N, tension at the proximal end, sqrt(H^2 + (V + w l0)^2) */
     double mean_tension; /**< N, Tm */
@@ -61,9 +61,9 @@ typedef struct cdpr_catenary_memory {
 /** Weight per rest length (N/m) of a rope of density (kg/m^3), cross-section area (m^2), under gravity g (m/s^2). */
 static inline double cdpr_catenary_weight(double density, double area, double g) { return density * area * g; }
 
-/** The stretch rate (m/s) the Voigt term of the law uses, for rates = d(span, rise, l0)/dt (NULL = at rest):
- *  the straight chord's dC/dt - dl0/dt, plus the sag's share d(stretch)/dp . rates - that of the straight
- *  cable, from the sensitivity remembered in mem (the last solution's; none without memory). */
+/** The stretch rate (m/s) a solve starts from, for rates = d(span, rise, l0)/dt (NULL = at rest): the
+ *  remembered sensitivity's d(stretch)/dp . rates (row 2 of mem's S), or without memory the straight chord's
+ *  dC/dt - dl0/dt. (The solve's own rate is that of its linearisation's sensitivity: cdpr_catenary_solve.) */
 CDPR_API double cdpr_catenary_stretch_rate(double span, double rise, const double rates[3],
                                            const cdpr_catenary_memory *mem);
 
@@ -95,7 +95,10 @@ CDPR_API int cdpr_catenary_step_converged(const cdpr_cable_law *law, double l0, 
                                           const double step[3], double tension_scale);
 
 /** Solves one cable (no tower) for span, rise, l0 with rates = d(span, rise, l0)/dt (NULL = at rest), from
- *  mem (updated; NULL = cold). Fills out and lin (either may be NULL; lin is the last linearisation, before
+ *  mem (updated; NULL = cold). With rates, the Voigt term's stretch rate is d(stretch)/dp . rates from each
+ *  linearisation's own sensitivity S (the straight cable's dC/dt - dl0/dt as w -> 0), the law's value moved
+ *  with it before the step; so the solution depends on the start only through S taken before the accepted
+ *  step (docs/model.md, sagging cables). Fills out and lin (either may be NULL; lin is the last linearisation, before
  *  the last step). Returns the Newton iterations, or -1 when it does not converge (out is then the
  *  zero-force state). */
 CDPR_API int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double span, double rise,

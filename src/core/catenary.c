@@ -14,7 +14,7 @@ double cdpr_catenary_stretch_rate(double span, double rise, const double rates[3
 void cdpr_catenary_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
                              const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
 {
-    catk_linearize(law, w, l0, span, rise, x, out);
+    catk_linearize(law, w, l0, span, rise, x, NULL, out);
 }
 
 cdpr_catenary_solution cdpr_catenary_guess(const cdpr_cable_law *law, double w, double l0, double span, double rise)
@@ -73,12 +73,14 @@ static double merit(const cdpr_cable_law *law, double l0, const cdpr_catenary_li
 }
 
 /* Damped Newton from x: the step shortened by cdpr_catenary_apply, and halved while it does not lower the
- * residual when it is large (a cold start far from the solution). The stretch rate is x's, held. */
-static int newton(const cdpr_cable_law *law, double w, double l0, double span, double rise, cdpr_catenary_solution *x,
-                  cdpr_catenary_lin *lin)
+ * residual when it is large (a cold start far from the solution). The stretch rate is x's, held, without
+ * rates; with them, each linearisation's (catk_linearize). */
+static int newton(const cdpr_cable_law *law, double w, double l0, double span, double rise, const double rates[3],
+                  cdpr_catenary_solution *x, cdpr_catenary_lin *lin)
 {
     for (int it = 1; it <= 80; ++it) {
-        cdpr_catenary_linearize(law, w, l0, span, rise, x, lin);
+        catk_linearize(law, w, l0, span, rise, x, rates, lin);
+        x->stretch_rate = lin->stretch_rate;
         if (lin->singular || !isfinite(lin->r[0] + lin->r[1] + lin->r[2])) return -1;
         double scale = lin->tension_a + lin->tension_b;
         /* large: above 1e-3 of the tensions, or of the stretch (the law's knee can make Newton cycle in it) */
@@ -95,7 +97,8 @@ static int newton(const cdpr_cable_law *law, double w, double l0, double span, d
             trial = *x;
             double st[3] = {frac * lin->step[0], frac * lin->step[1], frac * lin->step[2]};
             cdpr_catenary_apply(law, l0, &trial, st, scale);
-            cdpr_catenary_linearize(law, w, l0, span, rise, &trial, &tl);
+            catk_linearize(law, w, l0, span, rise, &trial, rates, &tl);
+            trial.stretch_rate = tl.stretch_rate;
             if (isfinite(tl.r[0] + tl.r[1] + tl.r[2]) && merit(law, l0, &tl) < m0) break;
             frac *= 0.5;
         }
@@ -112,12 +115,12 @@ int cdpr_catenary_solve(const cdpr_cable_law *law, double w, double l0, double s
     cdpr_catenary_lin scratch;
     if (!lin) lin = &scratch;
     cdpr_catenary_solution x = cdpr_catenary_predict(law, w, p, rates, mem);
-    int it = newton(law, w, l0, span, rise, &x, lin);
+    int it = newton(law, w, l0, span, rise, rates, &x, lin);
     if (it < 0 && mem && mem->valid) { /* from memory it failed: once more cold */
         double rate = x.stretch_rate;
         x = cdpr_catenary_guess(law, w, l0, span, rise);
         x.stretch_rate = rate;
-        it = newton(law, w, l0, span, rise, &x, lin);
+        it = newton(law, w, l0, span, rise, rates, &x, lin);
     }
     if (it < 0) {
         cdpr_catenary_solution zero = {0.0, 0.0, 0.0, 0.0};

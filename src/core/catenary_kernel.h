@@ -98,34 +98,32 @@ CATK_INLINE void rope_segment(catk_v w, catk_v len, catk_v H, catk_v V, segment 
 
 /* The law of eq. 3 x eq. 4 at stretch dl and rate: its value and slope d f / d(dl), with k = E S / l0 and
  * c = eta S / l0 (cdpr_cable_voigt_coefficients). Where the cable is taut (cdpr_cable_taut) the law is the
- * linear Voigt rod, evaluated here without the exponentials; elsewhere the law of cdpr/cable.h itself. */
+ * linear Voigt rod, evaluated here without the exponentials; elsewhere (the lanes *knee marks) the law of
+ * cdpr/cable.h itself. */
 CATK_INLINE catk_v law_force(const cdpr_cable_law *const law[2], catk_v l0, catk_v k, catk_v c, catk_v dl, catk_v rate,
-                             catk_v *slope)
+                             catk_v *slope, int knee[2])
 {
     catk_v fv = k * dl + c * rate;
     *slope = k;
-    for (int i = 0; i < 2; ++i)
-        if (!cdpr_cable_taut(law[i], k[i], dl[i], fv[i])) {
+    for (int i = 0; i < 2; ++i) {
+        knee[i] = !cdpr_cable_taut(law[i], k[i], dl[i], fv[i]);
+        if (knee[i]) {
             double fp;
             fv[i] = cdpr_cable_force_and_slope(law[i], l0[i], dl[i], rate[i], &fp);
             (*slope)[i] = fp;
         }
+    }
     return fv;
 }
 
-/* cdpr_catenary_stretch_rate for the chord (span, rise) of length C. */
+/* cdpr_catenary_stretch_rate for the chord (span, rise) of length C: the stretch's sensitivity (a row of S)
+ * times the rates, from the memory's; the straight chord's dC/dt - dl0/dt without one. */
 CATK_INLINE double catk_stretch_rate_chord(double span, double rise, double C, const double rates[3],
                                            const cdpr_catenary_memory *mem)
 {
     if (!rates) return 0.0;
-    double rate = (C > 0.0 ? (span * rates[0] + rise * rates[1]) / C : 0.0) - rates[2];
-    if (mem && mem->valid) { /* the sag's share, from the remembered sensitivity against the straight cable's */
-        double Cm = sqrt(mem->p[0] * mem->p[0] + mem->p[1] * mem->p[1]);
-        if (Cm > 0.0)
-            rate += (mem->S[2][0] - mem->p[0] / Cm) * rates[0] + (mem->S[2][1] - mem->p[1] / Cm) * rates[1] +
-                    (mem->S[2][2] + 1.0) * rates[2];
-    }
-    return rate;
+    if (mem && mem->valid) return mem->S[2][0] * rates[0] + mem->S[2][1] * rates[1] + mem->S[2][2] * rates[2];
+    return (C > 0.0 ? (span * rates[0] + rise * rates[1]) / C : 0.0) - rates[2];
 }
 
 CATK_INLINE double catk_stretch_rate(double span, double rise, const double rates[3], const cdpr_catenary_memory *mem)
@@ -137,14 +135,18 @@ CATK_INLINE double catk_stretch_rate(double span, double rise, const double rate
 typedef struct catk_lin2 {
     catk_v r[3], step[3], S[3][3], dxdf[3];
     catk_v TA, TB, Tm;
+    catk_v rate; /* the stretch rate of the law's residual and the step */
     catk_m singular;
 } catk_lin2;
 
-/* The two cables' states and parameters, one per lane. */
+/* The two cables' states and parameters, one per lane; with rates, the stretch rate is the one the
+ * linearisation's own sensitivity gives (catk_linearize2). */
 typedef struct catk_pair_state {
     catk_v w, l0, span, rise;        /* N/m, m */
     catk_v H, V, stretch, rate;      /* the states (cdpr_catenary_solution) */
     catk_v ES, etaS;                 /* the laws' E S and eta S */
+    int with_rates;                  /* 1: rates holds d(span, rise, l0)/dt */
+    catk_v rates[3];
 } catk_pair_state;
 
 CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_pair_state *st, catk_lin2 *out)
@@ -155,7 +157,9 @@ CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_
     catk_v Tm = g.mean, iTm = 1.0 / Tm, lam = dl * iTm, Vm = V + 0.5 * w * l0, il0 = 1.0 / l0;
     /* d Tm / d(H, V, l0) = (x_c, z_c, T_B - Tm) / l0 */
     catk_v dTH = g.xc * il0, dTV = g.zc * il0, dTl = (g.TB - Tm) * il0;
-    catk_v fp, f = law_force(law, l0, st->ES * il0, st->etaS * il0, dl, st->rate, &fp);
+    catk_v fp, cv = st->etaS * il0;
+    int knee[2];
+    catk_v f = law_force(law, l0, st->ES * il0, cv, dl, st->rate, &fp, knee);
     /* The Jacobian of (r_x, r_z, r_law) on (H, V, stretch); d lam / d(H, V, l0) = -lam dTm / Tm, so with
      * b = (H, Vm) / Tm the geometric rows carry -lam b dTm. The law's row stays in N here: the inverse of the
      * matrix with that row in metres (divided by k = ES / l0, the scale of cdpr_catenary_lin) has the same
@@ -164,13 +168,12 @@ CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_
     catk_v a00 = lam - la02 * dTH + g.xc_H - g.sigma, a01 = g.xi - la02 * dTV;
     catk_v a10 = g.xi - la12 * dTH, a11 = lam - la12 * dTV + g.sigma;
     /* third row: (-dTH, -dTV, fp) */
-    catk_v r0 = lam * H + g.xc - st->span, r1 = lam * Vm + g.zc - st->rise, r2 = f - Tm;
+    catk_v r0 = lam * H + g.xc - st->span, r1 = lam * Vm + g.zc - st->rise;
     out->TA = g.TA;
     out->TB = g.TB;
     out->Tm = Tm;
     out->r[0] = r0;
     out->r[1] = r1;
-    out->r[2] = r2;
     /* the inverse by cofactors; singular when the determinant is below 1e-14 of the size of its terms */
     catk_v c00 = a11 * fp + a12 * dTV, c01 = -(a12 * dTH + a10 * fp), c02 = a11 * dTH - a10 * dTV;
     catk_v det = a00 * c00 + a01 * c01 + a02 * c02;
@@ -195,6 +198,20 @@ CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_
     out->dxdf[0] = -x02;
     out->dxdf[1] = -x12;
     out->dxdf[2] = -x22;
+    /* With rates: the stretch rate of the Voigt term is this linearisation's d(stretch)/dp . rates (the
+     * straight cable's dC/dt - dl0/dt as w -> 0), not the state's; the law's value moves by c times the
+     * difference where it is linear, by the law itself in the knee. */
+    catk_v rate = st->rate;
+    if (st->with_rates) {
+        rate = out->S[2][0] * st->rates[0] + out->S[2][1] * st->rates[1] + out->S[2][2] * st->rates[2];
+        catk_v df = cv * (rate - st->rate);
+        for (int i = 0; i < 2; ++i)
+            if (knee[i]) df[i] = cdpr_cable_force(law[i], l0[i], dl[i], rate[i]) - f[i];
+        f += df;
+    }
+    out->rate = rate;
+    catk_v r2 = f - Tm;
+    out->r[2] = r2;
     out->step[0] = -(x00 * r0 + x01 * r1 + x02 * r2);
     out->step[1] = -(x10 * r0 + x11 * r1 + x12 * r2);
     out->step[2] = -(x20 * r0 + x21 * r1 + x22 * r2);
@@ -208,7 +225,7 @@ CATK_INLINE void catk_linearize2(const cdpr_cable_law *const law[2], const catk_
 }
 
 /* Lane i of a pair's linearisation as one cable's. */
-CATK_INLINE void catk_lin2_lane(const catk_lin2 *l, int i, double stretch_rate, cdpr_catenary_lin *out)
+CATK_INLINE void catk_lin2_lane(const catk_lin2 *l, int i, cdpr_catenary_lin *out)
 {
     for (int j = 0; j < 3; ++j) {
         out->r[j] = l->r[j][i];
@@ -216,17 +233,19 @@ CATK_INLINE void catk_lin2_lane(const catk_lin2 *l, int i, double stretch_rate, 
         out->dxdf[j] = l->dxdf[j][i];
         for (int k = 0; k < 3; ++k) out->S[j][k] = l->S[j][k][i];
     }
-    out->stretch_rate = stretch_rate;
+    out->stretch_rate = l->rate[i];
     out->tension_a = l->TA[i];
     out->tension_b = l->TB[i];
     out->mean_tension = l->Tm[i];
     out->singular = l->singular[i] != 0;
 }
 
-/* One cable in both lanes. */
+/* One cable in both lanes (rates NULL: the state's stretch rate). */
 CATK_INLINE void catk_pair_one(const cdpr_cable_law *law, double w, double l0, double span, double rise,
-                               const cdpr_catenary_solution *x, catk_pair_state *st)
+                               const cdpr_catenary_solution *x, const double rates[3], catk_pair_state *st)
 {
+    st->with_rates = rates != NULL;
+    for (int j = 0; j < 3; ++j) st->rates[j] = catk_both(rates ? rates[j] : 0.0);
     st->w = catk_both(w);
     st->l0 = catk_both(l0);
     st->span = catk_both(span);
@@ -239,15 +258,16 @@ CATK_INLINE void catk_pair_one(const cdpr_cable_law *law, double w, double l0, d
     st->etaS = catk_both(law->etaS);
 }
 
+/* rates NULL: at the state's stretch rate (cdpr_catenary_linearize); else at the one its sensitivity gives. */
 CATK_INLINE void catk_linearize(const cdpr_cable_law *law, double w, double l0, double span, double rise,
-                                const cdpr_catenary_solution *x, cdpr_catenary_lin *out)
+                                const cdpr_catenary_solution *x, const double rates[3], cdpr_catenary_lin *out)
 {
     const cdpr_cable_law *const laws[2] = {law, law};
     catk_pair_state st;
     catk_lin2 l;
-    catk_pair_one(law, w, l0, span, rise, x, &st);
+    catk_pair_one(law, w, l0, span, rise, x, rates, &st);
     catk_linearize2(laws, &st, &l);
-    catk_lin2_lane(&l, 0, x->stretch_rate, out);
+    catk_lin2_lane(&l, 0, out);
 }
 
 /* cdpr_catenary_predict for the chord length C = |(p[0], p[1])|. */

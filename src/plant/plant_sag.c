@@ -22,6 +22,7 @@ typedef struct sag_cable {
     const cdpr_cable_law *law;     /* the cable's law */
     cdpr_catenary_memory *mem;     /* its warm start (w->sag_memory) */
     double w, l0, span0, rise0, C; /* N/m, m: weight, rest length, undeformed chord */
+    double iC;                     /* 1/m, 1 / C */
     double gx, gy;                 /* unit horizontal pull on the tower, -(chord_xy) / span0 (0 if vertical) */
     double rates[3];               /* d(span, rise, l0)/dt */
     double e;                      /* m, elongation of the chord by the tower's bending */
@@ -45,6 +46,7 @@ static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m,
     c->w = m->cables[i].weight;
     c->l0 = in->rest_length[i];
     c->C = L;
+    c->iC = 1.0 / L;
     c->span0 = sqrt(lx * lx + ly * ly);
     c->rise0 = u.z * L;
     c->gx = c->span0 > 0.0 ? -lx / c->span0 : 0.0;
@@ -58,7 +60,7 @@ static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m,
 
 static void sag_params(sag_cable *c)
 {
-    double f = 1.0 - c->e / c->C;
+    double f = 1.0 - c->e * c->iC;
     c->p[0] = c->span0 * f;
     c->p[1] = c->rise0 * f;
     c->p[2] = c->l0;
@@ -114,9 +116,13 @@ static inline __attribute__((always_inline)) int sag_tower_linearize(int k, doub
         catk_pair_state st = {catk_pair(ca->w, cb->w), catk_pair(ca->l0, cb->l0), catk_pair(ca->p[0], cb->p[0]),
                               catk_pair(ca->p[1], cb->p[1]), catk_pair(ca->x.H, cb->x.H), catk_pair(ca->x.V, cb->x.V),
                               catk_pair(ca->x.stretch, cb->x.stretch), catk_pair(ca->x.stretch_rate, cb->x.stretch_rate),
-                              catk_pair(ca->law->ES, cb->law->ES), catk_pair(ca->law->etaS, cb->law->etaS)};
+                              catk_pair(ca->law->ES, cb->law->ES), catk_pair(ca->law->etaS, cb->law->etaS), 1,
+                              {catk_pair(ca->rates[0], cb->rates[0]), catk_pair(ca->rates[1], cb->rates[1]),
+                               catk_pair(ca->rates[2], cb->rates[2])}};
         catk_lin2 *l = LIN(L, a);
         catk_linearize2(laws, &st, l);
+        ca->x.stretch_rate = l->rate[0]; /* the stretch rate of this linearisation's sensitivity */
+        cb->x.stretch_rate = l->rate[1];
         catk_v r = l->r[0] + l->r[1] + l->r[2];
         bad |= l->singular | ~(r - r == 0.0); /* singular, or a residual not finite */
     }
@@ -147,7 +153,7 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
         double q[K][3], A[K][K], dH[K], step[K][3];
         for (int a = 0; a < k; ++a) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
             for (int r = 0; r < 3; ++r)
-                q[a][r] = (c[a].span0 * LIN(L, a)->S[r][0][LANE(a)] + c[a].rise0 * LIN(L, a)->S[r][1][LANE(a)]) / c[a].C;
+                q[a][r] = (c[a].span0 * LIN(L, a)->S[r][0][LANE(a)] + c[a].rise0 * LIN(L, a)->S[r][1][LANE(a)]) * c[a].iC;
         /* condensed onto the horizontal tensions: (I + diag(q_H) G') dH = step_H */
         for (int a = 0; a < k; ++a) {
             for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
@@ -170,6 +176,7 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
                 double e = 0.0;
                 for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
                 c[a].e = e;
+                sag_params(&c[a]); /* the chord the solution is for (the memory's) */
             }
             return it;
         }
@@ -217,8 +224,7 @@ static inline __attribute__((always_inline)) void sag_tower_predict(int k, doubl
     for (int a = 0; a < k; ++a) {
         const cdpr_catenary_memory *mem = c[a].mem;
         if (!mem->valid) return;
-        double iC = 1.0 / c[a].C;
-        for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * mem->S[r][0] + c[a].rise0 * mem->S[r][1]) * iC;
+        for (int r = 0; r < 3; ++r) q[a][r] = (c[a].span0 * mem->S[r][0] + c[a].rise0 * mem->S[r][1]) * c[a].iC;
         dH[a] = c[a].x.H - mem->x.H;
     }
     for (int a = 0; a < k; ++a)
