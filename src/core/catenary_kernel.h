@@ -270,6 +270,48 @@ CATK_INLINE void catk_linearize(const cdpr_cable_law *law, double w, double l0, 
     catk_lin2_lane(&l, 0, out);
 }
 
+/* The prediction from two valid memories, one cable per lane (the warm half of catk_predict_chord): each
+ * remembered solution moved along its sensitivity to the new parameters p and to the Voigt force's change
+ * c (rate - remembered rate), rate the remembered sensitivity's (catk_stretch_rate_chord), with k and c of
+ * cdpr_cable_voigt_coefficients. rates may be NULL for both (at rest). */
+CATK_INLINE void catk_predict2(const cdpr_cable_law *const law[2], const double *const p[2],
+                               const double *const rates[2], const cdpr_catenary_memory *const mem[2],
+                               cdpr_catenary_solution *const out[2])
+{
+    const cdpr_catenary_memory *m0 = mem[0], *m1 = mem[1];
+    catk_v d[3], S[3][3], dxdf[3], x[3], rate = catk_both(0.0);
+    for (int j = 0; j < 3; ++j) {
+        d[j] = catk_pair(p[0][j], p[1][j]) - catk_pair(m0->p[j], m1->p[j]);
+        dxdf[j] = catk_pair(m0->dxdf[j], m1->dxdf[j]);
+        for (int i = 0; i < 3; ++i) S[j][i] = catk_pair(m0->S[j][i], m1->S[j][i]);
+    }
+    if (rates[0]) {
+        catk_v r0 = catk_pair(rates[0][0], rates[1][0]), r1 = catk_pair(rates[0][1], rates[1][1]);
+        catk_v r2 = catk_pair(rates[0][2], rates[1][2]);
+        rate = S[2][0] * r0 + S[2][1] * r1 + S[2][2] * r2;
+    }
+    catk_v c = catk_pair(law[0]->etaS, law[1]->etaS) * (1.0 / catk_pair(p[0][2], p[1][2]));
+    catk_v H0 = catk_pair(m0->x.H, m1->x.H);
+    catk_v df = c * (rate - catk_pair(m0->x.stretch_rate, m1->x.stretch_rate)); /* where the law is linear */
+    x[0] = H0;
+    x[1] = catk_pair(m0->x.V, m1->x.V);
+    x[2] = catk_pair(m0->x.stretch, m1->x.stretch);
+    for (int j = 0; j < 3; ++j) x[j] += S[j][0] * d[0] + S[j][1] * d[1] + S[j][2] * d[2] + dxdf[j] * df;
+    catk_v Hmin = 0.5 * H0;
+    x[0] = catk_sel(x[0] >= Hmin, x[0], Hmin);
+    catk_m finite = (x[1] - x[1] == 0.0) & (x[2] - x[2] == 0.0);
+    for (int i = 0; i < 2; ++i) {
+        if (!finite[i]) {
+            *out[i] = mem[i]->x;
+            continue;
+        }
+        out[i]->H = x[0][i];
+        out[i]->V = x[1][i];
+        out[i]->stretch = x[2][i];
+        out[i]->stretch_rate = rate[i];
+    }
+}
+
 /* cdpr_catenary_predict for the chord length C = |(p[0], p[1])|. */
 CATK_INLINE cdpr_catenary_solution catk_predict_chord(const cdpr_cable_law *law, double w, const double p[3], double C,
                                                    const double rates[3], const cdpr_catenary_memory *mem)
@@ -279,18 +321,12 @@ CATK_INLINE cdpr_catenary_solution catk_predict_chord(const cdpr_cable_law *law,
         g.stretch_rate = catk_stretch_rate_chord(p[0], p[1], C, rates, NULL);
         return g;
     }
-    cdpr_catenary_solution x = mem->x;
-    double d[3] = {p[0] - mem->p[0], p[1] - mem->p[1], p[2] - mem->p[2]};
-    double rate = catk_stretch_rate_chord(p[0], p[1], C, rates, mem);
-    double k, c;
-    cdpr_cable_voigt_coefficients(law, p[2], &k, &c);
-    double df = c * (rate - mem->x.stretch_rate); /* the Voigt force's change where the law is linear */
-    x.H += mem->S[0][0] * d[0] + mem->S[0][1] * d[1] + mem->S[0][2] * d[2] + mem->dxdf[0] * df;
-    x.V += mem->S[1][0] * d[0] + mem->S[1][1] * d[1] + mem->S[1][2] * d[2] + mem->dxdf[1] * df;
-    x.stretch += mem->S[2][0] * d[0] + mem->S[2][1] * d[1] + mem->S[2][2] * d[2] + mem->dxdf[2] * df;
-    x.stretch_rate = rate;
-    if (!(x.H >= 0.5 * mem->x.H)) x.H = 0.5 * mem->x.H;
-    if (!isfinite(x.V) || !isfinite(x.stretch)) x = mem->x;
+    cdpr_catenary_solution x;
+    cdpr_catenary_solution *const out[2] = {&x, &x};
+    const cdpr_cable_law *const laws[2] = {law, law};
+    const double *const ps[2] = {p, p}, *const rs[2] = {rates, rates};
+    const cdpr_catenary_memory *const mems[2] = {mem, mem};
+    catk_predict2(laws, ps, rs, mems, out);
     return x;
 }
 

@@ -218,7 +218,18 @@ static inline __attribute__((always_inline)) void sag_tower_predict(int k, doubl
         }
         c[a].e = e;
         sag_params(&c[a]);
-        c[a].x = catk_predict_chord(c[a].law, c[a].w, c[a].p, fabs(c[a].C - e), c[a].rates, c[a].mem); /* |p| = C |1 - e / C| */
+    }
+    for (int a = 0; a < k; a += 2) { /* two at a time where both remember (the last alone when k is odd) */
+        int b = a + 1 < k ? a + 1 : a;
+        if (c[a].mem->valid && c[b].mem->valid) {
+            const cdpr_cable_law *const laws[2] = {c[a].law, c[b].law};
+            const double *const ps[2] = {c[a].p, c[b].p}, *const rs[2] = {c[a].rates, c[b].rates};
+            const cdpr_catenary_memory *const mems[2] = {c[a].mem, c[b].mem};
+            cdpr_catenary_solution *const out[2] = {&c[a].x, &c[b].x};
+            catk_predict2(laws, ps, rs, mems, out);
+        } else
+            for (int j = a; j <= b; ++j) /* |p| = C |1 - e / C| */
+                c[j].x = catk_predict_chord(c[j].law, c[j].w, c[j].p, fabs(c[j].C - c[j].e), c[j].rates, c[j].mem);
     }
     double q[K][3], A[K][K], dH[K];
     for (int a = 0; a < k; ++a) {
