@@ -1,6 +1,6 @@
 /* bench_analysis.c — speed of the design analyses: rigid workspace poses per second per core for 8 cables
- * (target >= 100,000), the same on every core with threads, and the cost of the other classes, of the
- * forward kinematics and of one linearisation.
+ * (target >= 100,000), the same on every core with threads, the rigid class with sagging ropes against straight
+ * ones, and the cost of the other classes, of the forward kinematics and of one linearisation.
  * A program, not a test: it prints figures. Usage:
  *   bench_analysis            the figures (best of 5; CPU time of the evaluating thread for "per core")
  *   bench_analysis rigid N    N rigid poses of the paper robot on one thread, for
@@ -149,6 +149,76 @@ static void rigid_rates(const char *label, const cdpr_model *m)
     free(o);
 }
 
+/* The rigid class with sagging cables (every rope of the paper robot `sag: irvine`, Dyneema 975 kg/m^3) against the same
+ * poses with straight ropes: CPU time on one thread (best of 3) over a 1 m grid of the default box, and how the
+ * sagging cables' iterations ended. */
+static void sag_ratio(const cdpr_scenario *sc)
+{
+    cdpr_robot_def d = sc->robot;
+    cdpr_cable_def c[64];
+    int nc = d.n_cables < 64 ? d.n_cables : 64;
+    for (int i = 0; i < nc; ++i) {
+        c[i] = d.cables[i];
+        c[i].sag = CDPR_SAG_IRVINE;
+        c[i].density = 975.0;
+    }
+    d.cables = c;
+    d.n_cables = nc;
+    cdpr_model *ms = NULL, *m0 = NULL;
+    char err[256];
+    if (cdpr_model_create(&d, &ms, err, sizeof err) != CDPR_OK || cdpr_model_create(&sc->robot, &m0, err, sizeof err) != CDPR_OK) {
+        fprintf(stderr, "%s\n", err);
+        exit(1);
+    }
+    cdpr_vec3 lo, hi;
+    cdpr_workspace_default_box(m0, &lo, &hi);
+    int nx = (int)floor(hi.x - lo.x) + 1, ny = (int)floor(hi.y - lo.y) + 1, nz = (int)floor(hi.z - lo.z) + 1;
+    long n = (long)nx * ny * nz, k = 0;
+    cdpr_pose *P = malloc(sizeof *P * (size_t)n);
+    for (int iz = 0; iz < nz; ++iz)
+        for (int iy = 0; iy < ny; ++iy)
+            for (int ix = 0; ix < nx; ++ix) P[k++] = (cdpr_pose){cdpr_v3(lo.x + ix, lo.y + iy, lo.z + iz), {0, 0, 0}};
+    cdpr_ws_point *o = malloc(sizeof *o * (size_t)n);
+    double best[2] = {HUGE_VAL, HUGE_VAL};
+    long feasible[2] = {0, 0}, unsettled = 0, iters = 0, iter_max = 0;
+    for (int which = 0; which < 2; ++which)
+        for (int rep = 0; rep < 3; ++rep) {
+            cdpr_workspace_def def = cdpr_default_workspace_def();
+            def.threads = 1;
+            cdpr_workspace *ws = NULL;
+            cdpr_workspace_create(which ? ms : m0, &def, &ws, err, sizeof err);
+            double c0 = cpu();
+            cdpr_workspace_eval(ws, P, n, o);
+            best[which] = fmin(best[which], cpu() - c0);
+            cdpr_workspace_destroy(ws);
+        }
+    for (int which = 0; which < 2; ++which) { /* the counts, from one more pass each */
+        cdpr_workspace_def def = cdpr_default_workspace_def();
+        def.threads = 1;
+        cdpr_workspace *ws = NULL;
+        cdpr_workspace_create(which ? ms : m0, &def, &ws, err, sizeof err);
+        cdpr_workspace_eval(ws, P, n, o);
+        for (long q = 0; q < n; ++q) {
+            feasible[which] += (o[q].flags & CDPR_WS_FEASIBLE) != 0;
+            if (which) {
+                unsettled += (o[q].flags & CDPR_WS_SAG_UNSETTLED) != 0;
+                iters += o[q].sag_iterations;
+                if (o[q].sag_iterations > iter_max) iter_max = o[q].sag_iterations;
+            }
+        }
+        cdpr_workspace_destroy(ws);
+    }
+    printf("rigid_sag_poses_per_core_s paper %6.0f   (%ld poses, 1 m grid, every rope sagging, 975 kg/m^3: %.3f s CPU against "
+           "%.3f s straight, %.1fx; %ld feasible against %ld straight, %ld unsettled; %.2f solves on the linearised "
+           "pulls per pose, %ld at most)\n",
+           n / best[1], n, best[1], best[0], best[1] / best[0], feasible[1], feasible[0], unsettled, (double)iters / n,
+           iter_max);
+    free(P);
+    free(o);
+    cdpr_model_destroy(ms);
+    cdpr_model_destroy(m0);
+}
+
 typedef struct rest_ctx {
     const cdpr_model *m;
     const cdpr_sim_def *sim;
@@ -245,6 +315,7 @@ int main(int argc, char **argv)
     cdpr_model *oct = octagon_model();
     rigid_rates("paper", m);
     if (oct) rigid_rates("octagon", oct);
+    sag_ratio(&sc);
     other_figures(m, &sc);
     cdpr_model_destroy(oct);
     cdpr_model_destroy(m);

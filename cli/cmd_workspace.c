@@ -78,6 +78,8 @@ typedef struct grid {
 
 typedef struct ws_totals {
     long n, rigid, compliant, estimator, clear, compliant_done, estimator_done, clear_done;
+    long sag_settled, sag_unsettled, sag_linearised_out; /* rigid class with sagging cables */
+    long sag_iterations, sag_iterations_max;
     double margin_min, margin_max, err_max, sens_min;
     cdpr_ws_measure m_rigid, m_compliant, m_estimator, m_clear;
 } ws_totals;
@@ -98,7 +100,7 @@ static int point_class(const cdpr_ws_point *p, int compliant_on, int estimator_o
 }
 
 static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const double rpy[3], int compliant_on,
-                    int estimator_on, int clear_on, FILE *csv, ws_totals *tot)
+                    int estimator_on, int clear_on, int sag_on, FILE *csv, ws_totals *tot)
 {
     long nl = (long)g->nx * g->ny;
     cdpr_pose *targets = malloc(sizeof *targets * (size_t)nl);
@@ -109,6 +111,7 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
     int rc = CLI_OK;
     if (!targets || !pts || !field || !mt[0] || !mt[1] || !mt[2] || !mt[3]) rc = CLI_FAILED;
     fputs("x,y,z,feasible,capacity_margin,tension_margin,limiting_cable", csv);
+    if (sag_on) fputs(",sag_settled,sag_iterations", csv);
     if (compliant_on)
         fputs(",compliant_feasible,reached_dx,reached_dy,reached_dz,reached_droll,reached_dpitch,reached_dyaw,"
               "compliant_margin,compliant_cable,tower_deflection", csv);
@@ -152,6 +155,14 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
             csv_num(csv, p->capacity_margin);
             csv_num(csv, p->tension_margin);
             fprintf(csv, ",%d", p->limiting_cable + 1);
+            if (sag_on) {
+                fprintf(csv, ",%d,%d", p->sag_settled, p->sag_iterations);
+                tot->sag_settled += p->sag_settled != 0;
+                tot->sag_unsettled += (p->flags & CDPR_WS_SAG_UNSETTLED) != 0;
+                tot->sag_linearised_out += !p->sag_settled && !(p->flags & CDPR_WS_SAG_UNSETTLED);
+                tot->sag_iterations += p->sag_iterations;
+                if (p->sag_iterations > tot->sag_iterations_max) tot->sag_iterations_max = p->sag_iterations;
+            }
             if (compliant_on) {
                 fprintf(csv, ",%d", comp);
                 for (int q = 0; q < 6; ++q) csv_num(csv, p->error[q]);
@@ -208,7 +219,7 @@ typedef struct json_ctx {
     const grid *g;
     const double *rpy;
     const ws_totals *t;
-    int compliant_on, estimator_on, clear_on;
+    int compliant_on, estimator_on, clear_on, sag_on;
     const char *note;
     const cdpr_workspace_def *def;
     const double *slices;
@@ -242,6 +253,17 @@ static int write_json(FILE *f, const void *arg)
     json_measure(&j, "compliant", &c->t->m_compliant, c->t->compliant, c->compliant_on);
     json_measure(&j, "estimator", &c->t->m_estimator, c->t->estimator, c->estimator_on);
     json_measure(&j, "interference_free", &c->t->m_clear, c->t->clear, c->clear_on);
+    if (c->sag_on) { /* the rigid class with sagging cables: how its iterations ended */
+        cdpr_json_key(&j, "sag");
+        cdpr_json_begin_object(&j);
+        cdpr_json_key_int(&j, "settled", c->t->sag_settled);
+        cdpr_json_key_int(&j, "unsettled", c->t->sag_unsettled);
+        cdpr_json_key_int(&j, "no_linearised_distribution", c->t->sag_linearised_out);
+        cdpr_json_key_int(&j, "iterations_max", c->t->sag_iterations_max);
+        cdpr_json_key_number(&j, "iterations_mean", c->t->n > 0 ? (double)c->t->sag_iterations / (double)c->t->n : 0.0);
+        cdpr_json_key_string(&j, "linearised", "capacity_margin, limiting_cable");
+        cdpr_json_end_object(&j);
+    }
     cdpr_json_key(&j, "capacity_margin_range");
     double mr[2] = {c->t->margin_min, c->t->margin_max};
     cdpr_json_number_array(&j, isfinite(mr[0]) ? 2 : 0, mr);
@@ -493,7 +515,7 @@ int cmd_workspace(int argc, char **argv)
         } else {
             cli_install_signal_handlers();
             double t0 = cli_now();
-            rc = run_grid(ws, &o, &g, rpy, compliant_on, estimator_on, clear_on, csv, &tot);
+            rc = run_grid(ws, &o, &g, rpy, compliant_on, estimator_on, clear_on, m->n_sag > 0, csv, &tot);
             double t1 = cli_now();
             if (fclose(csv) != 0 && rc == CLI_OK) rc = CLI_FAILED;
             csv = NULL;
@@ -502,12 +524,21 @@ int cmd_workspace(int argc, char **argv)
             if (rc == CLI_OK) {
                 fprintf(stderr, "cdpr workspace: %ld poses in %.2f s on %d thread%s\n", tot.n, t1 - t0,
                         cdpr_workspace_threads(ws), cdpr_workspace_threads(ws) > 1 ? "s" : "");
+                if (tot.sag_unsettled > 0)
+                    fprintf(stderr, "cdpr workspace: warning: at %ld poses the sagging cables' distribution did not settle "
+                            "on the linearised pulls (it ran out of solves, or a later linearisation had no distribution): "
+                            "neither held nor shown not to be, left out of the rigid class (sag_settled 0 in "
+                            "workspace.csv)\n", tot.sag_unsettled);
+                if (tot.sag_linearised_out > 0)
+                    fprintf(stderr, "cdpr workspace: note: %ld poses are out of the rigid class because no distribution "
+                            "holds the wrench on the sagging cables' pulls linearised at the straight cables' "
+                            "distribution (an approximation, not a proof for the catenaries)\n", tot.sag_linearised_out);
             }
         }
         if (csv) fclose(csv);
     }
     if (rc == CLI_OK) {
-        json_ctx jc = {&g, rpy, &tot, compliant_on, estimator_on, clear_on, note, &def, zin, ns};
+        json_ctx jc = {&g, rpy, &tot, compliant_on, estimator_on, clear_on, m->n_sag > 0, note, &def, zin, ns};
         if (cli_write_file_atomic(o.dir, "workspace.json", write_json, &jc) != 0) {
             fprintf(stderr, "cdpr workspace: cannot write %s/workspace.json\n", o.dir);
             rc = CLI_FAILED;
@@ -517,6 +548,10 @@ int cmd_workspace(int argc, char **argv)
         printf("%ld poses (%d x %d x %d, step %.4g m) -> %s/workspace.csv, workspace.json\n", tot.n, g.nx, g.ny, g.nz, g.h, o.dir);
         printf("  rigid (wrench-feasible): %ld poses, %.4g m^3, surface %.4g m^2%s\n", tot.rigid, tot.m_rigid.volume_voxel,
                tot.m_rigid.surface, tot.m_rigid.touches_box ? " (cut by the box)" : "");
+        if (m->n_sag > 0)
+            printf("    with sagging cables: held through the catenaries at %ld of the %ld settled poses; %ld without a "
+                   "distribution on the linearised pulls, %ld not settled (%ld solves at most)\n",
+                   tot.rigid, tot.sag_settled, tot.sag_linearised_out, tot.sag_unsettled, tot.sag_iterations_max);
         if (compliant_on)
             printf("  compliant towers:        %ld poses, %.4g m^3, surface %.4g m^2; largest |z error| %.3f mm\n", tot.compliant,
                    tot.m_compliant.volume_voxel, tot.m_compliant.surface, tot.err_max > -HUGE_VAL ? tot.err_max * 1e3 : 0.0);

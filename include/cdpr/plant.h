@@ -113,6 +113,10 @@ CDPR_API cdpr_vec3 cdpr_plant_moment_about_com(const cdpr_model *model, const do
 /** Cable i's vector (m, world) from its distal anchor to its deflected proximal anchor after the last
  *  evaluation in work: what an electronic level on the cable sees (cdpr_rise_angle of it). */
 CDPR_API cdpr_vec3 cdpr_plant_deformed_cable_vector(const cdpr_plant_work *work, int i);
+/** The direction (not unit for a straight cable) along which a level on cable i at the platform lies after the last
+ *  evaluation in work: the deformed cable vector of a straight cable, the catenary's end tangent of a sagging one
+ *  (the rope's own direction where the level sits). The sensors and the workspace's estimator class read it. */
+CDPR_API cdpr_vec3 cdpr_plant_level_direction(const cdpr_model *model, const cdpr_plant_work *work, int i);
 /** Kinetic energy (J) of platform and damper in state y. */
 CDPR_API double cdpr_plant_kinetic_energy(const cdpr_model *model, const double *y);
 

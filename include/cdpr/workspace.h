@@ -4,6 +4,15 @@
  *   rigid      the geometry with rigid towers: a tension distribution within [f_min, f_max] holds the
  *              platform's weight plus the external wrench (and every wrench of the required box) —
  *              cdpr/distribution.h; with the capacity margin (N) and the tension margin of the method.
+ *              Sagging cables (sag irvine) pull along their catenaries' end tangents: the distribution is
+ *              cdpr_distribution_solve's, iterated on the pulls linearised at the last tensions. A pose is in the
+ *              class when that iteration settled (the wrench held through the catenaries themselves) with the
+ *              tensions within their bounds. It is out when its first solve, on the pulls linearised at the
+ *              straight cables' distribution, finds no distribution within the bounds (an approximation, not a
+ *              proof for the catenaries). Any other pose where it did not settle (it ran out of solves, or a later
+ *              linearisation had no distribution, or it could not start) is left out of the class and flagged
+ *              CDPR_WS_SAG_UNSETTLED: neither held nor shown not to be. The tension margin is that of the last
+ *              tensions, the capacity margin and the limiting cable those of the linearised pulls there.
  *   compliant  the robot as it is: the open-loop rest lengths for the target (a callback: the scenario's
  *              rest-length rule), then the static equilibrium with bending towers (cdpr/statics.h): the
  *              pose really reached, its error, its tensions; feasible when the equilibrium exists and every
@@ -67,6 +76,9 @@ enum cdpr_ws_flag {
     CDPR_WS_COMPLIANT = 1u << 1,         /**< compliant class: held within the bounds */
     CDPR_WS_ESTIMATOR = 1u << 2,         /**< estimator class: usable */
     CDPR_WS_CLEAR = 1u << 3,             /**< interference class: no contact */
+    CDPR_WS_SAG_UNSETTLED = 1u << 4,     /**< rigid class with sagging cables: the iteration on the linearised pulls
+                                              did not settle and its first solve had a distribution (or it could
+                                              not start), so the pose is not classified (not FEASIBLE) */
     CDPR_WS_COMPLIANT_DONE = 1u << 8,    /**< the compliant class was evaluated */
     CDPR_WS_ESTIMATOR_DONE = 1u << 9,    /**< the estimator class was evaluated */
     CDPR_WS_CLEAR_DONE = 1u << 10        /**< the interference class was evaluated */
@@ -91,6 +103,9 @@ typedef struct cdpr_ws_point {
     double cable_cable;        /**< m, smallest cable-cable distance */
     double cable_platform;     /**< m, smallest cable-platform clearance */
     int contacts;              /**< contacts (cdpr/interference.h) */
+    int sag_iterations;        /**< rigid class: solves on the linearised pulls of sagging cables (0 without sag) */
+    int sag_settled;           /**< rigid class: 1 without sagging cables or when their iteration settled
+                                    (cdpr_td_result.sag_settled), 0 when not (see CDPR_WS_SAG_UNSETTLED) */
 } cdpr_ws_point;
 
 /** A workspace evaluator (opaque). */

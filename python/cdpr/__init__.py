@@ -833,7 +833,9 @@ def workspace(scenario, poses, compliant=False, estimator=False, interference=Fa
     the estimator's class and the interference class. dict of arrays, one entry per pose: feasible,
     compliant, estimator, clear (booleans; False where not evaluated), flags, capacity_margin, tension_margin,
     limiting_cable (1-based), error (N x 6), compliant_margin, tower_deflection, lower_tension, sensitivity,
-    estimator_error, cable_cable, cable_platform, contacts."""
+    estimator_error, cable_cable, cable_platform, contacts, sag_settled, sag_iterations, sag_unsettled (the rigid
+    class with sagging cables: whether its iteration on the linearised pulls settled; an unsettled pose is not
+    feasible)."""
     sc = load(scenario)
     P = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 6)
     d = lib.cdpr_default_workspace_def()
@@ -870,5 +872,8 @@ def workspace(scenario, poses, compliant=False, estimator=False, interference=Fa
         res[f] = np.array([getattr(pts[i], f) for i in range(n)])
     res["limiting_cable"] = np.array([pts[i].limiting_cable + 1 for i in range(n)])
     res["contacts"] = np.array([pts[i].contacts for i in range(n)])
+    res["sag_unsettled"] = (flags & 16) != 0
+    res["sag_settled"] = np.array([bool(pts[i].sag_settled) for i in range(n)])
+    res["sag_iterations"] = np.array([pts[i].sag_iterations for i in range(n)])
     res["error"] = np.array([list(pts[i].error) for i in range(n)]).reshape(n, 6)
     return res

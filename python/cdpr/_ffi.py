@@ -58,7 +58,7 @@ typedef struct cdpr_ws_point {
     cdpr_pose target; unsigned flags; double capacity_margin; double tension_margin; int limiting_cable;
     int limiting_bound; double error[6]; double compliant_margin; int compliant_cable; double tower_deflection;
     double lower_tension; double sensitivity; double estimator_error; unsigned estimator_flags;
-    double cable_cable; double cable_platform; int contacts;
+    double cable_cable; double cable_platform; int contacts; int sag_iterations; int sag_settled;
 } cdpr_ws_point;
 
 const char *cdpr_version(void);

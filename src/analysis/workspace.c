@@ -189,12 +189,25 @@ static void eval_point(cdpr_workspace *ws, ws_thread *th, cdpr_pose target, cdpr
     double w[6];
     cdpr_gravity_wrench(m, target, w);
     for (int k = 0; k < 6; ++k) w[k] += def->ext_wrench[k];
-    cdpr_structure_matrix(m, target, th->W);
     cdpr_td_result r;
-    cdpr_distribution_solve_matrix(th->dist, th->W, w, 1, th->f, &r);
+    if (m->n_sag > 0) { /* the catenaries' pulls, iterated on their linearisation (cdpr/distribution.h) */
+        cdpr_distribution_solve(th->dist, target, w, 1, th->f, &r);
+    } else {
+        cdpr_structure_matrix(m, target, th->W);
+        cdpr_distribution_solve_matrix(th->dist, th->W, w, 1, th->f, &r);
+    }
     int box = 0;
     for (int k = 0; k < 6; ++k) box |= def->distribution.wrench_box[k] != 0.0;
     int feasible = r.exists && (!box || r.capacity_margin >= 0.0);
+    o->sag_iterations = r.sag_iterations;
+    o->sag_settled = r.sag_settled;
+    if (!r.sag_settled && (r.exists || r.sag_iterations != 1)) {
+        /* not held through the catenaries, and not out at the first linearisation (at the straight cables'
+         * distribution): the iteration ran out, or lost its way (near a rope's least tension, where its linearised
+         * pull is stiff), or could not start: neither in nor out */
+        feasible = 0;
+        o->flags |= CDPR_WS_SAG_UNSETTLED;
+    }
     if (feasible) o->flags |= CDPR_WS_FEASIBLE;
     o->capacity_margin = r.capacity_margin;
     o->tension_margin = r.min_margin;
@@ -244,7 +257,7 @@ static void eval_point(cdpr_workspace *ws, ws_thread *th, cdpr_pose target, cdpr
                 o->flags |= CDPR_WS_ESTIMATOR_DONE;
                 double rise[CDPR_EST_MAX_CABLES], low = HUGE_VAL;
                 for (int i = 0; i < n; ++i)
-                    rise[i] = cdpr_rise_angle(cdpr_plant_deformed_cable_vector(th->work, i));
+                    rise[i] = cdpr_rise_angle(cdpr_plant_level_direction(m, th->work, i)); /* as the sensors read it */
                 for (int k = 0; k < ws->est.n_lower; ++k) low = fmin(low, th->work->tension[ws->est.lower[k]]);
                 cdpr_est_input ei = {th->work->tension, th->l0, rise, th->work->elongation, {eq.rpy[0], eq.rpy[1], eq.rpy[2]},
                                      target.p};

@@ -425,3 +425,8 @@ cdpr_vec3 cdpr_plant_deformed_cable_vector(const cdpr_plant_work *w, int i)
 {
     return cdpr_v3_add(cdpr_v3_scale(w->unit[i], w->free_length[i]), w->anchor_disp[i]);
 }
+
+cdpr_vec3 cdpr_plant_level_direction(const cdpr_model *m, const cdpr_plant_work *w, int i)
+{
+    return m->cables[i].def.sag == CDPR_SAG_IRVINE ? w->tangent[i] : cdpr_plant_deformed_cable_vector(w, i);
+}

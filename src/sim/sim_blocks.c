@@ -71,9 +71,7 @@ static void sensors_sample(void *self, cdpr_sim *sim, double t)
     const cdpr_model *m = cdpr_sim_model(sim);
     /* a level sees its cable between the distal anchor and the deflected proximal anchor; a sagging cable's, the
      * rope's own direction where it sits, at the platform: the catenary's end tangent */
-    for (int i = 0; i < m->n_cables; ++i)
-        b->rise[i] = cdpr_rise_angle(m->cables[i].def.sag == CDPR_SAG_IRVINE ? w->tangent[i]
-                                                                              : cdpr_plant_deformed_cable_vector(w, i));
+    for (int i = 0; i < m->n_cables; ++i) b->rise[i] = cdpr_rise_angle(cdpr_plant_level_direction(m, w, i));
     cdpr_pose p = cdpr_sim_pose(sim);
     cdpr_sensor_truth truth = {w->tension, b->rise, {p.rpy[0], p.rpy[1], p.rpy[2]}};
     cdpr_signals *sig = cdpr_sim_signals(sim);
