@@ -420,6 +420,7 @@ typedef struct traj_ctx {
     double worst_margin, t_worst_margin, worst_capacity, t_worst_capacity, first_infeasible;
     int worst_cable, worst_bound, infeasible_samples, blocking_cable, blocking_bound;
     long unsettled; /* samples where the sagging cables' iterations did not settle */
+    long chord_samples; /* samples where a sagging cable's interference was checked along its chord (no shape) */
     cdpr_interference_track track;
 } traj_ctx;
 
@@ -429,7 +430,12 @@ static int write_traj_csv(FILE *f, const void *arg)
     const cdpr_model *m = c->m;
     int n = m->n_cables;
     double *T = malloc(sizeof(double) * (size_t)n);
-    if (!T) return -1;
+    cdpr_cable_shape *shapes = m->n_sag > 0 ? malloc(sizeof *shapes * (size_t)n) : NULL;
+    if (!T || (m->n_sag > 0 && !shapes)) {
+        free(T);
+        free(shapes);
+        return -1;
+    }
     fputs("t,x,y,z,roll,pitch,yaw,feasible,capacity_margin,min_margin,limiting_cable", f);
     for (int i = 0; i < n; ++i) fprintf(f, ",cable%d_tension", i + 1);
     fputs(",cable_cable_distance,cable_platform_clearance,contacts\n", f);
@@ -438,6 +444,7 @@ static int write_traj_csv(FILE *f, const void *arg)
     c->worst_cable = c->blocking_cable = -1;
     c->infeasible_samples = 0;
     c->unsettled = 0;
+    c->chord_samples = 0;
     cdpr_interference_track_init(&c->track);
     long steps = (long)floor(c->duration / c->dt + 1e-9);
     for (long k = 0; k <= steps + 1; ++k) {
@@ -457,7 +464,13 @@ static int write_traj_csv(FILE *f, const void *arg)
         cdpr_distribution_solve(c->d, p, w, 1, T, &r);
         c->unsettled += !r.sag_settled;
         cdpr_interference_result ir;
-        cdpr_interference_eval(c->itf, p, NULL, &ir);
+        if (shapes) { /* the ropes hanging in their catenaries for these tensions (rigid towers) */
+            cdpr_cable_shapes_for_tensions(m, p, T, shapes);
+            cdpr_interference_eval_shapes(c->itf, p, NULL, shapes, &ir);
+            c->chord_samples += ir.chords > 0;
+        } else {
+            cdpr_interference_eval(c->itf, p, NULL, &ir);
+        }
         cdpr_interference_track_add(&c->track, t, p, &ir);
         fprintf(f, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%d,%.10g,%.10g,%d", t, p.p.x, p.p.y, p.p.z, p.rpy[0], p.rpy[1],
                 p.rpy[2], r.exists, r.capacity_margin, r.min_margin, r.limiting_cable + 1);
@@ -482,6 +495,7 @@ static int write_traj_csv(FILE *f, const void *arg)
         c->samples++;
     }
     free(T);
+    free(shapes);
     return ferror(f) ? -1 : 0;
 }
 
@@ -613,6 +627,9 @@ static int statics_trajectory(const statics_opts *o, const cdpr_scenario *sc, co
         if (c.unsettled > 0)
             fprintf(stderr, "cdpr statics: warning: at %ld poses the sagging cables' tensions did not settle (they are "
                             "the last linearisation's)\n", c.unsettled);
+        if (c.chord_samples > 0)
+            fprintf(stderr, "cdpr statics: warning: at %ld poses a sagging cable had no rest length for its tension (or "
+                            "runs over a pulley): its interference was checked along its straight chord\n", c.chord_samples);
     }
     cdpr_interference_destroy(c.itf);
     cdpr_distribution_destroy(c.d);

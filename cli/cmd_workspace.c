@@ -80,6 +80,7 @@ typedef struct ws_totals {
     long n, rigid, compliant, estimator, clear, compliant_done, estimator_done, clear_done;
     long sag_settled, sag_unsettled, sag_linearised_out; /* rigid class with sagging cables */
     long sag_iterations, sag_iterations_max;
+    long sag_chord_poses; /* interference class: poses where a sagging cable was checked along its chord */
     double margin_min, margin_max, err_max, sens_min;
     cdpr_ws_measure m_rigid, m_compliant, m_estimator, m_clear;
 } ws_totals;
@@ -117,6 +118,7 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
               "compliant_margin,compliant_cable,tower_deflection", csv);
     if (estimator_on) fputs(",estimator_usable,lower_min_tension,estimator_sensitivity,estimator_error", csv);
     if (clear_on) fputs(",interference_free,cable_cable_distance,cable_platform_clearance,contacts", csv);
+    if (clear_on && sag_on) fputs(",sag_chords", csv);
     fputs(",class\n", csv);
     tot->margin_min = tot->sens_min = HUGE_VAL;
     tot->margin_max = tot->err_max = -HUGE_VAL;
@@ -181,6 +183,10 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
                 csv_num(csv, p->cable_cable);
                 csv_num(csv, p->cable_platform);
                 fprintf(csv, ",%d", p->contacts);
+                if (sag_on) {
+                    fprintf(csv, ",%d", p->sag_chords);
+                    tot->sag_chord_poses += p->sag_chords > 0;
+                }
             }
             fprintf(csv, ",%d\n", cls);
         }
@@ -529,6 +535,10 @@ int cmd_workspace(int argc, char **argv)
                             "on the linearised pulls (it ran out of solves, or a later linearisation had no distribution): "
                             "neither held nor shown not to be, left out of the rigid class (sag_settled 0 in "
                             "workspace.csv)\n", tot.sag_unsettled);
+                if (tot.sag_chord_poses > 0)
+                    fprintf(stderr, "cdpr workspace: warning: at %ld poses a sagging cable had no catenary (slack beyond "
+                            "its length, no rest length for its tension, or over a pulley): the interference class took "
+                            "its straight chord (sag_chords in workspace.csv)\n", tot.sag_chord_poses);
                 if (tot.sag_linearised_out > 0)
                     fprintf(stderr, "cdpr workspace: note: %ld poses are out of the rigid class because no distribution "
                             "holds the wrench on the sagging cables' pulls linearised at the straight cables' "

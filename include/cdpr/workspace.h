@@ -22,7 +22,8 @@
  *              of squares of d(ez)/d(f_i) over the lower load cells, m of height per N of force error — is
  *              at most max_sensitivity. Sensors are ideal and the towers' shift is the true one.
  *   interference  no cable touches another or the platform (cdpr/interference.h) at the reached pose
- *              (the target when the compliant class is off).
+ *              (the target when the compliant class is off); sagging cables hang in their catenaries, as the
+ *              plant solved them at the reached pose, or for the rigid class's tensions at the target.
  * Evaluation is spread over threads (all cores by default); each pose's result depends only on the pose,
  * so the output is the same for any number of threads. The model must outlive the workspace.
  *
@@ -106,6 +107,8 @@ typedef struct cdpr_ws_point {
     int sag_iterations;        /**< rigid class: solves on the linearised pulls of sagging cables (0 without sag) */
     int sag_settled;           /**< rigid class: 1 without sagging cables or when their iteration settled
                                     (cdpr_td_result.sag_settled), 0 when not (see CDPR_WS_SAG_UNSETTLED) */
+    int sag_chords;            /**< interference class: sagging cables checked along their chords for want of a
+                                    shape (cdpr_interference_result.chords; 0 without sag) */
 } cdpr_ws_point;
 
 /** A workspace evaluator (opaque). */

@@ -59,6 +59,7 @@ typedef struct cdpr_ws_point {
     int limiting_bound; double error[6]; double compliant_margin; int compliant_cable; double tower_deflection;
     double lower_tension; double sensitivity; double estimator_error; unsigned estimator_flags;
     double cable_cable; double cable_platform; int contacts; int sag_iterations; int sag_settled;
+    int sag_chords;
 } cdpr_ws_point;
 
 const char *cdpr_version(void);

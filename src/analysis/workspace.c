@@ -276,7 +276,17 @@ static void eval_point(cdpr_workspace *ws, ws_thread *th, cdpr_pose target, cdpr
     if (ws->itf) {
         o->flags |= CDPR_WS_CLEAR_DONE;
         cdpr_interference_result ir;
-        cdpr_interference_eval(ws->itf, where, disp, &ir);
+        if (m->n_sag > 0) {
+            /* the ropes in their catenaries: as the plant solved them at the reached pose, else for the rigid
+             * class's tensions at the target */
+            cdpr_cable_shape shapes[CDPR_TD_MAX_CABLES];
+            if (disp) cdpr_cable_shapes_from_plant(m, th->work, shapes);
+            else cdpr_cable_shapes_for_tensions(m, target, th->f, shapes);
+            cdpr_interference_eval_shapes(ws->itf, where, disp, shapes, &ir);
+            o->sag_chords = ir.chords;
+        } else {
+            cdpr_interference_eval(ws->itf, where, disp, &ir);
+        }
         o->cable_cable = ir.cable_cable;
         o->cable_platform = ir.cable_platform;
         o->contacts = ir.contacts;

@@ -6,7 +6,8 @@
  * the platform's static equilibrium under the commanded open-loop rest lengths (the rest-length table, so
  * the chosen rest-length mode), the towers bending with the cables (eq. 7), gravity only: then each cable's
  * tension against its limits and its activation (eq. 3), the lower cables the estimator needs, the pose
- * against the ground and the anchors, and the cables' interference at the target. A finding is a warning
+ * against the ground and the anchors, and the cables' interference at the target (sagging cables: at the rest
+ * pose, hanging in the plant's catenaries there, cdpr/interference.h). A finding is a warning
  * (preflight_*), counted per instant, with the first time and pose in its message.
  */
 #include "sim/sim_internal.h"
@@ -128,18 +129,29 @@ int cdpr_sim_preflight(const cdpr_sim *s, cdpr_warning *out, int max, long *drop
                  eq.p.x, eq.p.y, eq.p.z, s->anchor_top);
         if (itf) {
             cdpr_interference_result ir;
-            cdpr_interference_eval(itf, target, NULL, &ir);
+            /* straight cables at the target; sagging ones as they hang at the rest (the plant's catenaries there, the
+             * towers bent), the curves only known where the cables hold the platform */
+            int hang = m->n_sag > 0;
+            cdpr_vec3 at = hang ? eq.p : ts.p;
+            const char *where = hang ? "at rest at" : "at its target";
+            if (hang) {
+                cdpr_cable_shape shapes[64];
+                cdpr_cable_shapes_from_plant(m, w, shapes);
+                cdpr_interference_eval_shapes(itf, eq, w->anchor_disp, shapes, &ir);
+            } else {
+                cdpr_interference_eval(itf, target, NULL, &ir);
+            }
             /* contact: closer than the cables' radii (the platform: one radius), the interference module's rule */
             if (ir.pair[0] >= 0 &&
                 ir.cable_cable < cdpr_interference_cable_radius(itf, ir.pair[0]) + cdpr_interference_cable_radius(itf, ir.pair[1]))
                 find(&f, t, "preflight_cable_contact", 0, ir.cable_cable,
-                     "at t = %.3f s, the platform at its target (%.3f, %.3f, %.3f) m, cables %d and %d touch (%d "
-                     "contacts); the model lets cables pass through each other", t, ts.p.x, ts.p.y, ts.p.z,
-                     ir.pair[0] + 1, ir.pair[1] + 1, ir.contacts);
+                     "at t = %.3f s, the platform %s (%.3f, %.3f, %.3f) m, cables %d and %d touch (%d "
+                     "contacts%s); the model lets cables pass through each other", t, where, at.x, at.y, at.z,
+                     ir.pair[0] + 1, ir.pair[1] + 1, ir.contacts, ir.chords > 0 ? ", a sagging cable taken straight" : "");
             if (ir.platform_cable >= 0 && ir.cable_platform < cdpr_interference_cable_radius(itf, ir.platform_cable))
                 find(&f, t, "preflight_platform_contact", ir.platform_cable + 1, ir.cable_platform,
-                     "at t = %.3f s, the platform at its target (%.3f, %.3f, %.3f) m, cable %d touches or passes "
-                     "through the platform (its anchors' hull)", t, ts.p.x, ts.p.y, ts.p.z, ir.platform_cable + 1);
+                     "at t = %.3f s, the platform %s (%.3f, %.3f, %.3f) m, cable %d touches or passes "
+                     "through the platform (its anchors' hull)", t, where, at.x, at.y, at.z, ir.platform_cable + 1);
         }
     }
     cdpr_plant_work_destroy(w);
