@@ -81,6 +81,7 @@ typedef struct ws_totals {
     long sag_settled, sag_unsettled, sag_linearised_out; /* rigid class with sagging cables */
     long sag_iterations, sag_iterations_max;
     long sag_chord_poses; /* interference class: poses where a sagging cable was checked along its chord */
+    long sag_no_rest; /* compliant class with sag: held in the rigid class, but no rest lengths or no equilibrium */
     double margin_min, margin_max, err_max, sens_min;
     cdpr_ws_measure m_rigid, m_compliant, m_estimator, m_clear;
 } ws_totals;
@@ -166,6 +167,7 @@ static int run_grid(cdpr_workspace *ws, const ws_opts *o, const grid *g, const d
                 if (p->sag_iterations > tot->sag_iterations_max) tot->sag_iterations_max = p->sag_iterations;
             }
             if (compliant_on) {
+                tot->sag_no_rest += sag_on && feas && isnan(p->error[2]);
                 fprintf(csv, ",%d", comp);
                 for (int q = 0; q < 6; ++q) csv_num(csv, p->error[q]);
                 csv_num(csv, p->compliant_margin);
@@ -535,6 +537,11 @@ int cmd_workspace(int argc, char **argv)
                             "on the linearised pulls (it ran out of solves, or a later linearisation had no distribution): "
                             "neither held nor shown not to be, left out of the rigid class (sag_settled 0 in "
                             "workspace.csv)\n", tot.sag_unsettled);
+                if (tot.sag_no_rest > 0)
+                    fprintf(stderr, "cdpr workspace: warning: at %ld poses held in the rigid class the compliant class got "
+                            "no rest lengths from the scenario's rule, or no equilibrium from them (with sagging cables "
+                            "the rule's distribution may not settle): left out of the compliant class, reached_dz nan\n",
+                            tot.sag_no_rest);
                 if (tot.sag_chord_poses > 0)
                     fprintf(stderr, "cdpr workspace: warning: at %ld poses a sagging cable had no catenary (slack beyond "
                             "its length, no rest length for its tension, or over a pulley): the interference class took "

@@ -835,7 +835,7 @@ def workspace(scenario, poses, compliant=False, estimator=False, interference=Fa
     limiting_cable (1-based), error (N x 6), compliant_margin, tower_deflection, lower_tension, sensitivity,
     estimator_error, cable_cable, cable_platform, contacts, sag_settled, sag_iterations, sag_unsettled (the rigid
     class with sagging cables: whether its iteration on the linearised pulls settled; an unsettled pose is not
-    feasible)."""
+    feasible), sag_chords (the interference class: sagging cables taken along their chords for want of a shape)."""
     sc = load(scenario)
     P = np.ascontiguousarray(poses, dtype=np.float64).reshape(-1, 6)
     d = lib.cdpr_default_workspace_def()
@@ -875,5 +875,6 @@ def workspace(scenario, poses, compliant=False, estimator=False, interference=Fa
     res["sag_unsettled"] = (flags & 16) != 0
     res["sag_settled"] = np.array([bool(pts[i].sag_settled) for i in range(n)])
     res["sag_iterations"] = np.array([pts[i].sag_iterations for i in range(n)])
+    res["sag_chords"] = np.array([pts[i].sag_chords for i in range(n)])
     res["error"] = np.array([list(pts[i].error) for i in range(n)]).reshape(n, 6)
     return res
