@@ -542,15 +542,18 @@ static int loop_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_blo
     return add(blocks, n, cap, &controller_ops, cb);
 }
 
-int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_block *blocks, int capacity,
-                            cdpr_issue_fn fn, void *user)
+/* Every built-in block into blocks, counted in *n as they are made. Returns 0, or -1 (after reporting) with the
+ * blocks made so far left in blocks[0 .. *n). */
+static int builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_block *blocks, int capacity, int *np,
+                          cdpr_issue_fn fn, void *user)
 {
     int n = 0, rc = loop_blocks(s, mods, blocks, &n, capacity, fn, user);
+    *np = n;
     if (rc < 0) return -1;
     if (!(mods && mods->control_enabled)) { /* the corrections' columns stay, at zero */
         corrections_block *cb = calloc(1, sizeof *cb + sizeof(int) * (size_t)s->model->n_cables);
         if (cb) cb->n_upper = upper_cables(s->model, cb->upper);
-        if (add(blocks, &n, capacity, &corrections_ops, cb) != 0) return -1;
+        if (add(blocks, np, capacity, &corrections_ops, cb) != 0) return -1;
     }
     wind_block *wb = calloc(1, sizeof *wb);
     if (!wb) return -1;
@@ -569,11 +572,22 @@ int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdp
             return -cdpr_sim_module_error(fn, user, "wind", err);
         }
     }
-    if (add(blocks, &n, capacity, &wind_ops, wb) != 0) return -1;
+    if (add(blocks, np, capacity, &wind_ops, wb) != 0) return -1;
     torsion_block *tb = calloc(1, sizeof *tb);
     if (!tb) return -1;
     double fc = fmin(0.5, 0.2 * s->out.rate);
     cdpr_lowpass_init(&tb->m_filter, 2, fc, s->out.rate);
-    if (add(blocks, &n, capacity, &torsion_ops, tb) != 0) return -1;
-    return n;
+    if (add(blocks, np, capacity, &torsion_ops, tb) != 0) return -1;
+    return 0;
+}
+
+int cdpr_sim_builtin_blocks(const cdpr_sim *s, const cdpr_sim_modules *mods, cdpr_block *blocks, int capacity,
+                            cdpr_issue_fn fn, void *user)
+{
+    int n = 0;
+    if (builtin_blocks(s, mods, blocks, capacity, &n, fn, user) == 0) return n;
+    for (int b = 0; b < n; ++b) /* a failed set-up leaves nothing behind */
+        if (blocks[b].ops->destroy) blocks[b].ops->destroy(blocks[b].self);
+    memset(blocks, 0, sizeof *blocks * (size_t)n);
+    return -1;
 }
