@@ -336,22 +336,36 @@ CATK_INLINE cdpr_catenary_solution catk_predict(const cdpr_cable_law *law, doubl
     return catk_predict_chord(law, w, p, sqrt(p[0] * p[0] + p[1] * p[1]), rates, mem);
 }
 
+/* The lanes where a step from the stretch, with the tension scale (N), is below the convergence tolerance:
+ * 1e-6 of the scale on H and V; on the stretch the same fraction of the stretch, or of the stretch the tension
+ * scale makes (scale l0 / ES). */
+CATK_INLINE catk_m catk_converged2(catk_v l0, catk_v ES, catk_v stretch, const catk_v step[3], catk_v scale)
+{
+    catk_v tol = 1e-6 * scale, tol_dl = 1e-6 * (catk_abs(stretch) + scale * l0 / ES) + 1e-15;
+    return (catk_abs(step[0]) <= tol) & (catk_abs(step[1]) <= tol) & (catk_abs(step[2]) <= tol_dl);
+}
+
+/* The fraction of a step cdpr_catenary_apply takes: shortened so that H keeps a tenth of itself and the
+ * stretch moves by at most 8 activation widths (8 / b) more than it is. */
+CATK_INLINE catk_v catk_step_fraction(catk_v act_b, catk_v H, catk_v stretch, const catk_v step[3])
+{
+    catk_v t = catk_sel((step[0] < 0.0) & (H + step[0] < 0.1 * H), 0.9 * H / -step[0], catk_both(1.0));
+    catk_v dmax = 8.0 / act_b + catk_abs(stretch), s2 = catk_abs(step[2]);
+    return catk_sel(s2 * t > dmax, dmax / s2, t);
+}
+
 CATK_INLINE int catk_step_converged(const cdpr_cable_law *law, double l0, const cdpr_catenary_solution *x,
                                  const double step[3], double tension_scale)
 {
-    double tol = 1e-6 * tension_scale;
-    /* the stretch's tolerance: the same fraction of the stretch, or of the stretch the tension scale makes */
-    double tol_dl = 1e-6 * (fabs(x->stretch) + tension_scale * l0 / law->ES) + 1e-15;
-    return fabs(step[0]) <= tol && fabs(step[1]) <= tol && fabs(step[2]) <= tol_dl;
+    catk_v st[3] = {catk_both(step[0]), catk_both(step[1]), catk_both(step[2])};
+    return catk_converged2(catk_both(l0), catk_both(law->ES), catk_both(x->stretch), st, catk_both(tension_scale))[0] != 0;
 }
 
 CATK_INLINE int catk_apply(const cdpr_cable_law *law, double l0, cdpr_catenary_solution *x, const double step[3],
                         double tension_scale)
 {
-    double t = 1.0;
-    if (step[0] < 0.0 && x->H + step[0] < 0.1 * x->H) t = 0.9 * x->H / -step[0];
-    double dmax = 8.0 / law->act_b + fabs(x->stretch);
-    if (fabs(step[2]) * t > dmax) t = dmax / fabs(step[2]);
+    catk_v st[3] = {catk_both(step[0]), catk_both(step[1]), catk_both(step[2])};
+    double t = catk_step_fraction(catk_both(law->act_b), catk_both(x->H), catk_both(x->stretch), st)[0];
     int converged = catk_step_converged(law, l0, x, step, tension_scale);
     x->H += t * step[0];
     x->V += t * step[1];

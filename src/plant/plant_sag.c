@@ -147,31 +147,56 @@ static inline __attribute__((always_inline)) double sag_tower_merit(int k, const
 static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_model *m, const cdpr_tower *tw, int k,
                                                                     double Gp[K][K], sag_cable *c, sag_lins *L)
 {
-    int ok = sag_tower_linearize(k, Gp, c, L);
+    int ok = sag_tower_linearize(k, Gp, c, L), np = (k + 1) / 2;
+    struct { catk_v span0, rise0, iC, l0, ES, act_b; } P[(K + 1) / 2]; /* the pairs' constants */
+    for (int pr = 0; pr < np; ++pr) {
+        const sag_cable *ca = &c[2 * pr], *cb = &c[2 * pr + 1 < k ? 2 * pr + 1 : 2 * pr];
+        P[pr].span0 = catk_pair(ca->span0, cb->span0);
+        P[pr].rise0 = catk_pair(ca->rise0, cb->rise0);
+        P[pr].iC = catk_pair(ca->iC, cb->iC);
+        P[pr].l0 = catk_pair(ca->l0, cb->l0);
+        P[pr].ES = catk_pair(ca->law->ES, cb->law->ES);
+        P[pr].act_b = catk_pair(ca->law->act_b, cb->law->act_b);
+    }
     for (int it = 1; it <= 60; ++it) {
         if (ok < 0) return -1;
-        double q[K][3], A[K][K], dH[K], step[K][3];
-        for (int a = 0; a < k; ++a) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
+        double A[K][K], dH[K], step[K][3];
+        catk_v q[(K + 1) / 2][3], stepv[(K + 1) / 2][3], scalev[(K + 1) / 2];
+        for (int pr = 0; pr < np; ++pr) /* J^-1 dr/de: the chord shortened by e moves span and rise by -(span0, rise0) / C */
             for (int r = 0; r < 3; ++r)
-                q[a][r] = (c[a].span0 * LIN(L, a)->S[r][0][LANE(a)] + c[a].rise0 * LIN(L, a)->S[r][1][LANE(a)]) * c[a].iC;
+                q[pr][r] = (P[pr].span0 * L->pair[pr].S[r][0] + P[pr].rise0 * L->pair[pr].S[r][1]) * P[pr].iC;
         /* condensed onto the horizontal tensions: (I + diag(q_H) G') dH = step_H */
         for (int a = 0; a < k; ++a) {
-            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a][0] * Gp[a][b];
+            for (int b = 0; b < k; ++b) A[a][b] = (a == b ? 1.0 : 0.0) + q[a >> 1][0][LANE(a)] * Gp[a][b];
             dH[a] = LIN(L, a)->step[0][LANE(a)];
         }
         if (cdpr_dense_solve_strided(k, &A[0][0], K, dH) != 0) return -1;
-        int converged = 1;
-        double scale[K];
-        for (int a = 0; a < k; ++a) {
-            double de = 0.0;
-            for (int b = 0; b < k; ++b) de += Gp[a][b] * dH[b];
-            for (int r = 0; r < 3; ++r) step[a][r] = LIN(L, a)->step[r][LANE(a)] - q[a][r] * de;
-            scale[a] = LIN(L, a)->TA[LANE(a)] + LIN(L, a)->TB[LANE(a)];
-            converged = catk_step_converged(c[a].law, c[a].l0, &c[a].x, step[a], scale[a]) &&
-                        converged;
+        catk_m converged = {-1, -1};
+        for (int pr = 0; pr < np; ++pr) {
+            int a = 2 * pr, b = a + 1 < k ? a + 1 : a;
+            double dea = 0.0, deb = 0.0;
+            for (int j = 0; j < k; ++j) dea += Gp[a][j] * dH[j];
+            for (int j = 0; j < k; ++j) deb += Gp[b][j] * dH[j];
+            catk_v de = catk_pair(dea, deb);
+            for (int r = 0; r < 3; ++r) stepv[pr][r] = L->pair[pr].step[r] - q[pr][r] * de;
+            scalev[pr] = L->pair[pr].TA + L->pair[pr].TB;
+            converged &= catk_converged2(P[pr].l0, P[pr].ES, catk_pair(c[a].x.stretch, c[b].x.stretch), stepv[pr], scalev[pr]);
         }
-        if (converged) { /* the full step; the elongations of the final tensions; no further linearisation */
-            for (int a = 0; a < k; ++a) catk_apply(c[a].law, c[a].l0, &c[a].x, step[a], scale[a]);
+        if (converged[0] && converged[1]) { /* the full step; the elongations of the final tensions; no further linearisation */
+            for (int pr = 0; pr < np; ++pr) {
+                int a = 2 * pr, b = a + 1 < k ? a + 1 : a;
+                catk_v H = catk_pair(c[a].x.H, c[b].x.H), V = catk_pair(c[a].x.V, c[b].x.V);
+                catk_v dl = catk_pair(c[a].x.stretch, c[b].x.stretch);
+                catk_v t = catk_step_fraction(P[pr].act_b, H, dl, stepv[pr]);
+                H += t * stepv[pr][0];
+                V += t * stepv[pr][1];
+                dl += t * stepv[pr][2];
+                for (int i = 0; i < 1 + (b != a); ++i) {
+                    c[a + i].x.H = H[i];
+                    c[a + i].x.V = V[i];
+                    c[a + i].x.stretch = dl[i];
+                }
+            }
             for (int a = 0; a < k; ++a) {
                 double e = 0.0;
                 for (int b = 0; b < k; ++b) e += Gp[a][b] * c[b].x.H;
@@ -179,6 +204,11 @@ static inline __attribute__((always_inline)) int sag_tower_newton_k(const cdpr_m
                 sag_params(&c[a]); /* the chord the solution is for (the memory's) */
             }
             return it;
+        }
+        double scale[K];
+        for (int a = 0; a < k; ++a) {
+            scale[a] = scalev[a >> 1][LANE(a)];
+            for (int r = 0; r < 3; ++r) step[a][r] = stepv[a >> 1][r][LANE(a)];
         }
         int big = 0;
         for (int a = 0; a < k; ++a) {
