@@ -19,8 +19,9 @@
 
 /* Two cables at a time: the formulas below run on pairs of doubles, one cable per lane (GCC's vector
  * extension, which clang shares: element-wise IEEE arithmetic, so each lane rounds exactly as the same
- * scalar code would). The plant linearises a tower's two cables in one pass; the one-cable functions run
- * the same code with the cable in both lanes and read lane 0. Branches become lane selections. */
+ * scalar code would). The plant predicts, linearises and steps a tower's two cables in one pass; the
+ * one-cable functions run the same code with the cable in both lanes and read lane 0. Branches become lane
+ * selections. */
 typedef double catk_v __attribute__((vector_size(16)));
 typedef long long catk_m __attribute__((vector_size(16))); /* a lane's condition: all ones or all zeros */
 
