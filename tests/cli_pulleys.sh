@@ -29,7 +29,7 @@ robot:
     - {tower: 1, height: 10, distal: [0, 0, 0], pulley: {radius: -1, winch: [0, 0, 0]}}
     - {point: [5, 0, 10], distal: [0, 0, 0], pulley: {winch: [0, 0, 0]}}
     - {point: [5, 5, 10], distal: [0, 0, 0], pulley: {radius: 0.1, winch: [5, 5, 10], axis: [0, 0, 0]}}
-    - {point: [0, 5, 10], distal: [0, 0, 0], sag: irvine, pulley: {radius: 0.1, winch: [0, 5, 0]}}
+    - {point: [0, 5, 10], distal: [0, 0, 0], sag: irvine, pulley: {radius: 0.1, winch: [0, 5, 0], axis: [0, 1, 1]}}
 YAML
 "$CDPR" check "$T/bad.yaml" >"$T/out" 2>"$T/err"
 rc=$?
@@ -38,7 +38,7 @@ for want in "bad.yaml:6:66: robot.cables\[1\].pulley.radius: must be a positive 
             "bad.yaml:7:54: robot.cables\[2\].pulley.radius: missing required key 'radius'" \
             "bad.yaml:8:75: robot.cables\[3\].pulley.winch: coincides with the pulley's entry point" \
             "bad.yaml:8:93: robot.cables\[3\].pulley.axis: must be a finite, nonzero direction" \
-            "bad.yaml:9:.*: robot.cables\[4\].sag: irvine over a pulley is not modelled"; do
+            "bad.yaml:9:.*: robot.cables\[4\].pulley.axis: must be vertical, \[0, 0, 1\] or \[0, 0, -1\], under a sagging rope"; do
     grep -q "$want" "$T/err" || fail "bad pulleys: no line '$want' in: $(cat "$T/err")"
 done
 

@@ -543,10 +543,17 @@ static void test_validation(void **state)
     r.cables[0].pulley.radius = 0.0;
     r.cables[0].pulley.axis = cdpr_v3(0, 0, 0);
     r.cables[0].pulley.winch = cdpr_v3(0, 0, 10); /* the entry point */
-    r.cables[0].sag = CDPR_SAG_IRVINE;
     test_robot_link(&r);
     issues = 0;
-    assert_int_equal(cdpr_robot_validate(&r.def, "robot", count_issue, NULL), 4);
+    assert_int_equal(cdpr_robot_validate(&r.def, "robot", count_issue, NULL), 3);
+    /* a sagging rope over a pulley needs a vertical swivel axis (its catenary's plane is the pulley's) */
+    one_pulley_robot(&r, cdpr_v3(0, 0, 0));
+    r.cables[0].sag = CDPR_SAG_IRVINE;
+    r.cables[0].density = 975.0;
+    test_robot_link(&r);
+    assert_int_equal(cdpr_robot_validate(&r.def, "robot", count_issue, NULL), 0);
+    r.cables[0].pulley.axis = cdpr_v3(0.1, 0, 1);
+    assert_int_equal(cdpr_robot_validate(&r.def, "robot", count_issue, NULL), 1);
 }
 
 int main(void)

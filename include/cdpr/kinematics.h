@@ -64,6 +64,58 @@ CDPR_API double cdpr_pulley_swivel(const cdpr_cable *c, cdpr_vec3 entry, cdpr_ve
  *  the winch segments, both pulling away from the pulley): winch_dir - unit. */
 static inline cdpr_vec3 cdpr_pulley_pull(const cdpr_pulley_run *run) { return cdpr_v3_sub(run->winch_dir, run->unit); }
 
+/** A cable over its swivel pulley whose free segment hangs as a catenary (docs/model.md, "Sagging cables over
+ *  pulleys"; the swivel axis vertical, up or down): the rope leaving the rim at the exit angle phi (rad, measured
+ *  about the centre in the pulley's plane as in cdpr_pulley_geometry, so that the wrap is pi - phi). All m, world. */
+typedef struct cdpr_pulley_chord {
+    cdpr_vec3 exit;        /**< m, the point E of the rim at phi */
+    cdpr_vec3 chord;       /**< m, E minus the distal anchor: the catenary's chord */
+    cdpr_vec3 horizontal;  /**< unit horizontal direction of the chord, from the distal anchor toward E (the catenary's x);
+                                the radial direction toward the axis when the chord is vertical */
+    cdpr_vec3 winch_dir;   /**< unit vector from the entry point toward the winch */
+    double span, rise;     /**< m, the chord's horizontal length (>= 0) and its rise (E above the distal anchor) */
+    double length;         /**< m, |chord| */
+    double fixed_length;   /**< m, the rope between the winch and E: winch segment + r (pi - phi) */
+    double fixed_height;   /**< m^2, int z da along that rope (a its arc length): its weight's lever */
+    double exit_z;         /**< m, E's height */
+    double side;           /**< +1 when the chord's horizontal direction is toward the swivel axis (the usual), else -1 */
+    double up;             /**< +1 for an axis along +z, -1 along -z */
+} cdpr_pulley_chord;
+
+/** The chord of a sagging pulley cable (model cable c with has_pulley and a vertical swivel axis) with the pulley's
+ *  entry point at `entry` and the distal anchor at `distal` (m, world), for the exit angle phi (rad). */
+CDPR_API cdpr_pulley_chord cdpr_pulley_chord_at(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal, double phi);
+
+/** The exit angle (rad) at which the catenary's upper end, pulled with (H, VB) (N: its horizontal tension and the
+ *  vertical part of its pull at E, up positive), leaves the rim tangentially: sin phi = side H / T_B,
+ *  cos phi = up VB / T_B (the tangency condition; its fixed point in phi is the exit point). */
+static inline double cdpr_pulley_tangent_angle(const cdpr_pulley_chord *ch, double H, double VB)
+{
+    return atan2(ch->side * H, ch->up * VB);
+}
+
+/** The rest length (m) of the rope between the winch and E (the winch segment and the wrap) at the exit strain
+ *  `strain` under the tension TB (N) at E: its strain falls with its weight, T(z) = TB - w (z_E - z) on the
+ *  frictionless path, at strain / TB per N, so the rest length is fixed_length / (1 + strain) plus
+ *  w (strain / TB) (z_E fixed_length - fixed_height) / (1 + strain)^2 (first order in w / ES). */
+static inline double cdpr_pulley_fixed_rest(const cdpr_pulley_chord *ch, double w, double strain, double TB)
+{
+    double k = TB > 0.0 ? strain / TB : 0.0, d = 1.0 + strain;
+    return ch->fixed_length / d + w * k * (ch->exit_z * ch->fixed_length - ch->fixed_height) / (d * d);
+}
+
+/** The strain (1) of a hanging rope at its upper end E: T_B dl / (T_mean l0c), the catenary's sharing of its stretch
+ *  dl in proportion to the local tension, for weight w (N/m), rest length l0c (m) and state x. The winch segment and
+ *  the wrap carry T_B at this strain, so their rest length is fixed_length / (1 + strain). */
+CDPR_API double cdpr_pulley_exit_strain(double w, double l0c, const cdpr_catenary_solution *x);
+
+/** A sagging pulley cable i at pose carrying the tension T (N) at the platform end, rigid towers: the whole run's
+ *  rest length (the winch's pay-out; NAN when no rest length gives T), and (each may be NULL) the catenary there
+ *  (rest length l0c of the free segment, exit chord, solution), as cdpr_sag_cable_pull. The exit angle is iterated
+ *  to tangency with the catenary's rest length for T (cdpr_catenary_rest_length) at each exit point. */
+CDPR_API double cdpr_pulley_sag_rest_length(const cdpr_model *model, cdpr_pose pose, int i, double T, double *l0c,
+                                            cdpr_pulley_chord *chord, cdpr_catenary_solution *sol, double dHV[2]);
+
 /** Cable vectors l_i (eq. 1) and lengths at a pose; l and length have n_cables entries (either may be NULL). For a
  *  point anchor length = |l_i|; for a pulley l_i is the free segment (distal anchor -> exit point) and length the
  *  whole run (winch -> platform). */

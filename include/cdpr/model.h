@@ -156,6 +156,7 @@ typedef struct cdpr_tower {
     double influence[CDPR_MAX_CABLES_PER_TOWER * CDPR_MAX_CABLES_PER_TOWER];
     double tip_influence[CDPR_MAX_CABLES_PER_TOWER]; /**< m/N, deflection of the free end per N at cable b's anchor */
     int has_sag;        /**< 1 when a cable on this tower sags (its tower solve is the catenary's) */
+    int has_pulley;     /**< 1 when a cable on this tower runs over a swivel pulley */
 } cdpr_tower;
 
 /** One cable of a built model. */

@@ -67,6 +67,7 @@ typedef struct cdpr_plant_work {
                                    zero for a point anchor */
     cdpr_vec3 *tangent;    /**< unit vector along which cable i pulls the platform: u_i for a straight cable, the
                                 catenary's end tangent for a sagging one (tension * tangent is the force) */
+    cdpr_vec3 *distal;     /**< m, position of each distal anchor, world */
     cdpr_vec3 *distal_velocity; /**< m/s, velocity of each distal anchor, world */
     cdpr_catenary_memory *sag_memory; /**< the sagging cables' last solutions (warm starts; part of the run state) */
     cdpr_vec3 *anchor_disp; /**< m, horizontal displacement of each cable's proximal anchor (tower bending) */

@@ -132,7 +132,8 @@ static void validate_towers(const cdpr_robot_def *def, cdpr_issue_sink *s)
     }
 }
 
-/* A swivel pulley: a positive radius, a swivel axis, a winch away from the entry point; no sag over it. */
+/* A swivel pulley: a positive radius, a swivel axis, a winch away from the entry point; under a sagging rope (or on a
+ * tower whose cables sag) a vertical axis, and on such a bending tower the winch on the axis. */
 static void validate_pulley(const cdpr_robot_def *def, const cdpr_cable_def *c, int i, cdpr_issue_sink *s)
 {
     const cdpr_pulley_def *p = &c->pulley;
@@ -145,16 +146,29 @@ static void validate_pulley(const cdpr_robot_def *def, const cdpr_cable_def *c, 
     if (!finite3(p->winch)) cdpr_issue_report(s, PF("winch"), "must be finite");
     else if (!(cdpr_v3_norm(cdpr_v3_sub(p->winch, proximal_of(def, c))) > 1e-9))
         cdpr_issue_report(s, PF("winch"), "coincides with the pulley's entry point (the cable's proximal anchor)");
-    if (c->sag == CDPR_SAG_IRVINE) {
-        snprintf(f, sizeof f, "cables[%d].sag", i + 1);
-        cdpr_issue_report(s, f, "irvine over a pulley is not modelled: a cable with a pulley is straight (sag none)");
-    } else if (c->tower >= 0) {
-        for (int k = 0; k < def->n_cables; ++k)
-            if (def->cables[k].tower == c->tower && def->cables[k].sag == CDPR_SAG_IRVINE) {
-                cdpr_issue_report(s, PF("radius"), "tower %d carries sagging cable %d: a pulley is not modelled on a "
-                                                   "tower whose cables sag", c->tower + 1, k + 1);
-                break;
-            }
+    /* a sagging rope over the pulley, or a rope on a tower whose cables sag (solved as a catenary of weight 0) */
+    int sag_tower = -1;
+    if (c->tower >= 0 && c->tower < def->n_towers)
+        for (int k = 0; k < def->n_cables && sag_tower < 0; ++k)
+            if (def->cables[k].tower == c->tower && def->cables[k].sag == CDPR_SAG_IRVINE) sag_tower = k;
+    if (c->sag != CDPR_SAG_IRVINE && sag_tower < 0) return;
+    if (finite3(p->axis) && cdpr_v3_norm(p->axis) > 0.0 && !(p->axis.x == 0.0 && p->axis.y == 0.0)) {
+        if (c->sag == CDPR_SAG_IRVINE)
+            cdpr_issue_report(s, PF("axis"), "must be vertical, [0, 0, 1] or [0, 0, -1], under a sagging rope (sag irvine): "
+                                             "the catenary hangs in a vertical plane, the pulley's plane only about a "
+                                             "vertical axis");
+        else
+            cdpr_issue_report(s, PF("axis"), "must be vertical, [0, 0, 1] or [0, 0, -1]: tower %d carries sagging cable %d, "
+                                             "so its ropes hang as catenaries, in the pulley's plane only about a vertical "
+                                             "axis", c->tower + 1, sag_tower + 1);
+    }
+    if (c->tower >= 0 && c->tower < def->n_towers && !def->towers[c->tower].rigid && finite3(p->winch) && sag_tower >= 0) {
+        cdpr_vec3 d = cdpr_v3_sub(p->winch, proximal_of(def, c));
+        double off = sqrt(d.x * d.x + d.y * d.y);
+        if (off > 1e-9)
+            cdpr_issue_report(s, PF("winch"), "must lie on the swivel axis (is %g m off it): on a bending tower whose "
+                                              "cables sag the tower is loaded by the catenaries' horizontal tensions "
+                                              "only, so a winch segment with a horizontal pull is not modelled", off);
     }
 #undef PF
 }
@@ -328,6 +342,7 @@ cdpr_status cdpr_model_create(const cdpr_robot_def *def, cdpr_model **out, char 
             }
             t->cables[t->n_cables++] = i;
             t->has_sag = t->has_sag || c->def.sag == CDPR_SAG_IRVINE;
+            t->has_pulley = t->has_pulley || c->has_pulley;
         }
     }
     for (int j = 0; j < def->n_towers; ++j) {

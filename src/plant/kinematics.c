@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "core/catenary_kernel.h"
+
 /* In the pulley's plane, spanned by the radial direction e_r (from the swivel axis toward the distal anchor) and
  * the axis a, the centre sits at C = entry + r e_r and the rope enters at the entry point (angle pi about C) moving
  * along a. Going round, it leaves at the angle phi where the distal anchor, at distance D from C and angle psi,
@@ -33,6 +35,77 @@ cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_
     run.winch_dir = cdpr_v3_scale(wv, 1.0 / run.winch_length);
     run.length = run.winch_length + r * run.wrap + L;
     return run;
+}
+
+/* The same plane as cdpr_pulley_geometry's, (e_r, a) about the centre C = entry + r e_r, with the distal anchor at
+ * (s, h) from C: the rim point at phi is C + r (cos phi e_r + sin phi a), so the chord from the distal anchor is
+ * (r cos phi - s) e_r + (r sin phi - h) a. With the axis vertical, e_r is horizontal and a = up e_z. */
+cdpr_pulley_chord cdpr_pulley_chord_at(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal, double phi)
+{
+    cdpr_pulley_chord ch;
+    const cdpr_vec3 a = c->swivel_axis;
+    const double r = c->def.pulley.radius;
+    cdpr_vec3 v = cdpr_v3_sub(distal, entry);
+    double h = cdpr_v3_dot(v, a);
+    cdpr_vec3 vr = cdpr_v3_axpy(v, -h, a);
+    double rho = cdpr_v3_norm(vr);
+    cdpr_vec3 er = cdpr_v3_scale(vr, 1.0 / rho);
+    double cp = cos(phi), sp = sin(phi), dr = r * cp - (rho - r), da = r * sp - h;
+    ch.up = a.z > 0.0 ? 1.0 : -1.0;
+    ch.side = dr <= 0.0 ? 1.0 : -1.0;
+    ch.horizontal = cdpr_v3_scale(er, -ch.side);
+    ch.chord = cdpr_v3_axpy(cdpr_v3_scale(er, dr), da, a);
+    ch.exit = cdpr_v3_add(distal, ch.chord);
+    ch.span = fabs(dr);
+    ch.rise = da * ch.up;
+    ch.length = sqrt(dr * dr + da * da);
+    cdpr_vec3 wv = cdpr_v3_sub(c->def.pulley.winch, entry);
+    double lw = cdpr_v3_norm(wv);
+    ch.winch_dir = cdpr_v3_scale(wv, 1.0 / lw);
+    ch.fixed_length = lw + r * (CDPR_PI - phi);
+    /* the straight segment W -> entry, then the rim from the entry (angle pi, height entry.z) back to phi */
+    ch.fixed_height = lw * 0.5 * (c->def.pulley.winch.z + entry.z) + entry.z * r * (CDPR_PI - phi) + ch.up * r * r * (1.0 + cp);
+    ch.exit_z = ch.exit.z;
+    return ch;
+}
+
+double cdpr_pulley_exit_strain(double w, double l0c, const cdpr_catenary_solution *x)
+{
+    segment g; /* the kernel's pair of ropes, both lanes this one */
+    rope_segment(catk_both(w), catk_both(l0c), catk_both(x->H), catk_both(x->V), &g);
+    return g.TB[0] * x->stretch / (g.mean[0] * l0c);
+}
+
+double cdpr_pulley_sag_rest_length(const cdpr_model *m, cdpr_pose pose, int i, double T, double *l0c_out,
+                                   cdpr_pulley_chord *chord, cdpr_catenary_solution *sol, double dHV[2])
+{
+    const cdpr_cable *c = &m->cables[i];
+    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+    cdpr_vec3 P = cdpr_v3_add(pose.p, cdpr_m3_mul_v(R, c->def.distal));
+    /* from the straight rope's exit point; the map phi -> tangent angle moves little with phi (for a straight rope
+     * not at all to first order: the exit point slides along the rope), so plain iteration settles in a few steps */
+    double phi = CDPR_PI - cdpr_pulley_geometry(c, c->proximal, P).wrap, l0c = (double)NAN, d[2] = {0.0, 0.0};
+    cdpr_catenary_solution x = {0.0, 0.0, 0.0, 0.0};
+    cdpr_pulley_chord ch = cdpr_pulley_chord_at(c, c->proximal, P, phi);
+    int settled = 0;
+    for (int it = 0; it < 50 && !settled; ++it) {
+        ch = cdpr_pulley_chord_at(c, c->proximal, P, phi);
+        l0c = cdpr_catenary_rest_length(&c->law, c->weight, ch.span, ch.rise, T, &x, d);
+        if (!isfinite(l0c)) break;
+        double next = cdpr_pulley_tangent_angle(&ch, x.H, x.V + c->weight * l0c);
+        settled = fabs(next - phi) <= 1e-13;
+        if (!settled) phi = next;
+    }
+    if (l0c_out) *l0c_out = l0c;
+    if (chord) *chord = ch;
+    if (sol) *sol = x;
+    if (dHV) {
+        dHV[0] = d[0];
+        dHV[1] = d[1];
+    }
+    if (!settled || !isfinite(l0c)) return (double)NAN;
+    double VB = x.V + c->weight * l0c;
+    return l0c + cdpr_pulley_fixed_rest(&ch, c->weight, cdpr_pulley_exit_strain(c->weight, l0c, &x), sqrt(x.H * x.H + VB * VB));
 }
 
 double cdpr_pulley_swivel(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal)
@@ -82,14 +155,22 @@ double cdpr_sag_cable_pull(const cdpr_model *m, cdpr_pose pose, int i, double T,
                            cdpr_vec3 *tangent, cdpr_vec3 *dpull)
 {
     const cdpr_cable *c = &m->cables[i];
-    cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
-    cdpr_vec3 chord = cdpr_v3_sub(cdpr_v3_sub(c->proximal, cdpr_m3_mul_v(R, c->def.distal)), pose.p);
-    double span = sqrt(chord.x * chord.x + chord.y * chord.y);
     cdpr_catenary_solution x;
-    double d[2];
-    double l0 = cdpr_catenary_rest_length(&c->law, c->weight, span, chord.z, T, &x, d);
+    double d[2], l0, ex, ey;
+    if (c->has_pulley) { /* the free segment's catenary to its exit point, the run's rest length */
+        cdpr_pulley_chord ch;
+        l0 = cdpr_pulley_sag_rest_length(m, pose, i, T, NULL, &ch, &x, d);
+        ex = ch.horizontal.x;
+        ey = ch.horizontal.y;
+    } else {
+        cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
+        cdpr_vec3 chord = cdpr_v3_sub(cdpr_v3_sub(c->proximal, cdpr_m3_mul_v(R, c->def.distal)), pose.p);
+        double span = sqrt(chord.x * chord.x + chord.y * chord.y);
+        l0 = cdpr_catenary_rest_length(&c->law, c->weight, span, chord.z, T, &x, d);
+        ex = span > 0.0 ? chord.x / span : 0.0;
+        ey = span > 0.0 ? chord.y / span : 0.0;
+    }
     if (sol) *sol = x;
-    double ex = span > 0.0 ? chord.x / span : 0.0, ey = span > 0.0 ? chord.y / span : 0.0;
     double TA = sqrt(x.H * x.H + x.V * x.V);
     if (tangent) *tangent = TA > 0.0 ? cdpr_v3(x.H * ex / TA, x.H * ey / TA, x.V / TA) : cdpr_v3(0.0, 0.0, 1.0);
     if (dpull) {

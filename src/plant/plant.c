@@ -14,7 +14,7 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
 {
     size_t n = (size_t)model->n_cables, nt = (size_t)(model->n_towers > 0 ? model->n_towers : 1);
     size_t bytes = sizeof(cdpr_plant_work) + n * sizeof(cdpr_catenary_memory) + 6 * n * sizeof(double) +
-                   7 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
+                   8 * n * sizeof(cdpr_vec3) + nt * sizeof(cdpr_vec3);
     cdpr_plant_work *w = calloc(1, bytes);
     if (!w) return NULL;
     w->sag_memory = (cdpr_catenary_memory *)(w + 1);
@@ -34,6 +34,7 @@ cdpr_plant_work *cdpr_plant_work_create(const cdpr_model *model)
     w->anchor_disp = v; v += n;
     w->arm = v; v += n;
     w->tangent = v; v += n;
+    w->distal = v; v += n;
     w->distal_velocity = v; v += n;
     w->tower_tip = v;
     return w;
@@ -86,6 +87,7 @@ static void cable_geometry(const cdpr_model *m, cdpr_plant_work *w, const cdpr_p
         cdpr_vec3 u = cdpr_v3_scale(l, 1.0 / L);
         w->unit[i] = u;
         w->tangent[i] = u;
+        w->distal[i] = p;
         w->distal_velocity[i] = vp;
         w->length[i] = L;
         w->length_rate[i] = -cdpr_v3_dot(u, vp);
@@ -265,11 +267,13 @@ static void tensions(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_i
         }
     for (int i = 0; i < m->n_cables; ++i)
         if (m->cables[i].def.tower < 0) {
-            if (m->cables[i].def.sag == CDPR_SAG_IRVINE) cdpr_plant_sag_cable(m, w, in, i);
+            if (m->cables[i].def.sag == CDPR_SAG_IRVINE && m->cables[i].has_pulley) cdpr_plant_pulley_sag_cable(m, w, in, i);
+            else if (m->cables[i].def.sag == CDPR_SAG_IRVINE) cdpr_plant_sag_cable(m, w, in, i);
             else free_cable_tension(m, w, in, i);
         }
     for (int t = 0; t < m->n_towers; ++t) {
-        if (m->towers[t].has_sag) cdpr_plant_sag_tower(m, w, in, t);
+        if (m->towers[t].has_sag && m->towers[t].has_pulley) cdpr_plant_pulley_sag_tower(m, w, in, t);
+        else if (m->towers[t].has_sag) cdpr_plant_sag_tower(m, w, in, t);
         else tower_solve(m, w, in, t);
     }
     w->tower_iterations_total += w->tower_iterations;

@@ -37,14 +37,18 @@ typedef struct sag_lins {
 #define LIN(L, a) (&(L)->pair[(a) >> 1])
 #define LANE(a) ((a) & 1)
 
-static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c)
+/* The chord is w->unit * w->free_length (over a pulley the plant_pulley_sag.c driver sets it to the exit point);
+ * l0 is the catenary's rest length and share the fraction of the run's stretch rate it takes (in->rest_length[i] and
+ * 1 for a point anchor). */
+static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i, sag_cable *c,
+                                                            double l0, double share)
 {
     cdpr_vec3 u = w->unit[i];
-    double L = w->length[i], lx = u.x * L, ly = u.y * L;
+    double L = w->free_length[i], lx = u.x * L, ly = u.y * L;
     c->law = &m->cables[i].law;
     c->mem = &w->sag_memory[i];
     c->w = m->cables[i].weight;
-    c->l0 = in->rest_length[i];
+    c->l0 = l0;
     c->C = L;
     c->iC = 1.0 / L;
     c->span0 = sqrt(lx * lx + ly * ly);
@@ -55,6 +59,7 @@ static inline __attribute__((always_inline)) void sag_setup(const cdpr_model *m,
     c->rates[0] = c->span0 > 0.0 ? (lx * ldot.x + ly * ldot.y) / c->span0 : 0.0;
     c->rates[1] = ldot.z;
     c->rates[2] = in->rest_length_rate ? in->rest_length_rate[i] : 0.0;
+    for (int r = 0; r < 3; ++r) c->rates[r] *= share;
     c->e = 0.0;
 }
 
@@ -85,7 +90,7 @@ static int sag_publish(cdpr_plant_work *w, int i, const sag_cable *c, int ok)
 void cdpr_plant_sag_cable(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int i)
 {
     sag_cable c;
-    sag_setup(m, w, in, i, &c);
+    sag_setup(m, w, in, i, &c, in->rest_length[i], 1.0);
     sag_params(&c);
     /* (the solve keeps the memory) */
     int it = cdpr_catenary_solve(&m->cables[i].law, c.w, c.l0, c.p[0], c.p[1], c.rates, &w->sag_memory[i], &c.x, NULL);
@@ -292,14 +297,17 @@ static int sag_tower_newton(const cdpr_model *m, const cdpr_tower *tw, int k, do
 
 /* The bending tower t's k cables; inlined with a constant k for the common k = 2 (cdpr_plant_sag_tower). */
 static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *m, cdpr_plant_work *w,
-                                                             const cdpr_plant_inputs *in, int t, int k)
+                                                             const cdpr_plant_inputs *in, int t, int k,
+                                                             const cdpr_sag_overlay *ov)
 {
     const cdpr_tower *tw = &m->towers[t];
     sag_cable c[K];
     sag_lins L;
     double Gp[K][K];
     const double *Cinf = tw->influence;
-    for (int a = 0; a < k; ++a) sag_setup(m, w, in, tw->cables[a], &c[a]);
+    for (int a = 0; a < k; ++a)
+        sag_setup(m, w, in, tw->cables[a], &c[a], ov ? ov->rest_length[a] : in->rest_length[tw->cables[a]],
+                  ov ? ov->rate_share[a] : 1.0);
     for (int a = 0; a < k; ++a) {
         const cdpr_vec3 u = w->unit[tw->cables[a]];
         double qx, qy;
@@ -343,13 +351,19 @@ static inline __attribute__((always_inline)) void sag_tower_k(const cdpr_model *
 
 void cdpr_plant_sag_tower(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t)
 {
+    cdpr_plant_sag_tower_with(m, w, in, t, NULL);
+}
+
+void cdpr_plant_sag_tower_with(const cdpr_model *m, cdpr_plant_work *w, const cdpr_plant_inputs *in, int t,
+                               const cdpr_sag_overlay *ov)
+{
     const cdpr_tower *tw = &m->towers[t];
     int k = tw->n_cables;
-    if (!isfinite(tw->EI)) { /* rigid: each cable alone */
+    if (!isfinite(tw->EI)) { /* rigid: each cable alone (a pulley's driver solves its own cables) */
         for (int a = 0; a < k; ++a) cdpr_plant_sag_cable(m, w, in, tw->cables[a]);
         w->tower_tip[t] = cdpr_v3(0, 0, 0);
         return;
     }
-    if (k == 2) sag_tower_k(m, w, in, t, 2);
-    else sag_tower_k(m, w, in, t, k);
+    if (k == 2) sag_tower_k(m, w, in, t, 2, ov);
+    else sag_tower_k(m, w, in, t, k, ov);
 }
