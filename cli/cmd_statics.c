@@ -178,14 +178,27 @@ void cli_print_distribution(const cdpr_distribution *d, int n, const double *T, 
            cdpr_distribution_moment_scale(d), r->rank, r->residual);
 }
 
-/* Cable i at pose carrying T: rest length, chord, arc, sag (m), pulls H and V at the platform (N). */
+/* Cable i at pose carrying T: rest length, chord, arc, sag (m), pulls H and V at the platform (N); over a pulley the
+ * free segment's chord and the whole run's hanging length. */
 static void hanging_cable(const cdpr_model *m, cdpr_pose pose, const double *T, const double *l0, const cdpr_vec3 *l,
                           int i, double v[6])
 {
     double span = sqrt(l[i].x * l[i].x + l[i].y * l[i].y), C = cdpr_v3_norm(l[i]);
     v[0] = l0[i];
     v[1] = C;
-    if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
+    if (m->cables[i].def.sag == CDPR_SAG_IRVINE && m->cables[i].has_pulley) {
+        /* over a pulley: the free segment's chord to its exit point, the whole run hanging */
+        cdpr_catenary_solution x;
+        cdpr_pulley_chord ch;
+        double l0c;
+        cdpr_pulley_sag_rest_length(m, pose, i, T[i], &l0c, &ch, &x, NULL);
+        int ok = isfinite(l0[i]);
+        v[1] = ch.length;
+        v[2] = ok ? ch.fixed_length + l0c + x.stretch : (double)NAN;
+        v[3] = ok ? cdpr_catenary_sag(m->cables[i].weight, l0c, &x, ch.span, ch.rise) : (double)NAN;
+        v[4] = ok ? x.H : (double)NAN;
+        v[5] = ok ? x.V : (double)NAN;
+    } else if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
         cdpr_catenary_solution x;
         cdpr_sag_cable_pull(m, pose, i, T[i], &x, NULL, NULL);
         v[2] = isfinite(l0[i]) ? l0[i] + x.stretch : (double)NAN;
@@ -257,7 +270,7 @@ void cli_print_hanging(const cdpr_model *m, cdpr_pose pose, const double *T, con
            "net wrench through the catenaries %.3g N\n",
            r->sag_iterations, r->sag_iterations == 1 ? "" : "s", r->sag_settled ? "settled" : "NOT settled", r->residual);
     printf("rest lengths that hold these tensions here (rigid towers); arc = hanging length, sag = largest drop below "
-           "the chord\n");
+           "the chord (over a pulley: the chord to the exit point, the arc the whole run)\n");
     printf("%-6s %5s %14s %12s %12s %10s %12s %12s\n", "cable", "sags", "rest len [m]", "chord [m]", "arc [m]", "sag [m]",
            "H [N]", "V [N]");
     for (int i = 0; i < m->n_cables; ++i) {

@@ -9,7 +9,9 @@
 #include <float.h>
 #include <stdlib.h>
 
+#include "cdpr/estimator.h"
 #include "cdpr/kinematics.h"
+#include "cdpr/sensors.h"
 #include "cdpr/plant.h"
 #include "cdpr/statics.h"
 #include "cdpr_test.h"
@@ -294,12 +296,143 @@ static void test_forces_are_energy_gradient(void **state)
     assert_true(worst_a < 1e-5 * s.T);
 }
 
+/* The net wrench on the platform at pose through the plant (rigid towers) over its weight; tensions into T. */
+static double net_over_weight(const cdpr_model *m, const double *l0, cdpr_pose pose, double *T)
+{
+    cdpr_plant_work *w = cdpr_plant_work_create(m);
+    double y[CDPR_NY];
+    cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+    cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+    assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+    assert_int_equal(w->sag_failures, 0);
+    cdpr_vec3 F = cdpr_v3_add(w->force, cdpr_v3_scale(m->gravity, m->mass)), M = w->moment;
+    if (T)
+        for (int i = 0; i < m->n_cables; ++i) T[i] = w->tension[i];
+    cdpr_plant_work_destroy(w);
+    return fmax(cdpr_v3_norm(F), cdpr_v3_norm(M)) / (m->mass * 9.81);
+}
+
+/* Inverse kinematics with sag over pulleys (rigid towers): the pretension rest lengths hold the platform at the
+ * target to 1e-9 of its weight with the distribution's tensions, the straight pulley cables' rest lengths do not;
+ * the static equilibrium from a guess 5 cm off is the target; weightless (1e-9), the straight pulley cables' rest
+ * lengths to 1e-7; the rigid mode's rest lengths are the runs hanging: the pretension rest length plus the whole
+ * run's stretch the plant reports there. */
+static void test_rest_lengths_hold_the_target(void **state)
+{
+    (void)state;
+    static const double T_REF[8] = {2000, 2000, 2000, 2000, 600, 600, 600, 600};
+    test_robot r, s, z;
+    pulley_sag_robot(&r, 1, 975.0, 0.15);
+    pulley_sag_robot(&s, 1, 0.0, 0.15);
+    pulley_sag_robot(&z, 1, 1e-9, 0.15);
+    cdpr_model *m = test_build(&r), *ms = test_build(&s), *mz = test_build(&z);
+    const cdpr_pose targets[] = {{{0.0, 0.0, 4.0}, {0, 0, 0}}, {{1.5, -0.8, 5.0}, {0.0, 0.0, 0.0}},
+                                 {{-2.0, 1.0, 4.5}, {0, 0, 0}}};
+    for (int k = 0; k < 3; ++k) {
+        cdpr_pose target = targets[k];
+        double T[8], l0[8], Tp[8], Ts[8], l0s[8], Tz[8], l0z[8];
+        assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+        cdpr_rest_lengths_for_tensions(m, target, T, l0);
+        double res = net_over_weight(m, l0, target, Tp);
+        assert_int_equal(cdpr_tension_distribution(ms, target, T_REF, Ts), 0);
+        cdpr_rest_lengths_for_tensions(ms, target, Ts, l0s);
+        double off = net_over_weight(m, l0s, target, NULL);
+        print_message("target %d: net wrench / weight %.3g (straight pulley rest lengths: %.3g)\n", k, res, off);
+        assert_true(res < 1e-9);
+        assert_true(off > 1e-3);
+        for (int i = 0; i < 8; ++i) assert_rel(Tp[i], T[i], 1e-9);
+        assert_int_equal(cdpr_tension_distribution(mz, target, T_REF, Tz), 0);
+        cdpr_rest_lengths_for_tensions(mz, target, Tz, l0z);
+        double dl = 0.0;
+        for (int i = 0; i < 8; ++i) dl = fmax(dl, fabs(l0z[i] - l0s[i]) / l0s[i]);
+        print_message("          weightless: rest lengths within %.3g of the straight pulley cables'\n", dl);
+        assert_true(dl < 1e-7);
+        cdpr_plant_work *w = cdpr_plant_work_create(m);
+        cdpr_pose guess = target, eq;
+        guess.p.z -= 0.05;
+        guess.p.x += 0.03;
+        double rr;
+        assert_int_equal(cdpr_static_equilibrium(m, w, l0, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), guess, &eq, &rr), CDPR_OK);
+        print_message("          static equilibrium %.3g m from the target\n", cdpr_v3_norm(cdpr_v3_sub(eq.p, target.p)));
+        assert_near(cdpr_v3_norm(cdpr_v3_sub(eq.p, target.p)), 0.0, 1e-9);
+        for (int a = 0; a < 3; ++a) assert_near(eq.rpy[a], target.rpy[a], 1e-9);
+        /* rigid: the hanging run, l0 + the whole run's stretch at the target */
+        double hang[8], y[CDPR_NY];
+        cdpr_hanging_lengths_for_tensions(m, target, T, hang);
+        cdpr_plant_state_from_pose(m, target, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+        cdpr_plant_inputs in = {l0, NULL, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0)};
+        assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+        for (int i = 0; i < 8; ++i) assert_near(hang[i], l0[i] + w->stretch[i], 1e-9);
+        cdpr_plant_work_destroy(w);
+    }
+    cdpr_model_destroy(m);
+    cdpr_model_destroy(ms);
+    cdpr_model_destroy(mz);
+}
+
+/* The paper's estimator on sagging ropes over pulleys: the platform 8 mm below its target, the rest lengths of the
+ * target's pre-tension distribution, the measurement the plant's tensions, the rest lengths and the levels on the
+ * ropes at the platform (their end tangents). Without sag_correction the straight ropes' geometry is far off; with
+ * it the free segments are the catenaries to their tangent exit points and the height is the true one. */
+static void test_sag_aware_estimator(void **state)
+{
+    (void)state;
+    static const double T_REF[8] = {2000, 2000, 2000, 2000, 600, 600, 600, 600};
+    for (int rigid = 1; rigid >= 0; --rigid) {
+        test_robot r;
+        pulley_sag_robot(&r, rigid, 975.0, 0.15);
+        cdpr_model *m = test_build(&r);
+        cdpr_pose target = {{0.8, -0.4, 4.0}, {0, 0, 0}}, pose = target;
+        pose.p.z -= 8e-3;
+        double T[8], l0[8], y[CDPR_NY], rise[8];
+        assert_int_equal(cdpr_tension_distribution(m, target, T_REF, T), 0);
+        cdpr_rest_lengths_for_tensions(m, target, T, l0);
+        cdpr_plant_work *w = cdpr_plant_work_create(m);
+        cdpr_plant_inputs in = {l0, NULL, {0, 0, 0}, {0, 0, 0}};
+        cdpr_plant_state_from_pose(m, pose, cdpr_v3(0, 0, 0), cdpr_v3(0, 0, 0), y);
+        assert_int_equal(cdpr_plant_forces(m, w, &in, y), 0);
+        for (int i = 0; i < 8; ++i) rise[i] = cdpr_rise_angle(w->tangent[i]);
+        cdpr_est_measurement meas = {w->tension, l0, rise, {0, 0, 0}, target.p, {0, 0, 0}};
+        double err[2], exact = 0.0;
+        for (int c = 0; c < 2; ++c) {
+            cdpr_estimator_def d = cdpr_default_estimator_def();
+            d.model = m;
+            d.sag_correction = c;
+            cdpr_estimator e;
+            char msg[256] = "";
+            assert_int_equal(cdpr_estimator_init(&e, &d, msg, sizeof msg), CDPR_OK);
+            cdpr_est_output o;
+            cdpr_estimator_estimate(&e, &meas, &o, NULL);
+            err[c] = fabs(o.ez - (pose.p.z - target.p.z));
+            print_message("  sag_correction %d: ez %.9f m (true %.9f m)\n", c, o.ez, pose.p.z - target.p.z);
+            if (c == 1 && rigid) { /* the exit points and chords taken at the true pose: the model is the plant's */
+                cdpr_est_input ei = {w->tension, l0, rise, NULL, {0, 0, 0}, target.p, &pose.p};
+                cdpr_estimator_step(&e, &ei, &o);
+                exact = fabs(o.ez - (pose.p.z - target.p.z));
+            }
+        }
+        print_message("%s towers: estimator error %.3g m straight, %.3g m with sag_correction (%.3g m with the geometry "
+                      "at the true pose)\n", rigid ? "rigid" : "bending", err[0], err[1], exact);
+        assert_true(err[0] > 5e-3);
+        /* a sagging rope's exit point moves with the platform at first order (the chord is not the rim's tangent:
+         * they differ by the sag's ~0.01 rad), so the one refinement at the first estimate leaves ~1e-6 m; at the
+         * true pose the model is exact (measured 2e-14 m); on bending towers the shifts are predicted along the first
+         * estimate as for point anchors (1.9e-6 m there, tests/test_sag_statics.c), here 6e-6 m */
+        assert_true(exact < 1e-12);
+        assert_true(err[1] < (rigid ? 3e-6 : 1e-5));
+        cdpr_plant_work_destroy(w);
+        cdpr_model_destroy(m);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_weightless_is_straight),
         cmocka_unit_test(test_small_radius_and_tangency),
         cmocka_unit_test(test_forces_are_energy_gradient),
+        cmocka_unit_test(test_rest_lengths_hold_the_target),
+        cmocka_unit_test(test_sag_aware_estimator),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -245,6 +245,53 @@ static cdpr_vec3 proximal_end(const cdpr_estimator *e, int i, cdpr_vec3 distal, 
     return run.exit;
 }
 
+/* With sag_correction, a sagging rope over a pulley carrying f at the platform: its free segment is the catenary
+ * from the distal anchor to the exit point E where its upper end leaves the rim tangentially (docs/model.md,
+ * "Sagging cables over pulleys"), of rest length l0 less the winch segment's and wrap's at their strain (taken as the
+ * linear law's, T_B / ES: the ropes are at rest and taut). The exit angle is iterated from the straight rope's with
+ * the chord for the tension (cdpr_catenary_chord_for_tension) at each exit point. Returns the chord |E - P| plus the
+ * anchor's shift, E in *end and the turn from the platform end's tangent to the chord in *turn; NAN when it does not
+ * settle. */
+static double sag_pulley_segment(const cdpr_estimator *e, int i, double l0, double f, double shift, cdpr_vec3 distal,
+                                 cdpr_vec3 *end, double *turn)
+{
+    const cdpr_cable *c = &e->cable_all[i];
+    const cdpr_cable_law *law = &e->law_all[i];
+    double w = e->weight_all[i], phi = CDPR_PI - cdpr_pulley_geometry(c, c->proximal, distal).wrap, TB = f;
+    for (int it = 0; it < 40; ++it) {
+        cdpr_pulley_chord ch = cdpr_pulley_chord_at(c, c->proximal, distal, phi);
+        double l0c = l0 - cdpr_pulley_fixed_rest(&ch, w, TB / law->ES, TB), theta = atan2(ch.rise, ch.span), C, pa;
+        if (!(l0c > 0.0) || cdpr_catenary_chord_for_tension(law, w, l0c, f, theta, &C, &pa) != 0) break;
+        double H = f * cos(pa), VB = f * sin(pa) + w * l0c, next = cdpr_pulley_tangent_angle(&ch, H, VB);
+        TB = sqrt(H * H + VB * VB);
+        if (fabs(next - phi) <= 1e-12) {
+            *end = ch.exit;
+            *turn = theta - pa;
+            return C + shift;
+        }
+        phi = next;
+    }
+    *end = c->proximal;
+    *turn = 0.0;
+    return (double)NAN;
+}
+
+/* Cable i's straight segment for the estimator: l* (its free segment's over a pulley) and its proximal end (the
+ * anchor, or the pulley's exit point for the distal anchor at `distal`), the level's turn in *turn. */
+static double cable_segment(const cdpr_estimator *e, int i, double l0, double f, double shift, cdpr_mat3 R,
+                            cdpr_vec3 at, cdpr_vec3 distal, cdpr_vec3 *end, double *turn)
+{
+    if (e->n_pulleys > 0 && e->cable_all[i].has_pulley && e->def.sag_correction && e->weight_all[i] > 0.0 && f > 0.0)
+        return sag_pulley_segment(e, i, l0, f, shift, distal, end, turn);
+    double fixed, L = cable_lstar(e, i, l0, f, shift, R, at, turn);
+    *end = e->a_all[i];
+    if (e->n_pulleys > 0 && e->cable_all[i].has_pulley) {
+        *end = proximal_end(e, i, distal, &fixed);
+        L -= fixed;
+    }
+    return L;
+}
+
 /* Phase 1: l* of every lower cable and, with pulleys, the proximal end A of its straight segment (the anchor, or a
  * pulley's exit point at the geometry's pose; l* is then the free segment's; A untouched without pulleys); rise (n_cables entries) receives the levels'
  * readings turned from the end tangents to the chords (sag_correction; otherwise as read), when in->rise is given.
@@ -258,14 +305,14 @@ static int segment_lengths(const cdpr_estimator *e, const cdpr_est_input *in, do
     if (in->rise) memcpy(rise, in->rise, sizeof(double) * (size_t)e->n_cables);
     for (int k = 0; k < e->n_lower; ++k) {
         int i = e->lower[k];
-        double f = in->tension[i], turn, fixed;
+        double f = in->tension[i], turn;
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
         double shift = in->anchor_shift ? in->anchor_shift[i] : 0.0;
-        L[k] = cable_lstar(e, i, in->rest_length[i], f, shift, R, at, &turn);
+        cdpr_vec3 end;
+        L[k] = cable_segment(e, i, in->rest_length[i], f, shift, R, at, cdpr_v3_add(at, e->b[k]), &end, &turn);
         if (e->n_lower_pulleys > 0) A[k] = e->a[k];
         if (e->n_lower_pulleys > 0 && e->cable_all[i].has_pulley) {
-            A[k] = proximal_end(e, i, cdpr_v3_add(at, e->b[k]), &fixed);
-            L[k] -= fixed;
+            A[k] = end;
             finite = finite && isfinite(L[k]) && isfinite(A[k].x) && isfinite(A[k].y) && isfinite(A[k].z);
         }
         if (in->rise) rise[i] += turn;
@@ -543,15 +590,12 @@ static void cables_step(const cdpr_estimator *e, const cdpr_est_input *in, cdpr_
     for (int i = 0; i < n && finite; ++i) { /* step 1 for every cable; over a pulley its free segment */
         double f = in->tension[i];
         if (!(f > 0.0)) out->flags |= CDPR_EST_FLAG_SLACK;
-        double turn, fixed;
-        L[i] = cable_lstar(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R, at, &turn);
+        double turn;
         cdpr_vec3 rb = cdpr_m3_mul_v(R, e->b_all[i]);
-        end[i] = e->a_all[i];
-        if (e->n_pulleys > 0 && e->cable_all[i].has_pulley) {
-            end[i] = proximal_end(e, i, cdpr_v3_add(at, rb), &fixed);
-            L[i] -= fixed;
+        L[i] = cable_segment(e, i, in->rest_length[i], f, in->anchor_shift ? in->anchor_shift[i] : 0.0, R, at,
+                             cdpr_v3_add(at, rb), &end[i], &turn);
+        if (e->n_pulleys > 0 && e->cable_all[i].has_pulley)
             finite = isfinite(L[i]) && isfinite(end[i].x) && isfinite(end[i].y) && isfinite(end[i].z);
-        }
         v[i] = cdpr_v3_sub(end[i], rb);
     }
     if (!finite) { /* a pulley's geometry at that pose: its distal anchor on the swivel axis */

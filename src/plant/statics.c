@@ -435,7 +435,14 @@ void cdpr_hanging_lengths_for_tensions(const cdpr_model *m, cdpr_pose pose, cons
     cdpr_mat3 R = cdpr_m3_from_rpy(pose.rpy[0], pose.rpy[1], pose.rpy[2]);
     for (int i = 0; i < n; ++i) {
         cdpr_vec3 li = cdpr_v3_sub(cdpr_v3_sub(m->cables[i].proximal, cdpr_m3_mul_v(R, m->cables[i].def.distal)), pose.p);
-        if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
+        if (m->cables[i].def.sag == CDPR_SAG_IRVINE && m->cables[i].has_pulley) {
+            /* the whole run hanging: the winch segment and wrap as they lie, the catenary's stretched arc */
+            cdpr_catenary_solution x;
+            cdpr_pulley_chord ch;
+            double l0c;
+            cdpr_pulley_sag_rest_length(m, pose, i, T[i], &l0c, &ch, &x, NULL);
+            len[i] = ch.fixed_length + l0c + x.stretch;
+        } else if (m->cables[i].def.sag == CDPR_SAG_IRVINE) {
             cdpr_catenary_solution x;
             len[i] = cdpr_sag_cable_pull(m, pose, i, T[i], &x, NULL, NULL) + x.stretch;
         } else {
