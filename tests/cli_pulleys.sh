@@ -5,7 +5,8 @@
 # pulley geometry worked out here independently (the tangent from the platform anchor to the pulley's circle,
 # in Python); a run completes, and its resolved.yaml reproduces it byte for byte; `cdpr view` rebuilds the towers'
 # deflections from the pulleys' resultants as the plant loads them, and draws the ropes from the exit points; the
-# closed loop over pulleys against the point anchors' (the estimator's error, the compensated e_z, radius -> 0).
+# closed loop over pulleys against the point anchors' (the estimator's error, the compensated e_z, radius -> 0); sagging
+# ropes over the pulleys on rigid towers holding an off-centre target from the sag-aware rest lengths.
 set -u
 CDPR=$1
 SRC=$2
@@ -239,6 +240,34 @@ else:
 sys.exit(0 if ok else 1)
 PY
 done
+
+# ---- sagging ropes over the pulleys (docs/model.md, "Sagging cables over pulleys"): on rigid towers the sag-aware
+# pre-tensioned rest lengths of the whole runs hold the platform at an off-centre target (3 s at rtol 1e-10; measured
+# 1.4e-12 m), every catenary solve converging ----
+python3 - "$EX" "$T/rigid.yaml" <<'PY'
+import re, sys
+s = open(sys.argv[1]).read()
+a, b = s.index("  towers:"), s.index("  platform:")
+t = s[a:b]
+for key in ("E: 200e9", "outer_diameter:", "wall:"):
+    t = re.sub(r"\n      " + key + r"[^\n]*", "", t)
+t = t.replace("      height: 15", "      height: 15\n      rigid: true")
+open(sys.argv[2], "w").write(s[:a] + t + s[b:])
+PY
+[ "$(grep -c 'rigid: true' "$T/rigid.yaml")" = 4 ] || fail "sag over pulleys: the towers of examples/pulleys.yaml changed"
+"$CDPR" run "$T/rigid.yaml" --set robot.cable_defaults.sag=irvine --set robot.cable_defaults.density=975 \
+    --set trajectory.kind=hold --set "trajectory.center=[0.5,-0.3,4]" --set simulation.duration=3 \
+    --set simulation.rtol=1e-10 --set simulation.atol=1e-10 --set control.enabled=false --set wind.enabled=false \
+    --set damper.enabled=false -o "$T/sag_hold" >"$T/sag_hold.log" 2>&1 || fail "sag over pulleys: run failed: $(cat "$T/sag_hold.log")"
+python3 - "$T/sag_hold" <<'PY' || fail "sag over pulleys: the platform left its target"
+import csv, json, sys
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/timeseries.csv")))
+err = max(abs(float(r[k])) for r in rows for k in ("ex", "ey", "ez"))
+fails = json.load(open(d + "/summary.json"))["solver"]["tower_solve_failures"]
+print(f"sag over pulleys, rigid towers: largest pose error over 3 s {err:.3g} m, solve failures {fails}")
+sys.exit(0 if err < 1e-9 and fails == 0 else 1)
+PY
 
 [ $fails -eq 0 ] && echo "cli_pulleys: all checks passed"
 exit $fails
