@@ -264,14 +264,15 @@ static double tower_shapes(view_data *d, const double *v, double *out)
                 int i = tw->cables[a];
                 double L = cdpr_v3_norm(d->lvec[i]), T = v[d->c.tension[i]];
                 double c = cdpr_cantilever_influence(tw->EI, tp->z[s], m->cables[i].def.height);
-                if (m->cables[i].has_pulley) { /* the pulley's resultant of its free and winch segments */
+                if (m->cables[i].has_pulley && !(m->cables[i].weight > 0.0)) { /* the resultant of both segments */
                     cdpr_pulley_run run = cdpr_pulley_geometry(&m->cables[i], m->cables[i].proximal, d->anchor[i]);
                     cdpr_vec3 pull = cdpr_pulley_pull(&run);
                     dx += c * T * pull.x;
                     dy += c * T * pull.y;
                     continue;
                 }
-                if (m->cables[i].weight > 0.0) { /* a catenary: its horizontal tension H, along the chord's plan */
+                if (m->cables[i].weight > 0.0) { /* a catenary: its horizontal tension H, along the chord's plan (over
+                                                  * a pulley its winch is on the axis: the tower carries H alone) */
                     double span = hypot(d->lvec[i].x, d->lvec[i].y), H = d->sag_H[i];
                     if (span > 0.0) {
                         dx -= c * H * d->lvec[i].x / span;
@@ -324,7 +325,9 @@ static void exit_points(const view_data *d, double *out)
  * follows its anchors (deflected towers, exaggerated errors) while its sag is drawn to scale. The catenary is the
  * plant's (cdpr_catenary_solve) at rest with the row's rest length, in the vertical plane from the platform's anchor
  * to the proximal anchor (or the pulley's exit point), over the chord of that angle whose catenary carries the
- * row's tension at the platform (cdpr_catenary_chord_for_tension); it is warm-started from the previous frame. A rope straight
+ * row's tension at the platform (cdpr_catenary_chord_for_tension); over a pulley the free segment's catenary, with the
+ * run's rest length less the winch segment's and wrap's, over the chord to its tangent exit point
+ * (cdpr_pulley_sag_chord_for_tension). It is warm-started from the previous frame. A rope straight
  * or vertical, or slack, or whose catenary does not solve is drawn along its chord (dz = 0); the last is counted. */
 static void sag_shapes(view_data *d, const double *v, const double *exit, double *out)
 {
@@ -342,6 +345,15 @@ static void sag_shapes(view_data *d, const double *v, const double *exit, double
         if (exit) B = cdpr_v3_add(B, cdpr_v3(exit[3 * i], exit[3 * i + 1], exit[3 * i + 2]));
         double span = hypot(B.x - A.x, B.y - A.y), rise = B.z - A.z, l0 = v[d->c.rest[i]], T = v[d->c.tension[i]];
         if (!(span > 1e-9) || !(l0 > 0.0) || !(T > 0.0)) continue;
+        if (c->has_pulley) { /* the free segment's catenary: its share of the run's rest length, to its tangent exit */
+            cdpr_pulley_chord ch;
+            if (cdpr_pulley_sag_chord_for_tension(c, c->proximal, A, l0, T, &ch, &l0, NULL, NULL) != 0) {
+                d->sag_unsolved++;
+                continue;
+            }
+            span = ch.span;
+            rise = ch.rise;
+        }
         /* the chord that carries the row's tension at the chord's angle: the tower's bending shortens the chord
          * by millimetres, which a taut sagging rope feels as a large change of tension */
         double C, phi, theta = atan2(rise, span);

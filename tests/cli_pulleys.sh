@@ -127,6 +127,14 @@ cmp -s "$T/a/timeseries.csv" "$T/b/timeseries.csv" || fail "resolved.yaml does n
 tip=$(sed -n 's/.*tips within \([-0-9.e+]*\) m of the recorded ones.*/\1/p' "$T/view.out")
 python3 -c "import sys; sys.exit(0 if float('${tip:-nan}') < 1e-9 else 1)" ||
     fail "view's towers from the pulleys' resultants differ from the plant's by ${tip:-?} m: $(cat "$T/view.out")"
+# the same with the ropes sagging over the pulleys (winches on the axes): the towers from the catenaries' H
+"$CDPR" run "$EX" --quiet -o "$T/ws" --set simulation.duration=5 --set robot.cable_defaults.sag=irvine \
+    --set robot.cable_defaults.density=975 >/dev/null 2>&1 || fail "run with sagging ropes over the pulleys"
+"$CDPR" view "$T/ws" >"$T/views.out" 2>&1 || fail "view of sagging ropes: $(cat "$T/views.out")"
+tip=$(sed -n 's/.*tips within \([-0-9.e+]*\) m of the recorded ones.*/\1/p' "$T/views.out")
+python3 -c "import sys; sys.exit(0 if float('${tip:-nan}') < 1e-9 else 1)" ||
+    fail "view's towers from the sagging ropes over pulleys differ from the plant's by ${tip:-?} m: $(cat "$T/views.out")"
+grep -q "warning" "$T/views.out" && fail "view of sagging ropes over pulleys warns: $(cat "$T/views.out")"
 # and it draws each rope from its pulley's exit point: the page's offsets of the exit points from the entry points
 # against the tangent from the platform's anchor to the pulley's circle, worked out here from the CSV's poses
 python3 - "$T/w" <<'PY' || fail "view's exit points against the hand geometry"

@@ -109,6 +109,16 @@ static inline double cdpr_pulley_fixed_rest(const cdpr_pulley_chord *ch, double 
  *  the wrap carry T_B at this strain, so their rest length is fixed_length / (1 + strain). */
 CDPR_API double cdpr_pulley_exit_strain(double w, double l0c, const cdpr_catenary_solution *x);
 
+/** A sagging pulley cable c at rest, its distal anchor at `distal` and the pulley's entry point at `entry` (m, world),
+ *  whose whole run of rest length l0 (m) carries the tension T (N) at the platform (a load cell's reading): the exit
+ *  chord where its catenary leaves the rim tangentially, iterated from the straight rope's exit point with the chord
+ *  for the tension (cdpr_catenary_chord_for_tension) at each, the winch segment and wrap at the linear law's strain
+ *  T_B / ES (cdpr_pulley_fixed_rest). Fills chord (its span and rise are the exit chord's, not the catenary's chord
+ *  for T), the catenary's rest length l0c (m), its chord length C (m) for T and the rise angle phi (rad) of its end
+ *  tangent at the platform (each may be NULL). Returns 0, or -1 when it does not settle. */
+CDPR_API int cdpr_pulley_sag_chord_for_tension(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal, double l0,
+                                               double T, cdpr_pulley_chord *chord, double *l0c, double *C, double *phi);
+
 /** A sagging pulley cable i at pose carrying the tension T (N) at the platform end, rigid towers: the whole run's
  *  rest length (the winch's pay-out; NAN when no rest length gives T), and (each may be NULL) the catenary there
  *  (rest length l0c of the free segment, exit chord, solution), as cdpr_sag_cable_pull. The exit angle is iterated

@@ -248,32 +248,23 @@ static cdpr_vec3 proximal_end(const cdpr_estimator *e, int i, cdpr_vec3 distal, 
 /* With sag_correction, a sagging rope over a pulley carrying f at the platform: its free segment is the catenary
  * from the distal anchor to the exit point E where its upper end leaves the rim tangentially (docs/model.md,
  * "Sagging cables over pulleys"), of rest length l0 less the winch segment's and wrap's at their strain (taken as the
- * linear law's, T_B / ES: the ropes are at rest and taut). The exit angle is iterated from the straight rope's with
- * the chord for the tension (cdpr_catenary_chord_for_tension) at each exit point. Returns the chord |E - P| plus the
- * anchor's shift, E in *end and the turn from the platform end's tangent to the chord in *turn; NAN when it does not
- * settle. */
+ * linear law's, T_B / ES: the ropes are at rest and taut; cdpr_pulley_sag_chord_for_tension). Returns the chord
+ * |E - P| plus the anchor's shift, E in *end and the turn from the platform end's tangent to the chord in *turn; NAN
+ * when it does not settle. */
 static double sag_pulley_segment(const cdpr_estimator *e, int i, double l0, double f, double shift, cdpr_vec3 distal,
                                  cdpr_vec3 *end, double *turn)
 {
     const cdpr_cable *c = &e->cable_all[i];
-    const cdpr_cable_law *law = &e->law_all[i];
-    double w = e->weight_all[i], phi = CDPR_PI - cdpr_pulley_geometry(c, c->proximal, distal).wrap, TB = f;
-    for (int it = 0; it < 40; ++it) {
-        cdpr_pulley_chord ch = cdpr_pulley_chord_at(c, c->proximal, distal, phi);
-        double l0c = l0 - cdpr_pulley_fixed_rest(&ch, w, TB / law->ES, TB), theta = atan2(ch.rise, ch.span), C, pa;
-        if (!(l0c > 0.0) || cdpr_catenary_chord_for_tension(law, w, l0c, f, theta, &C, &pa) != 0) break;
-        double H = f * cos(pa), VB = f * sin(pa) + w * l0c, next = cdpr_pulley_tangent_angle(&ch, H, VB);
-        TB = sqrt(H * H + VB * VB);
-        if (fabs(next - phi) <= 1e-12) {
-            *end = ch.exit;
-            *turn = theta - pa;
-            return C + shift;
-        }
-        phi = next;
+    cdpr_pulley_chord ch;
+    double C, pa;
+    if (cdpr_pulley_sag_chord_for_tension(c, c->proximal, distal, l0, f, &ch, NULL, &C, &pa) != 0) {
+        *end = c->proximal;
+        *turn = 0.0;
+        return (double)NAN;
     }
-    *end = c->proximal;
-    *turn = 0.0;
-    return (double)NAN;
+    *end = ch.exit;
+    *turn = atan2(ch.rise, ch.span) - pa;
+    return C + shift;
 }
 
 /* Cable i's straight segment for the estimator: l* (its free segment's over a pulley) and its proximal end (the

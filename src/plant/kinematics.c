@@ -76,6 +76,29 @@ double cdpr_pulley_exit_strain(double w, double l0c, const cdpr_catenary_solutio
     return g.TB[0] * x->stretch / (g.mean[0] * l0c);
 }
 
+int cdpr_pulley_sag_chord_for_tension(const cdpr_cable *c, cdpr_vec3 entry, cdpr_vec3 distal, double l0, double T,
+                                      cdpr_pulley_chord *chord, double *l0c_out, double *C_out, double *phi_out)
+{
+    const cdpr_cable_law *law = &c->law;
+    double w = c->weight, phi = CDPR_PI - cdpr_pulley_geometry(c, entry, distal).wrap, TB = T;
+    for (int it = 0; it < 40; ++it) {
+        cdpr_pulley_chord ch = cdpr_pulley_chord_at(c, entry, distal, phi);
+        double l0c = l0 - cdpr_pulley_fixed_rest(&ch, w, TB / law->ES, TB), theta = atan2(ch.rise, ch.span), C, pa;
+        if (!(l0c > 0.0) || cdpr_catenary_chord_for_tension(law, w, l0c, T, theta, &C, &pa) != 0) return -1;
+        double H = T * cos(pa), VB = T * sin(pa) + w * l0c, next = cdpr_pulley_tangent_angle(&ch, H, VB);
+        TB = sqrt(H * H + VB * VB);
+        if (fabs(next - phi) <= 1e-12) {
+            if (chord) *chord = ch;
+            if (l0c_out) *l0c_out = l0c;
+            if (C_out) *C_out = C;
+            if (phi_out) *phi_out = pa;
+            return 0;
+        }
+        phi = next;
+    }
+    return -1;
+}
+
 double cdpr_pulley_sag_rest_length(const cdpr_model *m, cdpr_pose pose, int i, double T, double *l0c_out,
                                    cdpr_pulley_chord *chord, cdpr_catenary_solution *sol, double dHV[2])
 {
