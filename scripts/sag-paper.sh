@@ -3,10 +3,12 @@
 #
 # PAPER_DIR is the output of `cdpr paper` (its open_loop and compensated runs: massless straight cables). This
 # script runs the same two runs with sagging cables (sag: irvine, Dyneema 975 kg/m^3), once with the paper's
-# estimator and once with control.estimator.sag_correction, and the same two runs of examples/pulleys.yaml (straight
-# cables over 0.15 m swivel pulleys; its filter on, as examples/paper.yaml's), and writes into OUT:
+# estimator and once with control.estimator.sag_correction, and the same two runs of examples/pulleys.yaml (cables
+# over 0.15 m swivel pulleys; its filter on, as examples/paper.yaml's) straight, sagging, and sagging with the
+# sag-aware estimator, and writes into OUT:
 #   block.sag-paper   the Markdown table of docs/model.md ("What sag does to the paper robot");
-#   values            sag:CASE:KEY<TAB>VALUE lines for the prose (CASE straight | sag | corrected | pulleys; KEY start_ez,
+#   values            sag:CASE:KEY<TAB>VALUE lines for the prose (CASE straight | sag | corrected | pulleys |
+#                     pulleys_sag | pulleys_corrected; KEY start_ez,
 #                     ez, est, comp_ez, comp_est in mm, 3 significant digits; up_min, up_max, low_min, low_max
 #                     in N);
 #   sag_paper.png     the figure docs/figures/sag_paper.png (gnuplot): e_z and the estimate along the open loop,
@@ -31,11 +33,18 @@ pulleys="$(cd "$(dirname "$0")/.." && pwd)/examples/pulleys.yaml"
 "$cdpr" paper "$pulleys" --only open_loop,compensated --no-run-plots --quiet --set filter.enabled=true \
     -o "$out/pulleys" >/dev/null 2>"$out/pulleys.err" ||
     { cat "$out/pulleys.err" >&2; echo "sag-paper.sh: cdpr paper examples/pulleys.yaml failed" >&2; exit 1; }
+"$cdpr" paper "$pulleys" --only open_loop,compensated --no-run-plots --quiet --set filter.enabled=true "${sag[@]}" \
+    -o "$out/pulleys_sag" >/dev/null 2>"$out/pulleys_sag.err" ||
+    { cat "$out/pulleys_sag.err" >&2; echo "sag-paper.sh: cdpr paper examples/pulleys.yaml with sag failed" >&2; exit 1; }
+"$cdpr" paper "$pulleys" --only open_loop,compensated --no-run-plots --quiet --set filter.enabled=true "${sag[@]}" \
+    --set control.estimator.sag_correction=true -o "$out/pulleys_corrected" >/dev/null 2>"$out/pulleys_corrected.err" ||
+    { cat "$out/pulleys_corrected.err" >&2; echo "sag-paper.sh: cdpr paper examples/pulleys.yaml with sag and sag_correction failed" >&2; exit 1; }
 
-python3 - "$paper/runs" "$out/sag/runs" "$out/corrected/runs" "$out/pulleys/runs" "$out" <<'PY'
+python3 - "$paper/runs" "$out/sag/runs" "$out/corrected/runs" "$out/pulleys/runs" "$out/pulleys_sag/runs" \
+    "$out/pulleys_corrected/runs" "$out" <<'PY'
 import csv, json, sys
-dirs = dict(zip(("straight", "sag", "corrected", "pulleys"), sys.argv[1:5]))
-out = sys.argv[5]
+dirs = dict(zip(("straight", "sag", "corrected", "pulleys", "pulleys_sag", "pulleys_corrected"), sys.argv[1:7]))
+out = sys.argv[7]
 
 def g3(v):
     """3 significant digits, trailing zeros kept, never fewer than the integer digits."""
@@ -82,7 +91,11 @@ label = {"straight": ("massless, straight (the paper)", "the paper's (eq. 8-15)"
          "sag": ("sagging (Irvine), 975 kg/m³", "the paper's (eq. 8-15)"),
          "corrected": ("sagging (Irvine), 975 kg/m³", "`sag_correction: true`"),
          "pulleys": ("massless, straight, over 0.15 m pulleys (`examples/pulleys.yaml`)",
-                     "the paper's (eq. 11-15, least squares from the exit points)")}
+                     "the paper's (eq. 11-15, least squares from the exit points)"),
+         "pulleys_sag": ("sagging (Irvine), 975 kg/m³, over 0.15 m pulleys", "the paper's (eq. 11-15, least squares "
+                         "from the straight ropes' exit points)"),
+         "pulleys_corrected": ("sagging (Irvine), 975 kg/m³, over 0.15 m pulleys", "`sag_correction: true` (the "
+                               "catenaries to their tangent exit points)")}
 with open(out + "/block.sag-paper", "w") as f:
     f.write("| cables | estimator | start e_z (mm) | open loop: e_z RMS (mm) | upper tensions (N) "
             "| lower tensions (N) | open loop: estimator error RMS (mm) | compensated: e_z RMS (mm) "
@@ -95,7 +108,8 @@ with open(out + "/block.sag-paper", "w") as f:
 # every 10th row (10 Hz) for the figure: t, e_z and the estimate of each case, mm
 for run in ("open_loop", "compensated"):
     with open("%s/%s.dat" % (out, run), "w") as f:
-        f.write("# t ez_straight est_straight ez_sag est_sag ez_corrected est_corrected ez_pulleys est_pulleys (mm)\n")
+        f.write("# t ez_straight est_straight ez_sag est_sag ez_corrected est_corrected ez_pulleys est_pulleys "
+                "ez_pulleys_sag est_pulleys_sag ez_pulleys_corrected est_pulleys_corrected (mm)\n")
         n = min(len(series[c][run]) for c in dirs)
         for k in range(0, n, 10):
             t = series["straight"][run][k][0]
