@@ -5,6 +5,17 @@
 
 #include "core/catenary_kernel.h"
 
+/* The pulley's plane through the distal anchor: its height h along the swivel axis a above the entry point, its
+ * distance rho from the axis, and the unit e_r from the axis toward it (returned). */
+static cdpr_vec3 pulley_plane(cdpr_vec3 a, cdpr_vec3 entry, cdpr_vec3 distal, double *h, double *rho)
+{
+    cdpr_vec3 v = cdpr_v3_sub(distal, entry);
+    *h = cdpr_v3_dot(v, a);
+    cdpr_vec3 vr = cdpr_v3_axpy(v, -*h, a);
+    *rho = cdpr_v3_norm(vr);
+    return cdpr_v3_scale(vr, 1.0 / *rho);
+}
+
 /* In the pulley's plane, spanned by the radial direction e_r (from the swivel axis toward the distal anchor) and
  * the axis a, the centre sits at C = entry + r e_r and the rope enters at the entry point (angle pi about C) moving
  * along a. Going round, it leaves at the angle phi where the distal anchor, at distance D from C and angle psi,
@@ -16,11 +27,8 @@ cdpr_pulley_run cdpr_pulley_geometry(const cdpr_cable *c, cdpr_vec3 entry, cdpr_
     cdpr_pulley_run run;
     const cdpr_vec3 a = c->swivel_axis;
     const double r = c->def.pulley.radius;
-    cdpr_vec3 v = cdpr_v3_sub(distal, entry);
-    double h = cdpr_v3_dot(v, a);
-    cdpr_vec3 vr = cdpr_v3_axpy(v, -h, a);
-    double rho = cdpr_v3_norm(vr);
-    cdpr_vec3 er = cdpr_v3_scale(vr, 1.0 / rho);
+    double h, rho;
+    cdpr_vec3 er = pulley_plane(a, entry, distal, &h, &rho);
     run.normal = cdpr_v3_cross(a, er);
     double s = rho - r, D2 = s * s + h * h;
     run.free_length = sqrt(D2 - r * r);
@@ -45,11 +53,8 @@ cdpr_pulley_chord cdpr_pulley_chord_at(const cdpr_cable *c, cdpr_vec3 entry, cdp
     cdpr_pulley_chord ch;
     const cdpr_vec3 a = c->swivel_axis;
     const double r = c->def.pulley.radius;
-    cdpr_vec3 v = cdpr_v3_sub(distal, entry);
-    double h = cdpr_v3_dot(v, a);
-    cdpr_vec3 vr = cdpr_v3_axpy(v, -h, a);
-    double rho = cdpr_v3_norm(vr);
-    cdpr_vec3 er = cdpr_v3_scale(vr, 1.0 / rho);
+    double h, rho;
+    cdpr_vec3 er = pulley_plane(a, entry, distal, &h, &rho);
     double cp = cos(phi), sp = sin(phi), dr = r * cp - (rho - r), da = r * sp - h;
     ch.up = a.z > 0.0 ? 1.0 : -1.0;
     ch.side = dr <= 0.0 ? 1.0 : -1.0;
